@@ -1,0 +1,17 @@
+add_library(haystack_framework STATIC
+  component.cc
+  data.cc
+  data_owner.cc
+  data_traits.cc
+  diagnostics.cc
+  error.cc
+  factory.cc
+  link.cc
+  mechanical_system.cc
+  node.cc
+  scene.cc
+  scene_loader.cc
+  string_distance.cc
+)
+haystack_target_defaults(haystack_framework)
+target_link_libraries(haystack_framework PUBLIC Eigen3::Eigen PRIVATE tinyxml2::tinyxml2)

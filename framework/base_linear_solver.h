@@ -1,0 +1,35 @@
+#pragma once
+
+#include <string>
+
+#include <Eigen/Core>
+#include <Eigen/Sparse>
+
+#include "framework/component.h"
+
+namespace haystack {
+
+/// A linear operator A (square, symmetric) given by an ODE solver: as a product, and assembled.
+class LinearSystem {
+ public:
+  virtual ~LinearSystem() = default;
+  virtual Index size() const = 0;
+  /// y = A x
+  virtual void multiply(const Eigen::VectorXd& x, Eigen::VectorXd& y) const = 0;
+  /// The assembled matrix (both triangles stored).
+  virtual void assemble(Eigen::SparseMatrix<double>& out) const = 0;
+};
+
+/// Solves A x = b for the operator last given to setSystem().
+class BaseLinearSolver : public Component {
+ public:
+  /// Takes a new operator (a direct solver factorises it here).
+  virtual void setSystem(const LinearSystem& system) = 0;
+  /// Solves with the current operator; may be called many times per setSystem().
+  /// Returns false and reports an error if it could not.
+  virtual bool solve(const Eigen::VectorXd& b, Eigen::VectorXd& x) = 0;
+  /// Iterations and residual of the last solve, for logs and benchmarks.
+  virtual std::string lastSolveSummary() const { return ""; }
+};
+
+}  // namespace haystack

@@ -1,0 +1,41 @@
+#include "framework/component.h"
+
+#include "framework/node.h"
+
+namespace haystack {
+
+Component::Component() = default;
+Component::~Component() = default;
+
+std::string Component::describe() const {
+  std::string out = class_name_.empty() ? std::string("component") : class_name_;
+  if (!name_.empty()) out += " '" + name_ + "'";
+  return out;
+}
+
+std::string Component::path() const {
+  if (!node_) return name_;
+  std::string base = node_->path();
+  if (base != "/") base += "/";
+  return base + name_;
+}
+
+void Component::report(Severity severity, const std::string& message) const {
+  if (severity == Severity::kError) ++error_count_;
+  Diagnostic d{severity, source(), describe(), path(), message};
+  if (node_) {
+    node_->diagnostics().report(std::move(d));
+  } else {
+    Diagnostics orphan;
+    orphan.report(std::move(d));
+  }
+}
+
+void Component::error(const std::string& message) const { report(Severity::kError, message); }
+void Component::error(const BaseData& field, const std::string& message) const {
+  report(Severity::kError, "attribute '" + field.name() + "': " + message);
+}
+void Component::warning(const std::string& message) const { report(Severity::kWarning, message); }
+void Component::info(const std::string& message) const { report(Severity::kInfo, message); }
+
+}  // namespace haystack

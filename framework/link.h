@@ -1,0 +1,75 @@
+#pragma once
+
+#include <string>
+
+namespace haystack {
+
+class Component;
+class DataOwner;
+
+/// A reference from one component to another, written `input="@../dofs"` in a scene.
+/// Resolved after all components exist; a link left empty may be filled by its owner's init()
+/// (e.g. a solver finds the linear solver in its node).
+class BaseLink {
+ public:
+  BaseLink(DataOwner* owner, std::string name, std::string help);
+  virtual ~BaseLink() = default;
+  BaseLink(const BaseLink&) = delete;
+  BaseLink& operator=(const BaseLink&) = delete;
+
+  const std::string& name() const { return name_; }
+  const std::string& help() const { return help_; }
+  /// What kind of component it must point to, in words ("linear solver").
+  virtual const char* expected() const = 0;
+
+  /// The path as written, e.g. "@../dofs"; empty when not given.
+  const std::string& pathText() const { return path_text_; }
+  void setPathText(std::string text) { path_text_ = std::move(text); }
+  bool isSet() const { return !path_text_.empty(); }
+
+  /// Points the link at `target`; false when the target has the wrong kind.
+  virtual bool setTarget(Component* target) = 0;
+  virtual Component* target() const = 0;
+
+ private:
+  std::string name_;
+  std::string help_;
+  std::string path_text_;
+};
+
+template <class T>
+class Link : public BaseLink {
+ public:
+  Link(DataOwner* owner, std::string name, const char* expected, std::string help)
+      : BaseLink(owner, std::move(name), std::move(help)), expected_(expected) {}
+
+  const char* expected() const override { return expected_; }
+  bool setTarget(Component* target) override {
+    if (!target) {
+      target_ = nullptr;
+      return true;
+    }
+    T* typed = dynamic_cast<T*>(target);
+    if (!typed) return false;
+    target_ = typed;
+    return true;
+  }
+  Component* target() const override;
+  T* get() const { return target_; }
+  T* operator->() const { return target_; }
+  explicit operator bool() const { return target_ != nullptr; }
+  void set(T* target) { target_ = target; }
+
+ private:
+  const char* expected_;
+  T* target_ = nullptr;
+};
+
+}  // namespace haystack
+
+#include "framework/component.h"
+
+template <class T>
+haystack::Component* haystack::Link<T>::target() const {
+  return target_;
+}

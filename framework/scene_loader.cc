@@ -1,0 +1,241 @@
+#include "framework/scene_loader.h"
+
+#include <cctype>
+#include <fstream>
+#include <set>
+#include <sstream>
+
+#include <tinyxml2.h>
+
+#include "framework/base_animation_loop.h"
+#include "framework/base_mechanical_state.h"
+#include "framework/string_distance.h"
+
+namespace haystack {
+
+namespace {
+
+std::vector<std::string> splitLines(const std::string& text) {
+  std::vector<std::string> lines;
+  std::string line;
+  std::istringstream in(text);
+  while (std::getline(in, line)) lines.push_back(line);
+  return lines;
+}
+
+bool isNameChar(char c) {
+  return std::isalnum(static_cast<unsigned char>(c)) || c == '_' || c == '-' || c == ':' ||
+         c == '.';
+}
+
+/// tinyxml2 gives the line of an element only: find the line where an attribute is written.
+int attributeLine(const std::vector<std::string>& lines, int element_line,
+                  const std::string& name) {
+  for (int l = element_line; l >= 1 && l <= static_cast<int>(lines.size()) &&
+                             l < element_line + 200;
+       ++l) {
+    const std::string& text = lines[l - 1];
+    std::size_t pos = 0;
+    while ((pos = text.find(name, pos)) != std::string::npos) {
+      const bool starts = pos == 0 || !isNameChar(text[pos - 1]);
+      std::size_t after = pos + name.size();
+      while (after < text.size() && std::isspace(static_cast<unsigned char>(text[after]))) ++after;
+      if (starts && after < text.size() && text[after] == '=') return l;
+      pos += name.size();
+    }
+  }
+  return element_line;
+}
+
+SceneElement convert(const tinyxml2::XMLElement& xml, const std::vector<std::string>& lines) {
+  SceneElement element;
+  element.tag = xml.Name();
+  element.line = xml.GetLineNum();
+  for (const auto* a = xml.FirstAttribute(); a; a = a->Next())
+    element.attributes.push_back({a->Name(), a->Value(), attributeLine(lines, element.line, a->Name())});
+  for (const auto* child = xml.FirstChildElement(); child; child = child->NextSiblingElement())
+    element.children.push_back(convert(*child, lines));
+  return element;
+}
+
+class Builder {
+ public:
+  Builder(const SceneDescription& description, const Factory& factory, Scene& scene)
+      : description_(description), factory_(factory), scene_(scene) {}
+
+  void build() {
+    applyAttributes(scene_.root(), description_.root, nullptr);
+    buildChildren(scene_.root(), description_.root);
+  }
+
+ private:
+  SourceLocation at(int line) const { return {description_.file, line}; }
+
+  void error(int line, const std::string& subject, const std::string& message) {
+    scene_.diagnostics().report({Severity::kError, at(line), subject, "", message});
+  }
+
+  void buildChildren(Node& node, const SceneElement& element) {
+    for (const auto& child : element.children) {
+      if (child.tag == "Node") {
+        std::string name = "node";
+        for (const auto& a : child.attributes)
+          if (a.name == "name") name = a.value;
+        for (const auto& existing : node.children())
+          if (existing->name() == name)
+            error(child.line, "Node '" + name + "'",
+                  "a node named '" + name + "' already exists in " + node.path());
+        Node& sub = node.addChild(name);
+        sub.setSource(at(child.line));
+        applyAttributes(sub, child, nullptr);
+        buildChildren(sub, child);
+      } else {
+        buildComponent(node, child);
+      }
+    }
+  }
+
+  std::string contextTemplate(const Node& node) const {
+    for (const Node* n = &node; n; n = n->parent())
+      if (const auto* state = n->get<BaseMechanicalState>()) return state->templateName();
+    return "";
+  }
+
+  void buildComponent(Node& node, const SceneElement& element) {
+    std::string reason;
+    if (factory_.isIgnored(element.tag, &reason)) {
+      if (ignored_reported_.insert(element.tag).second)
+        scene_.diagnostics().report({Severity::kInfo, at(element.line), "",
+                                     "", "ignoring " + element.tag + " (" + reason + ")"});
+      return;
+    }
+    std::string template_name, name;
+    int template_line = element.line;
+    for (const auto& a : element.attributes) {
+      if (a.name == "template") {
+        template_name = a.value;
+        template_line = a.line;
+      }
+      if (a.name == "name") name = a.value;
+    }
+    std::string problem;
+    auto component = factory_.create(element.tag, template_name, contextTemplate(node), problem);
+    if (!component) {
+      const bool is_template = problem.rfind("attribute 'template'", 0) == 0;
+      error(is_template ? template_line : element.line,
+            is_template ? element.tag + (name.empty() ? "" : " '" + name + "'") : "", problem);
+      return;
+    }
+    if (name.empty()) name = defaultName(node, element.tag);
+    for (const auto& existing : node.components())
+      if (existing->name() == name)
+        error(element.line, element.tag + " '" + name + "'",
+              "the name '" + name + "' is already used in " + node.path());
+    component->setName(name);
+    component->setSource(at(element.line));
+    Component& added = node.addComponent(std::move(component));
+    applyAttributes(added, element, &added);
+  }
+
+  std::string defaultName(const Node& node, const std::string& tag) const {
+    std::string base = tag;
+    if (!base.empty()) base[0] = static_cast<char>(std::tolower(static_cast<unsigned char>(base[0])));
+    std::string name = base;
+    for (int k = 2;; ++k) {
+      bool used = false;
+      for (const auto& c : node.components()) used |= (c->name() == name);
+      if (!used) return name;
+      name = base + std::to_string(k);
+    }
+  }
+
+  void applyAttributes(DataOwner& owner, const SceneElement& element, Component* component) {
+    for (const auto& a : element.attributes) {
+      if (a.name == "template" && component) continue;
+      if (a.name == "name") continue;
+      if (a.name == "src") {
+        owner.setSourceLink(a.value);
+        continue;
+      }
+      if (BaseData* data = owner.findField(a.name)) {
+        if (!a.value.empty() && a.value[0] == '@') {
+          data->setPendingLink(a.value);
+          continue;
+        }
+        std::string problem;
+        if (!data->read(a.value, problem))
+          error(a.line, owner.describe(), "attribute '" + a.name + "': " + problem);
+        continue;
+      }
+      if (BaseLink* link = owner.findLink(a.name)) {
+        link->setPathText(a.value);
+        continue;
+      }
+      std::vector<std::string> names = owner.attributeNames();
+      names.push_back("name");
+      if (component) names.push_back("template");
+      names.push_back("src");
+      error(a.line, owner.describe(),
+            "unknown attribute '" + a.name + "'" + didYouMean(a.name, names));
+    }
+  }
+
+  const SceneDescription& description_;
+  const Factory& factory_;
+  Scene& scene_;
+  std::set<std::string> ignored_reported_;
+};
+
+}  // namespace
+
+SceneDescription parseSceneText(const std::string& xml, const std::string& file_label) {
+  tinyxml2::XMLDocument document;
+  if (document.Parse(xml.c_str(), xml.size()) != tinyxml2::XML_SUCCESS) {
+    std::string what = document.ErrorStr() ? document.ErrorStr() : "parse error";
+    throw InputError(file_label + ":" + std::to_string(document.ErrorLineNum()) +
+                     ": error: malformed XML: " + what);
+  }
+  const tinyxml2::XMLElement* root = document.RootElement();
+  if (!root) throw InputError(file_label + ":1: error: no root element: expected <Node ...>");
+  if (std::string(root->Name()) != "Node") {
+    throw InputError(file_label + ":" + std::to_string(root->GetLineNum()) +
+                     ": error: the root element is <" + root->Name() + ">, expected <Node>");
+  }
+  SceneDescription description;
+  description.file = file_label;
+  description.root = convert(*root, splitLines(xml));
+  return description;
+}
+
+SceneDescription parseSceneFile(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw InputError(path + ": error: cannot open the scene file");
+  std::ostringstream content;
+  content << in.rdbuf();
+  if (in.bad()) throw InputError(path + ": error: cannot read the scene file");
+  return parseSceneText(content.str(), path);
+}
+
+std::unique_ptr<Scene> instantiateScene(const SceneDescription& description,
+                                        const Factory& factory, const SceneOptions& options) {
+  auto scene = std::make_unique<Scene>(options.resources, description.file);
+  scene->root().setSource({description.file, description.root.line});
+  Builder builder(description, factory, *scene);
+  builder.build();
+  if (scene->diagnostics().errorCount() > 0) throw SceneError(scene->diagnostics().formatErrors());
+  if (!scene->root().get<BaseAnimationLoop>() && factory.find("DefaultAnimationLoop")) {
+    std::string problem;
+    auto loop = factory.create("DefaultAnimationLoop", "", "", problem);
+    loop->setName("defaultAnimationLoop");
+    scene->root().addComponent(std::move(loop));
+  }
+  if (options.init) scene->init();
+  return scene;
+}
+
+std::unique_ptr<Scene> loadScene(const std::string& path, const Factory& factory,
+                                 const SceneOptions& options) {
+  return instantiateScene(parseSceneFile(path), factory, options);
+}
+
+}  // namespace haystack

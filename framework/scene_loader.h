@@ -1,0 +1,56 @@
+#pragma once
+
+#include <memory>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "framework/factory.h"
+#include "framework/resource_cache.h"
+#include "framework/scene.h"
+
+namespace haystack {
+
+/// One XML element of a scene file, as written.
+struct SceneElement {
+  std::string tag;
+  int line = 0;
+  struct Attribute {
+    std::string name;
+    std::string value;
+    int line = 0;
+  };
+  std::vector<Attribute> attributes;
+  std::vector<SceneElement> children;
+};
+
+/// A parsed scene file: the element tree, ready to be instantiated any number of times.
+struct SceneDescription {
+  std::string file;  // as given, used in messages
+  SceneElement root;
+};
+
+/// Reads a scene file (.xml or .scn, SOFA's syntax). Throws InputError when the file is missing,
+/// unreadable or not well-formed XML, naming the file and line.
+SceneDescription parseSceneFile(const std::string& path);
+/// The same from text; `file_label` names it in messages.
+SceneDescription parseSceneText(const std::string& xml, const std::string& file_label);
+
+struct SceneOptions {
+  /// Shared between instances: meshes and other read-only data are loaded once.
+  std::shared_ptr<ResourceCache> resources;
+  /// Whether to call Scene::init() (false lets a caller edit the graph first).
+  bool init = true;
+};
+
+/// Builds a Scene from a description: nodes, components, attributes, then init().
+/// Throws SceneError listing every problem found (unknown classes and attributes with the closest
+/// valid name, malformed values, dangling links, component errors from init()).
+std::unique_ptr<Scene> instantiateScene(const SceneDescription& description,
+                                        const Factory& factory, const SceneOptions& options = {});
+
+/// parseSceneFile + instantiateScene.
+std::unique_ptr<Scene> loadScene(const std::string& path, const Factory& factory,
+                                 const SceneOptions& options = {});
+
+}  // namespace haystack

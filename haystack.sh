@@ -1,0 +1,61 @@
+#!/usr/bin/env bash
+# One entry point for a fresh Debian 12 machine: installs what is missing, configures, builds,
+# then runs the requested job.
+#   ./haystack.sh test            install, build (release), run the whole test suite
+#   ./haystack.sh demo            install, build (release), run the bundled example headless
+#   ./haystack.sh build [PRESET]  install and build only (presets: release, debug, asan)
+#   ./haystack.sh test asan       the test suite under AddressSanitizer + UBSan
+set -euo pipefail
+cd "$(dirname "$0")"
+
+# Debian packages the project builds and tests with.
+PACKAGES=(
+  build-essential cmake ninja-build ccache pkg-config clang-format
+  libeigen3-dev libsuitesparse-dev libtinyxml2-dev libassimp-dev liburdfdom-dev
+  liblcm-dev liblcm-bin libglib2.0-dev libgtest-dev libgmock-dev
+  libcli11-dev nlohmann-json3-dev libgmsh-dev
+)
+
+install_missing() {
+  local missing=()
+  for p in "${PACKAGES[@]}"; do
+    dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
+  done
+  if [ ${#missing[@]} -gt 0 ]; then
+    echo "haystack.sh: installing ${missing[*]}"
+    local sudo=""
+    [ "$(id -u)" -ne 0 ] && sudo="sudo"
+    $sudo apt-get update -q
+    DEBIAN_FRONTEND=noninteractive $sudo apt-get install -y -q --no-install-recommends "${missing[@]}"
+  fi
+}
+
+build() {
+  local preset="$1"
+  cmake --preset "$preset" >/dev/null
+  cmake --build --preset "$preset" -j 2
+}
+
+cmd="${1:-test}"
+preset="${2:-release}"
+case "$cmd" in
+  build)
+    install_missing
+    build "$preset"
+    ;;
+  test)
+    install_missing
+    build "$preset"
+    ctest --preset "$preset" -j 2
+    ;;
+  demo)
+    install_missing
+    build "$preset"
+    "build/$preset/tools/haystack" run scenes/examples/hanging_chain.scn --steps 400 \
+      --print-state "build/$preset/hanging_chain_state.txt"
+    ;;
+  *)
+    echo "usage: ./haystack.sh {test|demo|build} [release|debug|asan]" >&2
+    exit 2
+    ;;
+esac
