@@ -2,6 +2,7 @@
 
 #include <string>
 #include <string_view>
+#include <utility>
 #include <vector>
 
 #include "framework/diagnostics.h"
@@ -41,11 +42,16 @@ class DataOwner {
   void setSourceLink(std::string text) { source_link_ = std::move(text); }
 
   void registerData(BaseData* data) { fields_.push_back(data); }
+  /// Another attribute name for a field (SOFA's aliases, e.g. `lines` for `edges`).
+  void addFieldAlias(BaseData* data, std::string alias) {
+    field_aliases_.emplace_back(std::move(alias), data);
+  }
   void registerLink(BaseLink* link) { links_.push_back(link); }
 
  private:
   std::vector<BaseData*> fields_;
   std::vector<BaseLink*> links_;
+  std::vector<std::pair<std::string, BaseData*>> field_aliases_;
   SourceLocation source_;
   std::string source_link_;
 };

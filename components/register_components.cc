@@ -1,0 +1,31 @@
+#include "components/register_components.h"
+
+namespace haystack::components {
+
+void registerAllComponents(Factory& factory) {
+  registerStateComponents(factory);
+  registerMassComponents(factory);
+  registerTopologyComponents(factory);
+  registerLoaderComponents(factory);
+  registerForceFieldComponents(factory);
+  registerProjectiveConstraintComponents(factory);
+  registerOdeSolverComponents(factory);
+  registerLinearSolverComponents(factory);
+  registerAnimationLoopComponents(factory);
+  registerIoComponents(factory);
+  registerSofaCompatibility(factory);
+  factory.addTemplateAlias("Vec3", "Vec3d");
+  factory.addTemplateAlias("Rigid3", "Rigid3d");
+  factory.addTemplateAlias("Rigid", "Rigid3d");
+}
+
+const Factory& defaultFactory() {
+  static const Factory factory = [] {
+    Factory f;
+    registerAllComponents(f);
+    return f;
+  }();
+  return factory;
+}
+
+}  // namespace haystack::components
