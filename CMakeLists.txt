@@ -23,6 +23,11 @@ if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND CMAKE_CXX_COMPILER_VERSION VERSION_L
   list(APPEND HAYSTACK_WARNINGS -Wno-restrict)
 endif()
 if(HAYSTACK_SANITIZE)
+  # Under the sanitizers GCC 12 reports false -Wmaybe-uninitialized inside libstdc++ (<regex>,
+  # <optional>); the release and debug builds keep the warning.
+  if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND CMAKE_CXX_COMPILER_VERSION VERSION_LESS 13)
+    list(APPEND HAYSTACK_WARNINGS -Wno-maybe-uninitialized)
+  endif()
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=all)
   add_link_options(-fsanitize=address,undefined)
 endif()

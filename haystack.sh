@@ -51,7 +51,7 @@ case "$cmd" in
   demo)
     install_missing
     build "$preset"
-    "build/$preset/tools/haystack" run scenes/examples/hanging_chain.scn --steps 400 \
+    "build/$preset/tools/haystack" run scenes/examples/hanging_chain.scn --steps 1000 \
       --print-state "build/$preset/hanging_chain_state.txt"
     ;;
   *)

@@ -5,4 +5,4 @@ add_library(haystack_components STATIC ${HAYSTACK_COMPONENT_SOURCES})
 haystack_target_defaults(haystack_components)
 target_link_libraries(haystack_components
   PUBLIC haystack_framework
-  PRIVATE haystack_cholmod assimp::assimp Threads::Threads)
+  PRIVATE haystack_cholmod assimp::assimp tinyxml2::tinyxml2 Threads::Threads)

@@ -39,9 +39,11 @@ class BaseMechanicalState : public Component {
 
   /// The node origins (n x 3), metres, world frame: for output and geometric queries.
   virtual std::vector<Vec3> points() const = 0;
-  /// Current positions and velocities in the scene syntax (what WriteState writes).
-  virtual std::string printPosition() const = 0;
-  virtual std::string printVelocity() const = 0;
+  /// Current positions, velocities and rest positions in the scene syntax, with `digits`
+  /// significant digits (6 is what SOFA's WriteState writes; 17 reads back exactly).
+  virtual std::string printPosition(int digits = 6) const = 0;
+  virtual std::string printVelocity(int digits = 6) const = 0;
+  virtual std::string printRestPosition(int digits = 6) const = 0;
 };
 
 /// A mechanical state with typed access for force fields, masses and constraints.

@@ -67,6 +67,7 @@ class Component : public DataOwner {
 
   std::string name_;
   std::string class_name_;
+
  protected:
   // Attributes every SOFA object has; accepted so scenes load, not used.
   Data<bool> print_log_{this, "printLog", false, "", "SOFA's verbose flag (accepted, not used)"};

@@ -17,11 +17,13 @@ bool BaseData::read(std::string_view text, std::string& error) {
 
 bool BaseData::pullFromParent(std::string& error) {
   if (!parent_) return true;
+  if (only_if_parent_set_ && !parent_->isSet()) return true;
   if (!copyValueFrom(*parent_)) {
     error = "cannot take a " + std::string(typeName()) + " from " + link_text_ + ", which is a " +
             parent_->typeName();
     return false;
   }
+  is_set_ = true;
   return true;
 }
 

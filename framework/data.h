@@ -42,10 +42,13 @@ class BaseData {
   bool isSet() const { return is_set_; }
 
   /// Takes the value of `parent` now and whenever pullFromParent() is called (at init, reinit).
-  void setParent(BaseData* parent, std::string link_text) {
+  /// With `only_if_set` (SOFA's src="@loader"), the value is taken only when the parent has
+  /// one (given, linked or produced); otherwise this field keeps its own.
+  void setParent(BaseData* parent, std::string link_text, bool only_if_set = false) {
     parent_ = parent;
     link_text_ = std::move(link_text);
-    is_set_ = true;
+    only_if_parent_set_ = only_if_set;
+    if (!only_if_set) is_set_ = true;
   }
   /// Records a link written in a scene (`@../loader.position`), resolved later by the scene.
   void setPendingLink(std::string link_text) {
@@ -55,6 +58,10 @@ class BaseData {
   }
   bool hasPendingLink() const { return !link_text_.empty() && !parent_; }
   BaseData* parent() const { return parent_; }
+  /// Leaves this field out of SOFA's `src="@object"` copies (SOFA's setAutoLink(false)): for
+  /// inputs such as a loader's transform, which the consumer must not apply a second time.
+  void excludeFromSourceLinks() { source_linkable_ = false; }
+  bool isSourceLinkable() const { return source_linkable_; }
   const std::string& linkText() const { return link_text_; }
   /// Whether a value of `other`'s type can be copied into this field.
   virtual bool canLinkFrom(const BaseData& other) const = 0;
@@ -78,6 +85,8 @@ class BaseData {
   bool is_set_ = false;
   BaseData* parent_ = nullptr;
   std::string link_text_;
+  bool only_if_parent_set_ = false;
+  bool source_linkable_ = true;
 };
 
 /// A field holding a T. The value is shared copy-on-write, so linked fields and scene instances

@@ -59,8 +59,8 @@ bool parseNumbers(std::string_view text, std::vector<double>& out, std::string& 
   out.resize(tokens.size());
   for (std::size_t i = 0; i < tokens.size(); ++i) {
     if (!parseDouble(tokens[i], out[i])) {
-      error = "expected a number, got " + quoted(tokens[i]) + " (entry " + std::to_string(i + 1) +
-              ")";
+      error =
+          "expected a number, got " + quoted(tokens[i]) + " (entry " + std::to_string(i + 1) + ")";
       return false;
     }
   }
@@ -105,7 +105,9 @@ bool rigidFromNumbers(const double* v, Rigid3& out, std::string& error) {
   const double norm = q.norm();
   // A hand-written quaternion has a few digits: accept rounding, reject a wrong one.
   if (std::abs(norm - 1.0) > 1e-3) {
-    error = "expected a unit quaternion qx qy qz qw, got one of norm " + std::to_string(norm);
+    std::string shown;
+    detail::appendDouble(shown, norm);
+    error = "expected a unit quaternion qx qy qz qw, got one of norm " + shown;
     return false;
   }
   q.normalize();
@@ -114,9 +116,8 @@ bool rigidFromNumbers(const double* v, Rigid3& out, std::string& error) {
 }
 
 void appendRigid(const Rigid3& r, std::string& out) {
-  const double v[7] = {r.center.x(),        r.center.y(),        r.center.z(),
-                       r.orientation.x(),   r.orientation.y(),   r.orientation.z(),
-                       r.orientation.w()};
+  const double v[7] = {r.center.x(),      r.center.y(),      r.center.z(),     r.orientation.x(),
+                       r.orientation.y(), r.orientation.z(), r.orientation.w()};
   for (int i = 0; i < 7; ++i) {
     if (i) out += ' ';
     detail::appendDouble(out, v[i]);
@@ -181,6 +182,17 @@ bool DataTraits<Vec3>::parse(std::string_view text, Vec3& out, std::string& erro
 
 void DataTraits<Vec3>::print(const Vec3& value, std::string& out) {
   for (int i = 0; i < 3; ++i) {
+    if (i) out += ' ';
+    detail::appendDouble(out, value[i]);
+  }
+}
+
+bool DataTraits<Vec6>::parse(std::string_view text, Vec6& out, std::string& error) {
+  return parseFixedNumbers(text, out.data(), 6, "6 numbers", error);
+}
+
+void DataTraits<Vec6>::print(const Vec6& value, std::string& out) {
+  for (int i = 0; i < 6; ++i) {
     if (i) out += ' ';
     detail::appendDouble(out, value[i]);
   }

@@ -84,6 +84,13 @@ struct DataTraits<Vec3> {
 };
 
 template <>
+struct DataTraits<Vec6> {
+  static constexpr const char* kTypeName = "6-vector";
+  static bool parse(std::string_view text, Vec6& out, std::string& error);
+  static void print(const Vec6& value, std::string& out);
+};
+
+template <>
 struct DataTraits<Rigid3> {
   static constexpr const char* kTypeName = "rigid pose (x y z qx qy qz qw)";
   static bool parse(std::string_view text, Rigid3& out, std::string& error);
@@ -199,7 +206,7 @@ std::string describeChoices(const std::vector<std::string>& names, std::string_v
 
 template <class E>
 bool DataTraits<E, std::enable_if_t<std::is_enum_v<E>>>::parse(std::string_view text, E& out,
-                                                                 std::string& error) {
+                                                               std::string& error) {
   const auto tokens = detail::splitWhitespace(text);
   if (tokens.size() == 1) {
     for (const auto& entry : EnumNames<E>::kValues)

@@ -7,8 +7,7 @@ namespace haystack {
 
 void abortWithMessage(const char* file, int line, const char* condition,
                       const std::string& message) {
-  std::fprintf(stderr, "%s:%d: internal error: (%s) %s\n", file, line, condition,
-               message.c_str());
+  std::fprintf(stderr, "%s:%d: internal error: (%s) %s\n", file, line, condition, message.c_str());
   std::abort();
 }
 

@@ -19,9 +19,9 @@ class InputError : public std::runtime_error {
 
 }  // namespace haystack
 
-#define HAYSTACK_ASSERT(condition, message)                                      \
-  do {                                                                           \
-    if (!(condition)) {                                                          \
-      ::haystack::abortWithMessage(__FILE__, __LINE__, #condition, (message));   \
-    }                                                                            \
+#define HAYSTACK_ASSERT(condition, message)                                    \
+  do {                                                                         \
+    if (!(condition)) {                                                        \
+      ::haystack::abortWithMessage(__FILE__, __LINE__, #condition, (message)); \
+    }                                                                          \
   } while (false)

@@ -5,8 +5,8 @@
 
 namespace haystack {
 
-void Factory::add(const std::string& class_name, const std::string& template_name,
-                  Creator creator, const std::string& description) {
+void Factory::add(const std::string& class_name, const std::string& template_name, Creator creator,
+                  const std::string& description) {
   Entry& entry = entries_[class_name];
   entry.class_name = class_name;
   if (!description.empty()) entry.description = description;

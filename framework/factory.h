@@ -32,8 +32,8 @@ class Factory {
   template <class T>
   void add(const std::string& class_name, const std::string& template_name = "",
            const std::string& description = "") {
-    add(class_name, template_name, [] { return std::unique_ptr<Component>(new T()); },
-        description);
+    add(
+        class_name, template_name, [] { return std::unique_ptr<Component>(new T()); }, description);
   }
   /// Another name for a registered class (SOFA's older or newer names).
   void addAlias(const std::string& alias, const std::string& class_name);
@@ -52,8 +52,7 @@ class Factory {
   /// Creates a component. `template_name` may be empty: then `context_template` (the template of
   /// the node's mechanical state) is used when the class has it, else the default template.
   /// On failure returns nullptr and sets `error` to a complete phrase with a suggestion.
-  std::unique_ptr<Component> create(const std::string& class_name,
-                                    const std::string& template_name,
+  std::unique_ptr<Component> create(const std::string& class_name, const std::string& template_name,
                                     const std::string& context_template, std::string& error) const;
 
   /// All class names, aliases and ignored names (for suggestions and `haystack list`).

@@ -73,8 +73,8 @@ void MechanicalSystem::computeForce(Eigen::VectorXd& f) {
   gather(DerivVec::kForce, f);
 }
 
-void MechanicalSystem::applyMBK(const Eigen::VectorXd& dx, Eigen::VectorXd& out, double m,
-                                double b, double k) {
+void MechanicalSystem::applyMBK(const Eigen::VectorXd& dx, Eigen::VectorXd& out, double m, double b,
+                                double k) {
   scatter(DerivVec::kDx, dx);
   for (const auto& block : blocks_) block.state->clear(DerivVec::kDf);
   if (m != 0)

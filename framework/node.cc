@@ -113,7 +113,7 @@ Component* Node::findComponent(std::string_view path, const Component* from) {
 Diagnostics& Node::diagnostics() const {
   const Node& r = root();
   return r.environment_ && r.environment_->diagnostics ? *r.environment_->diagnostics
-                                                        : r.own_diagnostics_;
+                                                       : r.own_diagnostics_;
 }
 
 ResourceCache& Node::resources() const {

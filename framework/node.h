@@ -54,7 +54,8 @@ class Node : public DataOwner {
 
   /// Time step in s: this node's `dt` if set, else the parent's; 0.01 at the root by default.
   double dt() const;
-  /// Gravity in m/s², world frame: this node's if set, else the parent's; (0, -9.81, 0) at the root.
+  /// Gravity in m/s², world frame: this node's if set, else the parent's; (0, -9.81, 0) at the
+  /// root.
   Vec3 gravity() const;
   /// Simulated time in s, kept by the root.
   double time() const { return root().time_; }

@@ -16,6 +16,9 @@ std::vector<std::string> reachableNames(Node& node) {
     for (const auto& c : n->components()) names.push_back(c->name());
   for (const auto& child : node.children())
     for (const auto& c : child->components()) names.push_back(child->name() + "/" + c->name());
+  if (node.parent()) {
+    for (const auto& c : node.parent()->components()) names.push_back("../" + c->name());
+  }
   if (node.parent())
     for (const auto& sibling : node.parent()->children())
       for (const auto& c : sibling->components())
@@ -92,9 +95,8 @@ void Scene::resolveLinks() {
       }
       if (!data->canLinkFrom(*parent)) {
         reportAt(diagnostics_, *owner,
-                 "attribute '" + data->name() + "': cannot link a " + data->typeName() +
-                     " to " + source->describe() + "'s '" + field_name + "', a " +
-                     parent->typeName());
+                 "attribute '" + data->name() + "': cannot link a " + data->typeName() + " to " +
+                     source->describe() + "'s '" + field_name + "', a " + parent->typeName());
         continue;
       }
       data->setParent(parent, text);
@@ -139,8 +141,8 @@ void Scene::resolveLinks() {
       for (BaseData* data : owner->fields()) {
         if (data->isSet() || data->name() == "name") continue;
         BaseData* parent = source->findField(data->name());
-        if (parent && data->canLinkFrom(*parent))
-          data->setParent(parent, text + "." + data->name());
+        if (parent && parent->isSourceLinkable() && data->canLinkFrom(*parent))
+          data->setParent(parent, text + "." + data->name(), /*only_if_set=*/true);
       }
     }
   }
@@ -149,9 +151,11 @@ void Scene::resolveLinks() {
 void Scene::pullAndValidate(DataOwner& owner) {
   for (BaseData* data : owner.fields()) {
     std::string error;
-    if (!data->pullFromParent(error) || (data->parent() && !data->validate(error))) {
-      reportAt(diagnostics_, owner, "attribute '" + data->name() + "': " + error +
-                                        (data->parent() ? " (from " + data->linkText() + ")" : ""));
+    if (!data->pullFromParent(error) ||
+        (data->parent() && data->isSet() && !data->validate(error))) {
+      reportAt(diagnostics_, owner,
+               "attribute '" + data->name() + "': " + error +
+                   (data->parent() ? " (from " + data->linkText() + ")" : ""));
     }
   }
 }

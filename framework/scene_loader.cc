@@ -31,9 +31,8 @@ bool isNameChar(char c) {
 /// tinyxml2 gives the line of an element only: find the line where an attribute is written.
 int attributeLine(const std::vector<std::string>& lines, int element_line,
                   const std::string& name) {
-  for (int l = element_line; l >= 1 && l <= static_cast<int>(lines.size()) &&
-                             l < element_line + 200;
-       ++l) {
+  for (int l = element_line;
+       l >= 1 && l <= static_cast<int>(lines.size()) && l < element_line + 200; ++l) {
     const std::string& text = lines[l - 1];
     std::size_t pos = 0;
     while ((pos = text.find(name, pos)) != std::string::npos) {
@@ -47,12 +46,49 @@ int attributeLine(const std::vector<std::string>& lines, int element_line,
   return element_line;
 }
 
+/// tinyxml2's error in words, with its detail (which element or attribute) when it gives one.
+std::string describeXmlError(const tinyxml2::XMLDocument& document) {
+  std::string what;
+  switch (document.ErrorID()) {
+    case tinyxml2::XML_ERROR_MISMATCHED_ELEMENT:
+      what = "mismatched end tag";
+      break;
+    case tinyxml2::XML_ERROR_PARSING_ELEMENT:
+      what = "cannot read an element";
+      break;
+    case tinyxml2::XML_ERROR_PARSING_ATTRIBUTE:
+      what = "cannot read an attribute (quotes?)";
+      break;
+    case tinyxml2::XML_ERROR_EMPTY_DOCUMENT:
+      what = "the document is empty";
+      break;
+    case tinyxml2::XML_ERROR_PARSING_COMMENT:
+      what = "unterminated comment";
+      break;
+    case tinyxml2::XML_ERROR_PARSING_TEXT:
+      what = "cannot read text";
+      break;
+    case tinyxml2::XML_ERROR_PARSING_DECLARATION:
+      what = "cannot read the declaration";
+      break;
+    default:
+      what = document.ErrorIDToName(document.ErrorID());
+  }
+  // ErrorStr() is "Error=NAME ErrorID=N (0xN) Line number=L: detail"; keep the detail.
+  const std::string full = document.ErrorStr() ? document.ErrorStr() : "";
+  const std::size_t colon = full.find(": ");
+  if (colon != std::string::npos && colon + 2 < full.size())
+    what += " (" + full.substr(colon + 2) + ")";
+  return what;
+}
+
 SceneElement convert(const tinyxml2::XMLElement& xml, const std::vector<std::string>& lines) {
   SceneElement element;
   element.tag = xml.Name();
   element.line = xml.GetLineNum();
   for (const auto* a = xml.FirstAttribute(); a; a = a->Next())
-    element.attributes.push_back({a->Name(), a->Value(), attributeLine(lines, element.line, a->Name())});
+    element.attributes.push_back(
+        {a->Name(), a->Value(), attributeLine(lines, element.line, a->Name())});
   for (const auto* child = xml.FirstChildElement(); child; child = child->NextSiblingElement())
     element.children.push_back(convert(*child, lines));
   return element;
@@ -105,8 +141,8 @@ class Builder {
     std::string reason;
     if (factory_.isIgnored(element.tag, &reason)) {
       if (ignored_reported_.insert(element.tag).second)
-        scene_.diagnostics().report({Severity::kInfo, at(element.line), "",
-                                     "", "ignoring " + element.tag + " (" + reason + ")"});
+        scene_.diagnostics().report({Severity::kInfo, at(element.line), "", "",
+                                     "ignoring " + element.tag + " (" + reason + ")"});
       return;
     }
     std::string template_name, name;
@@ -139,7 +175,8 @@ class Builder {
 
   std::string defaultName(const Node& node, const std::string& tag) const {
     std::string base = tag;
-    if (!base.empty()) base[0] = static_cast<char>(std::tolower(static_cast<unsigned char>(base[0])));
+    if (!base.empty())
+      base[0] = static_cast<char>(std::tolower(static_cast<unsigned char>(base[0])));
     std::string name = base;
     for (int k = 2;; ++k) {
       bool used = false;
@@ -191,9 +228,8 @@ class Builder {
 SceneDescription parseSceneText(const std::string& xml, const std::string& file_label) {
   tinyxml2::XMLDocument document;
   if (document.Parse(xml.c_str(), xml.size()) != tinyxml2::XML_SUCCESS) {
-    std::string what = document.ErrorStr() ? document.ErrorStr() : "parse error";
     throw InputError(file_label + ":" + std::to_string(document.ErrorLineNum()) +
-                     ": error: malformed XML: " + what);
+                     ": error: malformed XML: " + describeXmlError(document));
   }
   const tinyxml2::XMLElement* root = document.RootElement();
   if (!root) throw InputError(file_label + ":1: error: no root element: expected <Node ...>");
@@ -216,8 +252,8 @@ SceneDescription parseSceneFile(const std::string& path) {
   return parseSceneText(content.str(), path);
 }
 
-std::unique_ptr<Scene> instantiateScene(const SceneDescription& description,
-                                        const Factory& factory, const SceneOptions& options) {
+std::unique_ptr<Scene> instantiateScene(const SceneDescription& description, const Factory& factory,
+                                        const SceneOptions& options) {
   auto scene = std::make_unique<Scene>(options.resources, description.file);
   scene->root().setSource({description.file, description.root.line});
   Builder builder(description, factory, *scene);

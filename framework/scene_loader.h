@@ -46,8 +46,8 @@ struct SceneOptions {
 /// Builds a Scene from a description: nodes, components, attributes, then init().
 /// Throws SceneError listing every problem found (unknown classes and attributes with the closest
 /// valid name, malformed values, dangling links, component errors from init()).
-std::unique_ptr<Scene> instantiateScene(const SceneDescription& description,
-                                        const Factory& factory, const SceneOptions& options = {});
+std::unique_ptr<Scene> instantiateScene(const SceneDescription& description, const Factory& factory,
+                                        const SceneOptions& options = {});
 
 /// parseSceneFile + instantiateScene.
 std::unique_ptr<Scene> loadScene(const std::string& path, const Factory& factory,

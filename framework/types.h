@@ -25,8 +25,8 @@ using Tetrahedron = std::array<Index, 4>;
 /// A rigid frame: position of its origin and its orientation, both in the world frame.
 /// Written in scenes as SOFA does: `x y z qx qy qz qw`.
 struct Rigid3 {
-  Vec3 center = Vec3::Zero();               // metres
-  Quat orientation = Quat::Identity();      // unit quaternion
+  Vec3 center = Vec3::Zero();           // metres
+  Quat orientation = Quat::Identity();  // unit quaternion
 
   bool operator==(const Rigid3& o) const {
     return center == o.center && orientation.coeffs() == o.orientation.coeffs();

@@ -1,0 +1,26 @@
+#include "components/animationloop/default_animation_loop.h"
+
+#include "framework/base_ode_solver.h"
+#include "framework/node.h"
+
+namespace haystack::components {
+
+namespace {
+
+void solveActive(Node& node, double dt) {
+  if (!node.isActive()) return;
+  for (auto* solver : node.getAll<BaseOdeSolver>()) solver->solve(dt);
+  for (const auto& child : node.children()) solveActive(*child, dt);
+}
+
+}  // namespace
+
+void DefaultAnimationLoop::step(Node& root, double dt) {
+  const double t = root.time();
+  root.forEachComponent([&](Component& c) { c.onBeginStep(t, dt); });
+  solveActive(root, dt);
+  root.setTime(t + dt);
+  root.forEachComponent([&](Component& c) { c.onEndStep(t + dt, dt); });
+}
+
+}  // namespace haystack::components

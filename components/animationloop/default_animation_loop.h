@@ -1,0 +1,14 @@
+#pragma once
+
+#include "framework/base_animation_loop.h"
+
+namespace haystack::components {
+
+/// One step of the scene (SOFA's DefaultAnimationLoop): begin-step events to every component,
+/// each ODE solver integrates its subtree, time advances, end-step events.
+class DefaultAnimationLoop : public BaseAnimationLoop {
+ public:
+  void step(Node& root, double dt) override;
+};
+
+}  // namespace haystack::components

@@ -1,0 +1,18 @@
+#include "components/forcefield/constant_force_field.h"
+#include "components/forcefield/mesh_spring_force_field.h"
+#include "components/forcefield/spring_force_field.h"
+#include "components/register_components.h"
+
+namespace haystack::components {
+
+void registerForceFieldComponents(Factory& factory) {
+  factory.add<ConstantForceField<Vec3Types>>("ConstantForceField", "Vec3d",
+                                             "a constant force on some nodes");
+  factory.add<ConstantForceField<Rigid3Types>>("ConstantForceField", "Rigid3d");
+  factory.add<StiffSpringForceField>("StiffSpringForceField", "Vec3d",
+                                     "linear springs with axial damping");
+  factory.add<SpringForceField>("SpringForceField", "Vec3d", "linear springs with axial damping");
+  factory.add<MeshSpringForceField>("MeshSpringForceField", "Vec3d", "springs on mesh edges");
+}
+
+}  // namespace haystack::components

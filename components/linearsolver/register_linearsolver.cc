@@ -1,0 +1,16 @@
+#include "components/linearsolver/cg_linear_solver.h"
+#include "components/linearsolver/sparse_ldl_solver.h"
+#include "components/register_components.h"
+
+namespace haystack::components {
+
+void registerLinearSolverComponents(Factory& factory) {
+  factory.add<CGLinearSolver>("CGLinearSolver", "GraphScattered",
+                              "conjugate gradient, matrix-free (SOFA's stopping rules)");
+  factory.add<SparseLDLSolver>("SparseLDLSolver", "CompressedRowSparseMatrixMat3x3d",
+                               "sparse direct solver (SuiteSparse CHOLMOD)");
+  // SOFA's scenes name the matrix type as the template; both give the same solver here.
+  factory.add<SparseLDLSolver>("SparseLDLSolver", "CompressedRowSparseMatrixd");
+}
+
+}  // namespace haystack::components

@@ -1,0 +1,152 @@
+#include "components/linearsolver/sparse_ldl_solver.h"
+
+#include <cholmod.h>
+
+#include <cstring>
+
+namespace haystack::components {
+
+struct SparseLDLSolver::Cholmod {
+  cholmod_common common;
+  cholmod_factor* factor = nullptr;
+  Cholmod() {
+    cholmod_start(&common);
+    common.print = 0;  // errors are reported through the component, not printed by CHOLMOD
+    common.error_handler = nullptr;
+  }
+  ~Cholmod() {
+    if (factor) cholmod_free_factor(&factor, &common);
+    cholmod_finish(&common);
+  }
+  void freeFactor() {
+    if (factor) cholmod_free_factor(&factor, &common);
+    factor = nullptr;
+  }
+};
+
+SparseLDLSolver::SparseLDLSolver() : cholmod_(std::make_unique<Cholmod>()) {}
+SparseLDLSolver::~SparseLDLSolver() = default;
+
+void SparseLDLSolver::init() { reset(); }
+
+void SparseLDLSolver::reset() {
+  cholmod_->freeFactor();
+  pattern_outer_.clear();
+  pattern_inner_.clear();
+  ready_ = false;
+  use_ldlt_ = false;
+}
+
+namespace {
+
+// A view of an Eigen column-major matrix as a symmetric CHOLMOD matrix that reads its upper
+// triangle (stype = 1). No copy.
+cholmod_sparse viewUpper(Eigen::SparseMatrix<double>& m) {
+  cholmod_sparse a{};
+  a.nrow = static_cast<size_t>(m.rows());
+  a.ncol = static_cast<size_t>(m.cols());
+  a.nzmax = static_cast<size_t>(m.nonZeros());
+  a.p = m.outerIndexPtr();
+  a.i = m.innerIndexPtr();
+  a.x = m.valuePtr();
+  a.nz = nullptr;
+  a.stype = 1;
+  a.itype = CHOLMOD_INT;
+  a.xtype = CHOLMOD_REAL;
+  a.dtype = CHOLMOD_DOUBLE;
+  a.sorted = 1;
+  a.packed = 1;
+  return a;
+}
+
+}  // namespace
+
+bool SparseLDLSolver::analyze() {
+  cholmod_->freeFactor();
+  auto& c = cholmod_->common;
+  c.supernodal = use_ldlt_ ? CHOLMOD_SIMPLICIAL : CHOLMOD_AUTO;
+  c.final_ll = use_ldlt_ ? 0 : 1;
+  cholmod_sparse a = viewUpper(matrix_);
+  cholmod_->factor = cholmod_analyze(&a, &c);
+  if (!cholmod_->factor || c.status < CHOLMOD_OK) {
+    error("CHOLMOD could not analyse the " + std::to_string(matrix_.rows()) +
+          "-row system (status " + std::to_string(c.status) + ")");
+    return false;
+  }
+  pattern_outer_.assign(matrix_.outerIndexPtr(), matrix_.outerIndexPtr() + matrix_.outerSize() + 1);
+  pattern_inner_.assign(matrix_.innerIndexPtr(), matrix_.innerIndexPtr() + matrix_.nonZeros());
+  ++analysis_count_;
+  return true;
+}
+
+bool SparseLDLSolver::factorize() {
+  auto& c = cholmod_->common;
+  cholmod_sparse a = viewUpper(matrix_);
+  cholmod_factorize(&a, cholmod_->factor, &c);
+  ++factorization_count_;
+  return c.status == CHOLMOD_OK;
+}
+
+void SparseLDLSolver::setSystem(const LinearSystem& system) {
+  system.assemble(matrix_);
+  matrix_.makeCompressed();
+  ready_ = false;
+  const bool same_pattern =
+      cholmod_->factor &&
+      pattern_outer_.size() == static_cast<std::size_t>(matrix_.outerSize() + 1) &&
+      pattern_inner_.size() == static_cast<std::size_t>(matrix_.nonZeros()) &&
+      std::memcmp(pattern_outer_.data(), matrix_.outerIndexPtr(),
+                  pattern_outer_.size() * sizeof(int)) == 0 &&
+      std::memcmp(pattern_inner_.data(), matrix_.innerIndexPtr(),
+                  pattern_inner_.size() * sizeof(int)) == 0;
+  if (!same_pattern && !analyze()) return;
+  if (factorize()) {
+    ready_ = true;
+    return;
+  }
+  if (cholmod_->common.status == CHOLMOD_NOT_POSDEF && !use_ldlt_) {
+    // Not positive definite: switch to LDLᵀ for good (the next steps are likely alike).
+    use_ldlt_ = true;
+    info("the system matrix is not positive definite: using a simplicial LDLT factorisation");
+    if (analyze() && factorize()) {
+      ready_ = true;
+      return;
+    }
+  }
+  error("CHOLMOD could not factorise the " + std::to_string(matrix_.rows()) +
+        "-row system (status " + std::to_string(cholmod_->common.status) +
+        (cholmod_->common.status == CHOLMOD_NOT_POSDEF ? ": singular or indefinite)" : ")"));
+}
+
+bool SparseLDLSolver::solve(const Eigen::VectorXd& b, Eigen::VectorXd& x) {
+  if (!ready_) return false;
+  auto& c = cholmod_->common;
+  cholmod_dense rhs{};
+  rhs.nrow = static_cast<size_t>(b.size());
+  rhs.ncol = 1;
+  rhs.nzmax = static_cast<size_t>(b.size());
+  rhs.d = static_cast<size_t>(b.size());
+  rhs.x = const_cast<double*>(b.data());
+  rhs.xtype = CHOLMOD_REAL;
+  rhs.dtype = CHOLMOD_DOUBLE;
+  cholmod_dense* solution = cholmod_solve(CHOLMOD_A, cholmod_->factor, &rhs, &c);
+  if (!solution) {
+    error("CHOLMOD could not solve (status " + std::to_string(c.status) + ")");
+    return false;
+  }
+  x = Eigen::Map<const Eigen::VectorXd>(static_cast<const double*>(solution->x), b.size());
+  cholmod_free_dense(&solution, &c);
+  return true;
+}
+
+double SparseLDLSolver::factorNonZeros() const { return cholmod_->common.lnz; }
+double SparseLDLSolver::factorFlops() const { return cholmod_->common.fl; }
+
+std::string SparseLDLSolver::lastSolveSummary() const {
+  return "SparseLDL: " + std::to_string(matrix_.rows()) +
+         " rows, nnz(L) = " + std::to_string(static_cast<long>(factorNonZeros())) + ", " +
+         std::to_string(analysis_count_) + " analyses, " + std::to_string(factorization_count_) +
+         " factorisations";
+}
+
+}  // namespace haystack::components

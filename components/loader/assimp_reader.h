@@ -1,0 +1,18 @@
+#pragma once
+
+#include <string>
+
+#include "components/loader/mesh_data.h"
+
+namespace haystack::components {
+
+/// Reads a surface mesh through assimp: the line segments, triangles and quads of every mesh of the
+/// file, in assimp's order. Vertices are welded by exact position and numbered in the order the
+/// faces first use them (assimp does not keep the file's vertex order; unused vertices are
+/// dropped). Coordinates come through assimp's single precision.
+/// Faces of more than 4 vertices, faces with a repeated vertex, triangles of zero area and files
+/// without any face or segment are errors. On failure returns false with a phrase naming `path`.
+bool readWithAssimp(const std::string& path, unsigned int post_processing, MeshData& out,
+                    std::string& error);
+
+}  // namespace haystack::components

@@ -1,0 +1,55 @@
+#include "components/odesolver/euler_implicit_solver.h"
+
+#include <cmath>
+
+#include "framework/node.h"
+
+namespace haystack::components {
+
+EulerImplicitSolver::EulerImplicitSolver()
+    : rayleigh_stiffness_(this, "rayleighStiffness", 0.0, "s",
+                          "Rayleigh damping proportional to stiffness (rs in B = −rm M + rs K)",
+                          check::nonNegativeNumber),
+      rayleigh_mass_(this, "rayleighMass", 0.0, "1/s", "Rayleigh damping proportional to mass",
+                     check::nonNegativeNumber),
+      vdamping_(this, "vdamping", 0.0, "1/s", "velocity decay: v ← v exp(−h vdamping) per step",
+                check::nonNegativeNumber),
+      linear_solver_(this, "linearSolver", "linear solver",
+                     "the linear solver (default: the one in this node)") {}
+
+void EulerImplicitSolver::init() {
+  if (!linear_solver_) {
+    linear_solver_.set(node()->get<BaseLinearSolver>());
+    if (!linear_solver_)
+      error("no linear solver in this node (add a CGLinearSolver or SparseLDLSolver)");
+  }
+}
+
+void EulerImplicitSolver::bwdInit() { system_.build(*node()); }
+
+void EulerImplicitSolver::solve(double h) {
+  if (system_.numDofs() == 0) return;
+  const double rm = *rayleigh_mass_;
+  const double rs = *rayleigh_stiffness_;
+  system_.updateFixedMask();
+
+  system_.computeForce(f_);
+  system_.gather(DerivVec::kVelocity, v_);
+  // b = h (f − rm M v + (h + rs) K v)
+  system_.applyMBK(v_, tmp_, -rm, 0.0, h + rs);
+  b_ = h * (f_ + tmp_);
+  system_.project(b_);
+
+  ProjectedMBKSystem matrix(system_, 1.0 + h * rm, -h, -h * (h + rs));
+  linear_solver_->setSystem(matrix);
+  dv_.setZero(system_.numDofs());
+  if (!linear_solver_->solve(b_, dv_)) return;
+
+  v_ += dv_;
+  system_.project(v_);
+  if (*vdamping_ > 0) v_ *= std::exp(-h * *vdamping_);
+  system_.scatter(DerivVec::kVelocity, v_);
+  system_.addToPositions(v_, h);
+}
+
+}  // namespace haystack::components

@@ -1,0 +1,72 @@
+#pragma once
+
+#include <array>
+#include <string>
+#include <vector>
+
+#include "framework/base_mechanical_state.h"
+#include "framework/data.h"
+
+namespace haystack::components {
+
+/// The degrees of freedom of an object (SOFA's MechanicalObject): Vec3d points or Rigid3d frames.
+///
+/// Parameters: the initial `position` (n), `velocity` (n or empty), `rest_position` (n or empty:
+/// the initial position), and a transform applied once at init (scale, then rotation, then
+/// translation). If `position` is empty, it is taken from a topology in the same node.
+/// State: current positions x, deriv vectors (velocity, force, dx, df); reset() restores the
+/// state right after init().
+template <class DataTypes>
+class MechanicalObject : public MechanicalState<DataTypes> {
+ public:
+  using Coord = typename DataTypes::Coord;
+  using Deriv = typename DataTypes::Deriv;
+
+  MechanicalObject();
+
+  void init() override;
+  void reset() override;
+
+  Index size() const override { return static_cast<Index>(x_.size()); }
+  Eigen::Map<Eigen::VectorXd> deriv(DerivVec id) override;
+  Eigen::Map<const Eigen::VectorXd> deriv(DerivVec id) const override;
+  void addToPosition(const Eigen::Ref<const Eigen::VectorXd>& dx, double factor) override;
+  std::vector<Vec3> points() const override;
+  std::string printPosition(int digits = 6) const override;
+  std::string printVelocity(int digits = 6) const override;
+  std::string printRestPosition(int digits = 6) const override;
+
+  const std::vector<Coord>& x() const override { return x_; }
+  std::vector<Coord>& x() override { return x_; }
+  const std::vector<Coord>& x0() const override { return x0_; }
+  const std::vector<Deriv>& vec(DerivVec id) const override { return vecs_[static_cast<int>(id)]; }
+  std::vector<Deriv>& vec(DerivVec id) override { return vecs_[static_cast<int>(id)]; }
+
+  /// The initial positions as given (after the transform), for tests and reset.
+  const std::vector<Coord>& initialPosition() const { return initial_x_; }
+
+ private:
+  Data<std::vector<Coord>> position_;
+  Data<std::vector<Deriv>> velocity_;
+  Data<std::vector<Coord>> rest_position_;
+  Data<std::vector<Deriv>> external_force_;
+  Data<Vec3> translation_;
+  Data<Vec3> rotation_;
+  Data<Vec3> scale_;
+  Data<Index> size_;
+
+  std::vector<Coord> x_;
+  std::vector<Coord> x0_;
+  std::array<std::vector<Deriv>, static_cast<int>(DerivVec::kCount)> vecs_;
+  std::vector<Coord> initial_x_;
+  std::vector<Deriv> initial_v_;
+};
+
+using Vec3MechanicalObject = MechanicalObject<Vec3Types>;
+using Rigid3MechanicalObject = MechanicalObject<Rigid3Types>;
+
+/// Rotation from SOFA's `rotation` attribute: Euler angles in degrees, applied about x, then y,
+/// then z (fixed axes).
+Quat rotationFromEulerDegrees(const Vec3& degrees);
+
+}  // namespace haystack::components

@@ -1,0 +1,125 @@
+// Implicit Euler on a damped mass-spring oscillator against the analytic solution: the error
+// falls at first order in dt. CG and the sparse direct solver agree on the same systems.
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <sstream>
+
+#include "components/linearsolver/cg_linear_solver.h"
+#include "components/linearsolver/sparse_ldl_solver.h"
+#include "framework/base_mechanical_state.h"
+#include "tests/spring_scenes.h"
+#include "tests/test_support.h"
+
+namespace haystack {
+namespace {
+
+class EulerImplicitTest : public testing::DiagnosticsTest {
+ protected:
+  // m ü = −k u − c u̇, u(0) = A, u̇(0) = 0: a mass on a spring whose other end is fixed.
+  static constexpr double kMass = 1.0;         // kg
+  static constexpr double kStiffness = 100.0;  // N/m
+  static constexpr double kDamping = 2.0;      // N·s/m
+  static constexpr double kRest = 1.0;         // m
+  static constexpr double kAmplitude = 0.1;    // m
+
+  static double analytic(double t) {
+    const double w0 = std::sqrt(kStiffness / kMass);
+    const double zeta = kDamping / (2.0 * std::sqrt(kStiffness * kMass));
+    const double wd = w0 * std::sqrt(1.0 - zeta * zeta);
+    return kAmplitude * std::exp(-zeta * w0 * t) *
+           (std::cos(wd * t) + zeta * w0 / wd * std::sin(wd * t));
+  }
+
+  /// Simulated displacement u(T) with step dt.
+  double simulate(double dt, double duration, const std::string& solver) {
+    std::ostringstream xml;
+    xml.precision(17);
+    xml << "<Node name=\"root\" dt=\"" << dt << "\" gravity=\"0 0 0\">\n"
+        << "  <EulerImplicitSolver/>\n  " << solver << "\n"
+        << "  <MechanicalObject name=\"dofs\" position=\"0 0 0  " << kRest + kAmplitude
+        << " 0 0\"/>\n"
+        << "  <UniformMass vertexMass=\"" << kMass << "\"/>\n"
+        << "  <FixedConstraint indices=\"0\"/>\n"
+        << "  <StiffSpringForceField spring=\"0 1 " << kStiffness << " " << kDamping << " " << kRest
+        << "\"/>\n"
+        << "</Node>\n";
+    auto scene = loadText(xml.str(), "oscillator.scn");
+    const int steps = static_cast<int>(std::lround(duration / dt));
+    scene->step(steps);
+    auto* dofs = dynamic_cast<Vec3State*>(scene->root().findComponent("dofs"));
+    EXPECT_EQ(dofs->x()[0], Vec3::Zero()) << "the fixed node does not move";
+    EXPECT_DOUBLE_EQ(dofs->x()[1].y(), 0.0);
+    return dofs->x()[1].x() - kRest;
+  }
+};
+
+TEST_F(EulerImplicitTest, ConvergesAtFirstOrderToTheAnalyticSolution) {
+  const double duration = 1.0;
+  const double exact = analytic(duration);
+  std::vector<double> errors;
+  for (double dt : {4e-3, 2e-3, 1e-3, 5e-4}) {
+    errors.push_back(std::abs(simulate(dt, duration, testing::kDirectSolver) - exact));
+  }
+  for (std::size_t i = 0; i + 1 < errors.size(); ++i) {
+    const double order = std::log2(errors[i] / errors[i + 1]);
+    EXPECT_NEAR(order, 1.0, 0.1) << "between dt and dt/2 at level " << i;
+  }
+  EXPECT_LT(errors.back(), 0.02 * kAmplitude) << "and it is close at the finest step";
+}
+
+TEST_F(EulerImplicitTest, IsDissipativeAndStableAtLargeSteps) {
+  // Backward Euler is unconditionally stable: at ω·dt = 5 the motion dies out, no blow-up.
+  const double u = simulate(0.5, 50.0, testing::kDirectSolver);
+  EXPECT_LT(std::abs(u), 1e-6 * kAmplitude);
+}
+
+TEST_F(EulerImplicitTest, ConjugateGradientAndSparseLdlAgree) {
+  auto direct = loadText(testing::springBlockScene(5, testing::kDirectSolver), "direct.scn");
+  auto iterative = loadText(testing::springBlockScene(5, testing::kConvergedCG), "cg.scn");
+  for (int step = 0; step < 10; ++step) {
+    direct->step();
+    iterative->step();
+  }
+  auto* a = dynamic_cast<Vec3State*>(direct->root().findComponent("/Block/dofs"));
+  auto* b = dynamic_cast<Vec3State*>(iterative->root().findComponent("/Block/dofs"));
+  double max_motion = 0, max_difference = 0;
+  for (std::size_t i = 0; i < a->size(); ++i) {
+    max_motion = std::max(max_motion, (a->x()[i] - a->x0()[i]).norm());
+    max_difference = std::max(max_difference, (a->x()[i] - b->x()[i]).norm());
+  }
+  EXPECT_GT(max_motion, 1e-3) << "the block must actually move for the comparison to mean much";
+  EXPECT_LT(max_difference, 1e-9 * max_motion);
+  auto* ldl =
+      dynamic_cast<components::SparseLDLSolver*>(direct->root().findComponent("/Block/solver"));
+  ASSERT_NE(ldl, nullptr);
+  EXPECT_EQ(ldl->analysisCount(), 1) << "the symbolic analysis is kept across steps";
+  EXPECT_EQ(ldl->factorizationCount(), 10);
+}
+
+TEST_F(EulerImplicitTest, UnconvergedCgFollowsSofasStoppingRules) {
+  auto scene =
+      loadText(testing::springBlockScene(5,
+                                         "<CGLinearSolver name=\"solver\" iterations=\"7\" "
+                                         "tolerance=\"1e-30\" threshold=\"1e-30\"/>"));
+  scene->step();
+  auto* cg =
+      dynamic_cast<components::CGLinearSolver*>(scene->root().findComponent("/Block/solver"));
+  ASSERT_NE(cg, nullptr);
+  EXPECT_EQ(cg->lastIterations(), 7);
+  EXPECT_GT(cg->lastResidualRatio(), 1e-10) << "7 iterations cannot converge this system";
+  auto loose =
+      loadText(testing::springBlockScene(5,
+                                         "<CGLinearSolver name=\"solver\" iterations=\"1000\" "
+                                         "tolerance=\"1e-3\" threshold=\"1e-30\"/>"));
+  loose->step();
+  loose->step();  // SOFA does not stop on the tolerance at the very first iteration ever
+  auto* cg2 =
+      dynamic_cast<components::CGLinearSolver*>(loose->root().findComponent("/Block/solver"));
+  EXPECT_LE(cg2->lastResidualRatio(), 1e-3);
+  EXPECT_LT(cg2->lastIterations(), 1000);
+}
+
+}  // namespace
+}  // namespace haystack

@@ -1,0 +1,82 @@
+// Masses: lumping over tetrahedra, triangles and edges gives the element measure times the
+// density, spread equally over each element's nodes; totalMass and vertexMass work as in SOFA.
+
+#include <gtest/gtest.h>
+
+#include "components/mass/diagonal_mass.h"
+#include "components/mass/uniform_mass.h"
+#include "tests/test_support.h"
+
+namespace haystack {
+namespace {
+
+class MassTest : public testing::DiagnosticsTest {
+ protected:
+  const components::DiagonalMass* diagonal(Scene& scene) {
+    return dynamic_cast<const components::DiagonalMass*>(scene.root().findComponent("/body/mass"));
+  }
+  std::unique_ptr<Scene> body(const std::string& topology, const std::string& mass) {
+    return loadText("<Node name=\"root\"><Node name=\"body\">" + topology +
+                    "<MechanicalObject name=\"dofs\"/>" + mass + "</Node></Node>");
+  }
+};
+
+TEST_F(MassTest, LumpsOverTetrahedra) {
+  // Two tetrahedra of a unit cube corner: volumes 1/6 each (edge 2 m: 8/6).
+  auto scene = body(
+      "<MeshTopology position=\"0 0 0 2 0 0 0 2 0 0 0 2 2 2 2\" tetrahedra=\"0 1 2 3 1 2 3 4\"/>",
+      "<DiagonalMass name=\"mass\" massDensity=\"1000\"/>");
+  const auto* mass = diagonal(*scene);
+  ASSERT_NE(mass, nullptr);
+  const double v1 = 8.0 / 6.0;
+  // Second tetrahedron (1 2 3 4): |det| / 6 with edges from node 1.
+  const Vec3 a(-2, 2, 0), b(-2, 0, 2), c(0, 2, 2);
+  const double v2 = std::abs(a.dot(b.cross(c))) / 6.0;
+  EXPECT_NEAR(mass->totalMass(), 1000 * (v1 + v2), 1e-9);
+  EXPECT_NEAR(mass->nodeMasses()[0], 1000 * v1 / 4, 1e-9);
+  EXPECT_NEAR(mass->nodeMasses()[1], 1000 * (v1 + v2) / 4, 1e-9);
+  EXPECT_NEAR(mass->nodeMasses()[4], 1000 * v2 / 4, 1e-9);
+}
+
+TEST_F(MassTest, LumpsOverTrianglesAndEdgesAndTakesATotalMass) {
+  auto triangles = body("<MeshTopology position=\"0 0 0 1 0 0 0 1 0\" triangles=\"0 1 2\"/>",
+                        "<DiagonalMass name=\"mass\" massDensity=\"3\"/>");
+  EXPECT_NEAR(diagonal(*triangles)->totalMass(), 3 * 0.5, 1e-12);
+  EXPECT_NEAR(diagonal(*triangles)->nodeMasses()[2], 0.5, 1e-12);
+  auto edges = body("<MeshTopology position=\"0 0 0 1 0 0 3 0 0\" lines=\"0 1 1 2\"/>",
+                    "<DiagonalMass name=\"mass\" totalMass=\"6\"/>");
+  // lengths 1 and 2: lumped 0.5, 1.5, 1 -> scaled to a total of 6 kg.
+  EXPECT_NEAR(diagonal(*edges)->nodeMasses()[0], 1.0, 1e-12);
+  EXPECT_NEAR(diagonal(*edges)->nodeMasses()[1], 3.0, 1e-12);
+  EXPECT_NEAR(diagonal(*edges)->nodeMasses()[2], 2.0, 1e-12);
+}
+
+TEST_F(MassTest, UniformMassSpreadsTheTotal) {
+  auto scene = loadText(R"(<Node name="root">
+  <MechanicalObject name="dofs" position="0 0 0 1 0 0 2 0 0 3 0 0"/>
+  <UniformMass name="mass" totalMass="2"/>
+</Node>)");
+  auto* mass =
+      dynamic_cast<components::UniformMass<Vec3Types>*>(scene->root().findComponent("mass"));
+  ASSERT_NE(mass, nullptr);
+  EXPECT_DOUBLE_EQ(mass->nodeMass(), 0.5);
+  EXPECT_DOUBLE_EQ(mass->totalMass(), 2.0);
+}
+
+TEST_F(MassTest, AFallingBodyAcceleratesAtG) {
+  auto scene = loadText(R"(<Node name="root" dt="0.01" gravity="0 0 -9.81">
+  <Node name="body">
+    <EulerImplicitSolver/>
+    <SparseLDLSolver/>
+    <MeshTopology position="0 0 0 1 0 0 0 1 0 0 0 1" tetrahedra="0 1 2 3"/>
+    <MechanicalObject name="dofs"/>
+    <DiagonalMass name="mass" massDensity="1000"/>
+  </Node>
+</Node>)");
+  scene->step(10);
+  auto* dofs = dynamic_cast<Vec3State*>(scene->root().findComponent("/body/dofs"));
+  for (const auto& v : dofs->v()) EXPECT_NEAR(v.z(), -9.81 * 0.1, 1e-12);
+}
+
+}  // namespace
+}  // namespace haystack

@@ -1,0 +1,62 @@
+// Springs: force, energy and stiffness agree by finite differences in stretched, compressed and
+// rotated states; the rest state gives no force; two-object springs work like one-object ones.
+
+#include <gtest/gtest.h>
+
+#include "components/forcefield/spring_force_field.h"
+#include "tests/derivative_checks.h"
+#include "tests/spring_scenes.h"
+#include "tests/test_support.h"
+
+namespace haystack {
+namespace {
+
+class SpringForceFieldTest : public testing::DiagnosticsTest {};
+
+TEST_F(SpringForceFieldTest, DerivativesMatchFiniteDifferences) {
+  // The jittered block is not at the springs' rest lengths only after it moves: step it so
+  // springs are stretched, compressed and turned, then check at several states and directions.
+  auto scene = loadText(testing::springBlockScene(4, testing::kDirectSolver, 0.05));
+  auto* springs = dynamic_cast<BaseForceField*>(scene->root().findComponent("/Block/springs"));
+  ASSERT_NE(springs, nullptr);
+  for (int round = 0; round < 4; ++round) {
+    scene->step(5);
+    for (unsigned seed = 1; seed <= 3; ++seed) {
+      const auto r = testing::checkDerivatives(*springs, 100 * round + seed, 1e-6);
+      EXPECT_GT(r.force_norm, 1e-3) << "a state with real forces";
+      EXPECT_LT(r.product_vs_fd, 1e-6) << "round " << round << " seed " << seed;
+      EXPECT_LT(r.matrix_vs_product, 1e-12);
+      EXPECT_LT(r.force_vs_energy, 1e-6);
+      EXPECT_LT(r.matrix_asymmetry, 1e-14);
+    }
+  }
+}
+
+TEST_F(SpringForceFieldTest, NoForceAtRestAndTheRightForceWhenStretched) {
+  auto scene = loadText(R"(<Node name="root" gravity="0 0 0">
+  <MechanicalObject name="a" position="0 0 0  0 0.3 0"/>
+  <MechanicalObject name="b" position="0 0.5 0"/>
+  <StiffSpringForceField name="inside" object1="@a" object2="@a" spring="0 1 200 0 0.3"/>
+  <StiffSpringForceField name="across" object1="@a" object2="@b" indices1="0" indices2="0"
+                         stiffness="100" damping="0" lengths="0.4"/>
+</Node>)");
+  auto* a = dynamic_cast<Vec3State*>(scene->root().findComponent("a"));
+  auto* b = dynamic_cast<Vec3State*>(scene->root().findComponent("b"));
+  auto* inside = dynamic_cast<BaseForceField*>(scene->root().findComponent("inside"));
+  auto* across = dynamic_cast<BaseForceField*>(scene->root().findComponent("across"));
+  a->clear(DerivVec::kForce);
+  b->clear(DerivVec::kForce);
+  inside->addForce();
+  EXPECT_EQ(a->f()[0], Vec3::Zero()) << "at its rest length";
+  across->addForce();
+  // Stretched by 0.1 m at 100 N/m: 10 N pulling a's node 0 up (towards b) and b's down.
+  EXPECT_NEAR(a->f()[0].y(), 10.0, 1e-12);
+  EXPECT_NEAR(b->f()[0].y(), -10.0, 1e-12);
+  const auto r = testing::checkDerivatives(*across, 7, 1e-6);
+  EXPECT_LT(r.product_vs_fd, 1e-6);
+  EXPECT_LT(r.force_vs_energy, 1e-6);
+  EXPECT_EQ(across->states().size(), 2u);
+}
+
+}  // namespace
+}  // namespace haystack

@@ -1,0 +1,62 @@
+#pragma once
+
+#include <gtest/gtest.h>
+
+#include <memory>
+#include <mutex>
+#include <regex>
+#include <string>
+#include <vector>
+
+#include "components/register_components.h"
+#include "framework/diagnostics.h"
+#include "framework/scene_loader.h"
+
+namespace haystack::testing {
+
+/// A fixture that fails a test on any warning or error that the test did not declare with
+/// expectDiagnostic() (information messages are allowed). It sees every diagnostic of every
+/// scene in the process, from any thread.
+class DiagnosticsTest : public ::testing::Test {
+ protected:
+  void SetUp() override;
+  void TearDown() override;
+
+  /// Declares that a warning or error whose formatted text matches `pattern` (a regex searched
+  /// in the text) is expected; the test fails if it does not occur.
+  void expectDiagnostic(const std::string& pattern);
+  /// Everything seen so far.
+  std::vector<Diagnostic> seen() const;
+
+  /// Parses scene text and builds it with the default factory (init included).
+  std::unique_ptr<Scene> loadText(const std::string& xml, const std::string& label = "test.scn");
+  /// Loads a scene that must fail; returns the error text (what() of the exception, prefixed
+  /// "InputError: " for file and XML errors, or "(no error)"). Diagnostics of this load are
+  /// expected, so they do not fail the test.
+  std::string loadError(const std::string& xml, const std::string& label = "bad.scn");
+  std::string loadFileError(const std::string& path);
+
+ private:
+  int observer_ = 0;
+  mutable std::mutex mutex_;
+  std::vector<Diagnostic> seen_;
+  std::vector<std::string> expected_;
+  bool expecting_errors_ = false;
+};
+
+/// Reads a whole file.
+std::string readFile(const std::string& path);
+
+/// Runs a shell command; returns its exit status and its stdout+stderr.
+struct CommandResult {
+  int exit_code = -1;
+  std::string output;
+};
+CommandResult runCommand(const std::string& command);
+
+/// Path of the `haystack` executable.
+std::string haystackBinary();
+/// A fresh empty folder for the test's files (removed by the next run).
+std::string scratchDir(const std::string& name);
+
+}  // namespace haystack::testing

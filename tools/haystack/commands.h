@@ -1,0 +1,21 @@
+#pragma once
+
+#include <memory>
+
+#include <CLI/CLI.hpp>
+
+namespace haystack::tools {
+
+/// A subcommand: it declares its options on `app` when added, and runs when chosen, returning
+/// the program's exit code (0 success, 1 bad input or failed run, 2 usage error).
+struct Command {
+  virtual ~Command() = default;
+  virtual int run() = 0;
+  CLI::App* app = nullptr;
+};
+
+std::unique_ptr<Command> addRunCommand(CLI::App& app);
+std::unique_ptr<Command> addListCommand(CLI::App& app);
+std::unique_ptr<Command> addDescribeCommand(CLI::App& app);
+
+}  // namespace haystack::tools

@@ -1,0 +1,27 @@
+// `haystack`: the command line of the Haystack simulation framework and needle planner.
+
+#include <memory>
+#include <vector>
+
+#include "tools/haystack/commands.h"
+
+int main(int argc, char** argv) {
+  CLI::App app{
+      "Haystack: SOFA-style soft-tissue and needle simulation, and deformable needle "
+      "trajectory planning.\nRun `haystack COMMAND --help` for the options of each command.",
+      "haystack"};
+  app.require_subcommand(1);
+  std::vector<std::unique_ptr<haystack::tools::Command>> commands;
+  commands.push_back(haystack::tools::addRunCommand(app));
+  commands.push_back(haystack::tools::addListCommand(app));
+  commands.push_back(haystack::tools::addDescribeCommand(app));
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    // --help prints and succeeds; any usage error exits with 2.
+    return app.exit(e) == 0 ? 0 : 2;
+  }
+  for (auto& command : commands)
+    if (command->app->parsed()) return command->run();
+  return 2;
+}
