@@ -1,6 +1,7 @@
 #include "components/forcefield/constant_force_field.h"
 #include "components/forcefield/mesh_spring_force_field.h"
 #include "components/forcefield/spring_force_field.h"
+#include "components/forcefield/tetrahedron_fem_force_field.h"
 #include "components/register_components.h"
 
 namespace haystack::components {
@@ -13,6 +14,9 @@ void registerForceFieldComponents(Factory& factory) {
                                      "linear springs with axial damping");
   factory.add<SpringForceField>("SpringForceField", "Vec3d", "linear springs with axial damping");
   factory.add<MeshSpringForceField>("MeshSpringForceField", "Vec3d", "springs on mesh edges");
+  factory.add<TetrahedronFEMForceField>("TetrahedronFEMForceField", "Vec3d",
+                                        "linear or corotational elasticity on tetrahedra");
+  factory.addAlias("TetrahedralCorotationalFEMForceField", "TetrahedronFEMForceField");
 }
 
 }  // namespace haystack::components
