@@ -122,6 +122,11 @@ ResourceCache& Node::resources() const {
   return *r.own_resources_;
 }
 
+TimingStats& Node::timing() const {
+  const Node& r = root();
+  return r.environment_ && r.environment_->timing ? *r.environment_->timing : r.own_timing_;
+}
+
 const std::string& Node::sceneFile() const {
   static const std::string kNone;
   const Node& r = root();

@@ -11,6 +11,7 @@
 #include "framework/data_owner.h"
 #include "framework/diagnostics.h"
 #include "framework/resource_cache.h"
+#include "framework/timing.h"
 
 namespace haystack {
 
@@ -20,6 +21,7 @@ struct SceneEnvironment {
   Diagnostics* diagnostics = nullptr;
   std::shared_ptr<ResourceCache> resources;
   std::string scene_file;
+  TimingStats* timing = nullptr;
 };
 
 /// Where a node looks for an object of some type.
@@ -97,6 +99,8 @@ class Node : public DataOwner {
   Diagnostics& diagnostics() const;
   /// The read-only resources shared between instances of the scene.
   ResourceCache& resources() const;
+  /// Where components record the time of their phases (assembly, factorisation, ...).
+  TimingStats& timing() const;
   /// The scene file this graph was read from ("" when built in code).
   const std::string& sceneFile() const;
   /// Makes a file name from the scene absolute: relative to the scene file's folder when it exists
@@ -128,6 +132,7 @@ class Node : public DataOwner {
   // Used by a root that belongs to no Scene (a graph built by hand in a test).
   mutable Diagnostics own_diagnostics_;
   std::shared_ptr<ResourceCache> own_resources_;
+  mutable TimingStats own_timing_;
 };
 
 }  // namespace haystack

@@ -50,6 +50,7 @@ Node* nodeOf(DataOwner& owner) {
 
 Scene::Scene(std::shared_ptr<ResourceCache> resources, std::string scene_file) {
   environment_.diagnostics = &diagnostics_;
+  environment_.timing = &timing_;
   environment_.resources = resources ? std::move(resources) : std::make_shared<ResourceCache>();
   environment_.scene_file = std::move(scene_file);
   root_ = std::make_unique<Node>("root");

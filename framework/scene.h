@@ -32,6 +32,8 @@ class Scene {
   Diagnostics& diagnostics() { return diagnostics_; }
   const std::string& file() const { return environment_.scene_file; }
   ResourceCache& resources() { return *environment_.resources; }
+  /// Time spent in the phases of the steps so far (see ScopedTiming).
+  TimingStats& timing() { return timing_; }
 
   /// Resolves links, initialises every component (scene order), then lets solvers see the
   /// finished graph. Throws SceneError listing all errors.
@@ -57,6 +59,7 @@ class Scene {
   void throwIfErrors(int errors_before, const char* stage);
 
   Diagnostics diagnostics_;
+  TimingStats timing_;
   SceneEnvironment environment_;
   std::unique_ptr<Node> root_;
   bool initialized_ = false;

@@ -1,4 +1,5 @@
 #include "components/linearsolver/cg_linear_solver.h"
+#include "components/linearsolver/pcg_linear_solver.h"
 #include "components/linearsolver/sparse_ldl_solver.h"
 #include "components/register_components.h"
 
@@ -7,6 +8,9 @@ namespace haystack::components {
 void registerLinearSolverComponents(Factory& factory) {
   factory.add<CGLinearSolver>("CGLinearSolver", "GraphScattered",
                               "conjugate gradient, matrix-free (SOFA's stopping rules)");
+  factory.add<PCGLinearSolver>(
+      "PCGLinearSolver", "GraphScattered",
+      "preconditioned CG, refreshing a direct solver's factor now and then");
   factory.add<SparseLDLSolver>("SparseLDLSolver", "CompressedRowSparseMatrixMat3x3d",
                                "sparse direct solver (SuiteSparse CHOLMOD)");
   // SOFA's scenes name the matrix type as the template; both give the same solver here.

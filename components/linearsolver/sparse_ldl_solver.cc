@@ -4,6 +4,9 @@
 
 #include <cstring>
 
+#include "framework/node.h"
+#include "framework/timing.h"
+
 namespace haystack::components {
 
 struct SparseLDLSolver::Cholmod {
@@ -62,6 +65,7 @@ cholmod_sparse viewUpper(Eigen::SparseMatrix<double>& m) {
 }  // namespace
 
 bool SparseLDLSolver::analyze() {
+  ScopedTiming t(node()->timing(), "sparse LDL: symbolic analysis");
   cholmod_->freeFactor();
   auto& c = cholmod_->common;
   c.supernodal = use_ldlt_ ? CHOLMOD_SIMPLICIAL : CHOLMOD_AUTO;
@@ -80,6 +84,7 @@ bool SparseLDLSolver::analyze() {
 }
 
 bool SparseLDLSolver::factorize() {
+  ScopedTiming t(node()->timing(), "sparse LDL: factorisation");
   auto& c = cholmod_->common;
   cholmod_sparse a = viewUpper(matrix_);
   cholmod_factorize(&a, cholmod_->factor, &c);
@@ -88,8 +93,12 @@ bool SparseLDLSolver::factorize() {
 }
 
 void SparseLDLSolver::setSystem(const LinearSystem& system) {
-  system.assemble(matrix_);
-  matrix_.makeCompressed();
+  TimingStats& timing = node()->timing();
+  {
+    ScopedTiming t(timing, "sparse LDL: assembly");
+    system.assemble(matrix_);
+    matrix_.makeCompressed();
+  }
   ready_ = false;
   const bool same_pattern =
       cholmod_->factor &&
@@ -120,6 +129,7 @@ void SparseLDLSolver::setSystem(const LinearSystem& system) {
 
 bool SparseLDLSolver::solve(const Eigen::VectorXd& b, Eigen::VectorXd& x) {
   if (!ready_) return false;
+  ScopedTiming t(node()->timing(), "sparse LDL: triangular solves");
   auto& c = cholmod_->common;
   cholmod_dense rhs{};
   rhs.nrow = static_cast<size_t>(b.size());

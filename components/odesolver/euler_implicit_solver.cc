@@ -3,6 +3,7 @@
 #include <cmath>
 
 #include "framework/node.h"
+#include "framework/timing.h"
 
 namespace haystack::components {
 
@@ -33,17 +34,27 @@ void EulerImplicitSolver::solve(double h) {
   const double rs = *rayleigh_stiffness_;
   system_.updateFixedMask();
 
-  system_.computeForce(f_);
-  system_.gather(DerivVec::kVelocity, v_);
-  // b = h (f − rm M v + (h + rs) K v)
-  system_.applyMBK(v_, tmp_, -rm, 0.0, h + rs);
-  b_ = h * (f_ + tmp_);
-  system_.project(b_);
-
+  TimingStats& timing = node()->timing();
+  {
+    ScopedTiming t(timing, "ode: forces and right-hand side");
+    system_.computeForce(f_);
+    system_.gather(DerivVec::kVelocity, v_);
+    // b = h (f − rm M v + (h + rs) K v)
+    system_.applyMBK(v_, tmp_, -rm, 0.0, h + rs);
+    b_ = h * (f_ + tmp_);
+    system_.project(b_);
+  }
   ProjectedMBKSystem matrix(system_, 1.0 + h * rm, -h, -h * (h + rs));
-  linear_solver_->setSystem(matrix);
   dv_.setZero(system_.numDofs());
-  if (!linear_solver_->solve(b_, dv_)) return;
+  {
+    ScopedTiming t(timing, "linear solver: set system");
+    linear_solver_->setSystem(matrix);
+  }
+  {
+    ScopedTiming t(timing, "linear solver: solve");
+    if (!linear_solver_->solve(b_, dv_)) return;
+  }
+  ScopedTiming t(timing, "ode: integrate");
 
   v_ += dv_;
   system_.project(v_);

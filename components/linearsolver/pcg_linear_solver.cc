@@ -1,0 +1,103 @@
+#include "components/linearsolver/pcg_linear_solver.h"
+
+#include <cmath>
+
+#include "framework/node.h"
+#include "framework/timing.h"
+
+namespace haystack::components {
+
+PCGLinearSolver::PCGLinearSolver()
+    : iterations_(this, "iterations", 25, "1", "maximum number of iterations",
+                  check::positiveInteger),
+      tolerance_(this, "tolerance", 1e-5, "1", "stop when |r|/|b| falls to this",
+                 check::nonNegativeNumber),
+      use_preconditioner_(this, "use_precond", true, "", "apply the preconditioner"),
+      update_step_(this, "update_step", 1, "1",
+                   "refresh the preconditioner every this many systems (time steps)",
+                   check::positiveInteger),
+      build_preconditioner_(this, "build_precond", true, "", "SOFA's flag; accepted"),
+      preconditioner_(this, "preconditioner", "linear solver",
+                      "the preconditioner (default: the other linear solver of this node)") {}
+
+void PCGLinearSolver::init() {
+  if (!preconditioner_ && *use_preconditioner_) {
+    for (auto* solver : node()->getAll<BaseLinearSolver>())
+      if (solver != this) {
+        preconditioner_.set(solver);
+        break;
+      }
+    if (!preconditioner_)
+      error(
+          "no preconditioner: link one (preconditioner=\"@ldl\") or add a SparseLDLSolver to "
+          "this node, or set use_precond=\"0\"");
+  }
+  if (preconditioner_.get() == this)
+    error("attribute 'preconditioner': a solver cannot precondition itself");
+  reset();
+}
+
+void PCGLinearSolver::reset() {
+  systems_seen_ = 0;
+  refreshes_ = 0;
+  last_iterations_ = 0;
+  last_ratio_ = 0;
+}
+
+void PCGLinearSolver::setSystem(const LinearSystem& system) {
+  system_ = &system;
+  if (*use_preconditioner_ && preconditioner_ && systems_seen_ % *update_step_ == 0) {
+    ScopedTiming t(node()->timing(), "pcg: preconditioner refresh");
+    preconditioner_->setSystem(system);
+    ++refreshes_;
+  }
+  ++systems_seen_;
+}
+
+bool PCGLinearSolver::solve(const Eigen::VectorXd& b, Eigen::VectorXd& x) {
+  const bool precondition = *use_preconditioner_ && preconditioner_;
+  auto apply_preconditioner = [&](const Eigen::VectorXd& in, Eigen::VectorXd& out) {
+    if (!precondition) {
+      out = in;
+      return true;
+    }
+    ScopedTiming t(node()->timing(), "pcg: preconditioner solves");
+    return preconditioner_->solve(in, out);
+  };
+  x.setZero(b.size());
+  const double norm_b = b.norm();
+  last_iterations_ = 0;
+  last_ratio_ = 0;
+  if (norm_b == 0) return true;
+  r_ = b;
+  if (!apply_preconditioner(r_, z_)) return false;
+  p_ = z_;
+  double rz = r_.dot(z_);
+  for (int it = 1; it <= *iterations_; ++it) {
+    {
+      ScopedTiming t(node()->timing(), "pcg: operator products");
+      system_->multiply(p_, q_);
+    }
+    const double den = p_.dot(q_);
+    if (den == 0) break;
+    const double alpha = rz / den;
+    x += alpha * p_;
+    r_ -= alpha * q_;
+    last_iterations_ = it;
+    last_ratio_ = r_.norm() / norm_b;
+    if (last_ratio_ <= *tolerance_) break;
+    if (!apply_preconditioner(r_, z_)) return false;
+    const double rz_next = r_.dot(z_);
+    p_ = z_ + (rz_next / rz) * p_;
+    rz = rz_next;
+  }
+  return true;
+}
+
+std::string PCGLinearSolver::lastSolveSummary() const {
+  return "PCG: " + std::to_string(last_iterations_) +
+         " iterations, |r|/|b| = " + std::to_string(last_ratio_) + ", " +
+         std::to_string(refreshes_) + " preconditioner refreshes";
+}
+
+}  // namespace haystack::components

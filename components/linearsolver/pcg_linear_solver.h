@@ -1,0 +1,48 @@
+#pragma once
+
+#include <string>
+
+#include <Eigen/Core>
+
+#include "framework/base_linear_solver.h"
+#include "framework/data.h"
+#include "framework/link.h"
+
+namespace haystack::components {
+
+/// Preconditioned conjugate gradient (SOFA's PCGLinearSolver): products with the operator are
+/// matrix-free, and the preconditioner is another linear solver (typically a SparseLDLSolver)
+/// whose factorisation is refreshed only every `update_step` systems. Between refreshes the old
+/// factorisation of a slowly changing matrix (a corotational organ) stays an excellent
+/// preconditioner, so a few iterations reach the tolerance without paying a factorisation per step.
+/// Stops when |r|/|b| ≤ tolerance or after `iterations`; lastResidualRatio() says where it stopped.
+class PCGLinearSolver : public BaseLinearSolver {
+ public:
+  PCGLinearSolver();
+  void init() override;
+  void reset() override;
+  void setSystem(const LinearSystem& system) override;
+  bool solve(const Eigen::VectorXd& b, Eigen::VectorXd& x) override;
+  std::string lastSolveSummary() const override;
+
+  int lastIterations() const { return last_iterations_; }
+  double lastResidualRatio() const { return last_ratio_; }
+  /// How many times the preconditioner was refreshed since init.
+  int preconditionerRefreshes() const { return refreshes_; }
+
+ private:
+  Data<int> iterations_;
+  Data<double> tolerance_;
+  Data<bool> use_preconditioner_;
+  Data<int> update_step_;
+  Data<bool> build_preconditioner_;
+  Link<BaseLinearSolver> preconditioner_;
+  const LinearSystem* system_ = nullptr;
+  long systems_seen_ = 0;
+  int refreshes_ = 0;
+  int last_iterations_ = 0;
+  double last_ratio_ = 0;
+  Eigen::VectorXd r_, z_, p_, q_;
+};
+
+}  // namespace haystack::components

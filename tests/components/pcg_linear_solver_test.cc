@@ -1,0 +1,75 @@
+// PCG with a factorisation refreshed every few steps reaches the same answer as factorising at
+// every step, in a few iterations.
+
+#include <gtest/gtest.h>
+
+#include <sstream>
+
+#include "components/linearsolver/pcg_linear_solver.h"
+#include "framework/base_mechanical_state.h"
+#include "tests/fem_scenes.h"
+#include "tests/test_support.h"
+
+namespace haystack {
+namespace {
+
+class PcgLinearSolverTest : public testing::DiagnosticsTest {
+ protected:
+  std::unique_ptr<Scene> sagging(const std::string& solvers) {
+    testing::BoxMesh mesh(12, 3, 3, 0.12, 0.03, 0.03);
+    std::ostringstream clamped;
+    for (int j = 0; j <= 3; ++j)
+      for (int k = 0; k <= 3; ++k) clamped << mesh.node(0, j, k) << ' ';
+    std::ostringstream xml;
+    xml << "<Node name=\"root\" dt=\"0.02\" gravity=\"0 -9.81 0\"><Node name=\"body\">"
+        << "<EulerImplicitSolver rayleighMass=\"1\" rayleighStiffness=\"0.01\"/>" << solvers
+        << "<MeshTopology position=\"" << mesh.positionsText() << "\" tetrahedra=\""
+        << mesh.tetrahedraText() << "\"/><MechanicalObject name=\"dofs\"/>"
+        << "<MeshMatrixMass massDensity=\"1000\"/><FixedConstraint indices=\"" << clamped.str()
+        << "\"/><TetrahedronFEMForceField youngModulus=\"30000\" poissonRatio=\"0.45\"/>"
+        << "</Node></Node>";
+    return loadText(xml.str(), "sag.scn");
+  }
+};
+
+TEST_F(PcgLinearSolverTest, MatchesTheDirectSolverWithAnOccasionalFactorisation) {
+  auto direct = sagging("<SparseLDLSolver/>");
+  auto pcg = sagging(
+      "<PCGLinearSolver name=\"pcg\" iterations=\"100\" tolerance=\"1e-9\" update_step=\"5\" "
+      "preconditioner=\"@ldl\"/><SparseLDLSolver name=\"ldl\"/>");
+  int max_iterations = 0;
+  auto* solver = dynamic_cast<components::PCGLinearSolver*>(pcg->root().findComponent("/body/pcg"));
+  ASSERT_NE(solver, nullptr);
+  for (int step = 0; step < 30; ++step) {
+    direct->step();
+    pcg->step();
+    max_iterations = std::max(max_iterations, solver->lastIterations());
+    EXPECT_LE(solver->lastResidualRatio(), 1e-9);
+  }
+  EXPECT_EQ(solver->preconditionerRefreshes(), 6);
+  // The beam falls fastest in its first steps, where the matrix changes most between refreshes.
+  EXPECT_LT(max_iterations, 50) << "an old factor of a slowly changing matrix preconditions well";
+  auto* a = dynamic_cast<Vec3State*>(direct->root().findComponent("/body/dofs"));
+  auto* b = dynamic_cast<Vec3State*>(pcg->root().findComponent("/body/dofs"));
+  double motion = 0, difference = 0;
+  for (std::size_t i = 0; i < a->size(); ++i) {
+    motion = std::max(motion, (a->x()[i] - a->x0()[i]).norm());
+    difference = std::max(difference, (a->x()[i] - b->x()[i]).norm());
+  }
+  EXPECT_GT(motion, 0.005);
+  EXPECT_LT(difference, 1e-6 * motion);
+}
+
+TEST_F(PcgLinearSolverTest, NeedsAPreconditionerOrSaysSo) {
+  const std::string error = loadError(
+      "<Node name=\"root\"><EulerImplicitSolver/>\n<PCGLinearSolver name=\"pcg\"/>"
+      "<MechanicalObject position=\"0 0 0\"/></Node>");
+  EXPECT_NE(error.find("bad.scn:2: error: PCGLinearSolver 'pcg': no preconditioner: link one "
+                       "(preconditioner=\"@ldl\") or add a SparseLDLSolver to this node, or set "
+                       "use_precond=\"0\""),
+            std::string::npos)
+      << error;
+}
+
+}  // namespace
+}  // namespace haystack
