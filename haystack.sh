@@ -32,6 +32,8 @@ install_missing() {
 
 build() {
   local preset="$1"
+  # ccache: hit across clones in other folders (CI builds a fresh clone).
+  export CCACHE_BASEDIR="$PWD" CCACHE_NOHASHDIR=1
   cmake --preset "$preset" >/dev/null
   cmake --build --preset "$preset" -j 2
 }

@@ -13,6 +13,8 @@ void registerAllComponents(Factory& factory) {
   registerLinearSolverComponents(factory);
   registerAnimationLoopComponents(factory);
   registerIoComponents(factory);
+  registerEngineComponents(factory);
+  registerMappingComponents(factory);
   registerSofaCompatibility(factory);
   factory.addTemplateAlias("Vec3", "Vec3d");
   factory.addTemplateAlias("Rigid3", "Rigid3d");

@@ -15,6 +15,8 @@ void registerOdeSolverComponents(Factory& factory);
 void registerLinearSolverComponents(Factory& factory);
 void registerAnimationLoopComponents(Factory& factory);
 void registerIoComponents(Factory& factory);
+void registerEngineComponents(Factory& factory);
+void registerMappingComponents(Factory& factory);
 /// SOFA's visual and GUI components, and its stateless topology helpers: accepted and ignored.
 void registerSofaCompatibility(Factory& factory);
 

@@ -1,5 +1,6 @@
 #pragma once
 
+#include <algorithm>
 #include <unordered_map>
 #include <vector>
 
@@ -44,6 +45,116 @@ class TripletAccumulator : public MatrixAccumulator {
  private:
   std::unordered_map<const BaseMechanicalState*, Index> offsets_;
   std::vector<Eigen::Triplet<double>> triplets_;
+};
+
+}  // namespace haystack
+
+namespace haystack {
+
+/// A MatrixAccumulator that remembers the sparsity pattern of the previous assembly and writes
+/// straight into its values (a binary search per column of each 3x3 block), so that assembling
+/// the same structure again costs a fraction of building from triplets. An entry outside the
+/// pattern switches that assembly back to triplets and makes a new pattern.
+class PatternCachedAccumulator : public MatrixAccumulator {
+ public:
+  /// Starts an assembly of a size x size matrix.
+  void begin(const std::unordered_map<const BaseMechanicalState*, Index>* offsets, Index size) {
+    offsets_ = offsets;
+    if (matrix_.rows() != static_cast<Eigen::Index>(size)) {
+      matrix_.resize(0, 0);
+      has_pattern_ = false;
+    }
+    size_ = size;
+    use_pattern_ = has_pattern_;
+    triplets_.clear();
+    if (use_pattern_) std::fill(matrix_.valuePtr(), matrix_.valuePtr() + matrix_.nonZeros(), 0.0);
+  }
+  long offset(const BaseMechanicalState* state) const override {
+    auto it = offsets_->find(state);
+    return it == offsets_->end() ? -1 : static_cast<long>(it->second);
+  }
+  void add(Index row, Index col, double value) override {
+    if (use_pattern_) {
+      if (double* slot = find(row, col)) {
+        *slot += value;
+        return;
+      }
+      leavePattern();
+    }
+    triplets_.emplace_back(row, col, value);
+  }
+  void add(Index row, Index col, const Mat3& block) override {
+    if (use_pattern_) {
+      double* slots[9];
+      bool found = true;
+      for (int j = 0; j < 3 && found; ++j) {
+        double* first = find(row, col + j);
+        const int* inner = matrix_.innerIndexPtr();
+        if (!first) {
+          found = false;
+          break;
+        }
+        const long p = first - matrix_.valuePtr();
+        const long end = matrix_.outerIndexPtr()[col + j + 1];
+        for (int i = 0; i < 3; ++i) {
+          if (p + i < end && inner[p + i] == static_cast<int>(row + i)) {
+            slots[3 * j + i] = matrix_.valuePtr() + p + i;
+          } else {
+            found = false;
+            break;
+          }
+        }
+      }
+      if (found) {
+        for (int j = 0; j < 3; ++j)
+          for (int i = 0; i < 3; ++i) *slots[3 * j + i] += block(i, j);
+        return;
+      }
+      leavePattern();
+    }
+    for (int i = 0; i < 3; ++i)
+      for (int j = 0; j < 3; ++j) triplets_.emplace_back(row + i, col + j, block(i, j));
+  }
+  /// The assembled matrix (compressed, column-major). Valid until the next begin().
+  const Eigen::SparseMatrix<double>& finish() {
+    if (!use_pattern_) {
+      matrix_.resize(size_, size_);
+      matrix_.setFromTriplets(triplets_.begin(), triplets_.end());
+      matrix_.makeCompressed();
+      has_pattern_ = true;
+      ++pattern_builds_;
+    }
+    return matrix_;
+  }
+  /// How many times a pattern was (re)built from triplets.
+  int patternBuilds() const { return pattern_builds_; }
+
+ private:
+  double* find(Index row, Index col) {
+    const int* outer = matrix_.outerIndexPtr();
+    const int* inner = matrix_.innerIndexPtr();
+    const int* first = inner + outer[col];
+    const int* last = inner + outer[col + 1];
+    const int* it = std::lower_bound(first, last, static_cast<int>(row));
+    if (it == last || *it != static_cast<int>(row)) return nullptr;
+    return matrix_.valuePtr() + (it - inner);
+  }
+  /// An entry outside the pattern: keep what was added so far as triplets and go on with those.
+  void leavePattern() {
+    use_pattern_ = false;
+    triplets_.reserve(static_cast<std::size_t>(matrix_.nonZeros()) + 1024);
+    for (int c = 0; c < matrix_.outerSize(); ++c)
+      for (Eigen::SparseMatrix<double>::InnerIterator it(matrix_, c); it; ++it)
+        triplets_.emplace_back(it.row(), it.col(), it.value());
+  }
+
+  const std::unordered_map<const BaseMechanicalState*, Index>* offsets_ = nullptr;
+  Eigen::SparseMatrix<double> matrix_;
+  std::vector<Eigen::Triplet<double>> triplets_;
+  Index size_ = 0;
+  bool has_pattern_ = false;
+  bool use_pattern_ = false;
+  int pattern_builds_ = 0;
 };
 
 }  // namespace haystack

@@ -13,9 +13,92 @@ void MechanicalSystem::build(Node& node) {
   masses_.clear();
   projective_.clear();
   mappings_.clear();
+  mapped_.clear();
+  direct_force_fields_.clear();
+  mapped_force_fields_.clear();
+  direct_masses_.clear();
+  mapped_masses_.clear();
   num_dofs_ = 0;
   collect(node, true);
+  orderMappings(std::move(mappings_));
+  for (auto* ff : force_fields_)
+    (touchesMappedState(ff->states()) ? mapped_force_fields_ : direct_force_fields_).push_back(ff);
+  for (auto* mass : masses_)
+    (touchesMappedState({mass->state()}) ? mapped_masses_ : direct_masses_).push_back(mass);
   updateFixedMask();
+  applyMappings();
+}
+
+void MechanicalSystem::orderMappings(std::vector<BaseMapping*> found) {
+  mappings_.clear();
+  extended_offsets_ = offsets_;
+  num_extended_dofs_ = num_dofs_;
+  // A mapping is ready when its input has known positions: a DoF state or an earlier output.
+  // Those whose input never is (it belongs to another solver's subtree) are left out.
+  bool progress = true;
+  while (progress) {
+    progress = false;
+    for (auto& mapping : found) {
+      if (!mapping || !mapping->input() || !mapping->output()) continue;
+      if (!extended_offsets_.count(mapping->input())) continue;
+      BaseMechanicalState* out = mapping->output();
+      if (!extended_offsets_.count(out)) {
+        extended_offsets_[out] = num_extended_dofs_;
+        num_extended_dofs_ += out->numDofs();
+        mapped_.push_back(out);
+      }
+      mappings_.push_back(mapping);
+      mapping = nullptr;
+      progress = true;
+    }
+  }
+}
+
+bool MechanicalSystem::touchesMappedState(const std::vector<BaseMechanicalState*>& states) const {
+  for (auto* s : states)
+    if (s && !offsets_.count(s) && extended_offsets_.count(s)) return true;
+  return false;
+}
+
+void MechanicalSystem::applyMappings() {
+  for (auto* mapping : mappings_) mapping->apply();
+}
+
+void MechanicalSystem::mappedProjection(Eigen::SparseMatrix<double>& P) const {
+  using Sparse = Eigen::SparseMatrix<double>;
+  // Rows of P for each state: ∂x_state/∂(DoFs), numDofs(state) x num_dofs_.
+  std::unordered_map<const BaseMechanicalState*, Sparse> rows;
+  auto rowsOf = [&](BaseMechanicalState* state) -> const Sparse& {
+    auto it = rows.find(state);
+    if (it != rows.end()) return it->second;
+    // A DoF state: a selection of the identity.
+    const Index base = offsets_.at(state);
+    Sparse selection(state->numDofs(), num_dofs_);
+    std::vector<Eigen::Triplet<double>> ones;
+    for (Index d = 0; d < state->numDofs(); ++d) ones.emplace_back(d, base + d, 1.0);
+    selection.setFromTriplets(ones.begin(), ones.end());
+    return rows[state] = std::move(selection);
+  };
+  Sparse J;
+  for (auto* mapping : mappings_) {
+    mapping->getJ(J);
+    HAYSTACK_ASSERT(
+        J.rows() == mapping->output()->numDofs() && J.cols() == mapping->input()->numDofs(),
+        "Jacobian of " + mapping->path() + " has the wrong size");
+    Sparse product = J * rowsOf(mapping->input());
+    rows[mapping->output()] = std::move(product);
+  }
+  std::vector<Eigen::Triplet<double>> triplets;
+  for (Index d = 0; d < num_dofs_; ++d) triplets.emplace_back(d, d, 1.0);
+  for (auto* state : mapped_) {
+    const Index base = extended_offsets_.at(state);
+    const Sparse& r = rows.at(state);
+    for (int col = 0; col < r.outerSize(); ++col)
+      for (Sparse::InnerIterator it(r, col); it; ++it)
+        triplets.emplace_back(base + it.row(), it.col(), it.value());
+  }
+  P.resize(num_extended_dofs_, num_dofs_);
+  P.setFromTriplets(triplets.begin(), triplets.end());
 }
 
 void MechanicalSystem::collect(Node& node, bool is_top) {
@@ -64,12 +147,18 @@ void MechanicalSystem::gather(DerivVec id, Eigen::VectorXd& out) const {
 void MechanicalSystem::scatter(DerivVec id, const Eigen::VectorXd& in) {
   HAYSTACK_ASSERT(in.size() == num_dofs_, "vector size does not match the system");
   for (const auto& b : blocks_) b.state->deriv(id) = in.segment(b.offset, b.state->numDofs());
+  if (id == DerivVec::kVelocity) applyMappings();
 }
 
 void MechanicalSystem::computeForce(Eigen::VectorXd& f) {
+  // The mapped states may be stale after a reset() or an edit of the DoFs from code.
+  applyMappings();
   for (const auto& b : blocks_) b.state->clear(DerivVec::kForce);
+  for (auto* s : mapped_) s->clear(DerivVec::kForce);
   for (auto* mass : masses_) mass->addGravityForce(mass->node()->gravity());
   for (auto* ff : force_fields_) ff->addForce();
+  // Children before parents, so a chain of mappings brings its forces all the way up.
+  for (auto it = mappings_.rbegin(); it != mappings_.rend(); ++it) (*it)->applyJT(DerivVec::kForce);
   gather(DerivVec::kForce, f);
 }
 
@@ -77,21 +166,40 @@ void MechanicalSystem::applyMBK(const Eigen::VectorXd& dx, Eigen::VectorXd& out,
                                 double k) {
   scatter(DerivVec::kDx, dx);
   for (const auto& block : blocks_) block.state->clear(DerivVec::kDf);
+  for (auto* s : mapped_) s->clear(DerivVec::kDf);
+  for (auto* mapping : mappings_) mapping->applyJ();
   if (m != 0)
     for (auto* mass : masses_) mass->addMDx(m);
   if (b != 0 || k != 0)
     for (auto* ff : force_fields_) ff->addDForce(k, b);
+  for (auto it = mappings_.rbegin(); it != mappings_.rend(); ++it) (*it)->applyJT(DerivVec::kDf);
   gather(DerivVec::kDf, out);
 }
 
 void MechanicalSystem::assembleMBK(double m, double b, double k,
                                    Eigen::SparseMatrix<double>& out) const {
-  TripletAccumulator accumulator(offsets_);
+  // The structure repeats from step to step: write into the previous pattern.
+  direct_accumulator_.begin(&offsets_, num_dofs_);
   if (m != 0)
-    for (auto* mass : masses_) mass->addToMatrix(accumulator, m);
+    for (auto* mass : direct_masses_) mass->addToMatrix(direct_accumulator_, m);
   if (b != 0 || k != 0)
-    for (auto* ff : force_fields_) ff->addToMatrix(accumulator, k, b);
-  accumulator.build(out, num_dofs_);
+    for (auto* ff : direct_force_fields_) ff->addToMatrix(direct_accumulator_, k, b);
+  out = direct_accumulator_.finish();
+  const bool any_mapped =
+      (m != 0 && !mapped_masses_.empty()) || ((b != 0 || k != 0) && !mapped_force_fields_.empty());
+  if (!any_mapped) return;
+  // Contributions on mapped states, in the numbering of all states, brought to the DoFs as
+  // Pᵀ A P (P is the identity on the DoFs and the chained Jacobians on the mapped states).
+  TripletAccumulator mapped(extended_offsets_);
+  if (m != 0)
+    for (auto* mass : mapped_masses_) mass->addToMatrix(mapped, m);
+  if (b != 0 || k != 0)
+    for (auto* ff : mapped_force_fields_) ff->addToMatrix(mapped, k, b);
+  Eigen::SparseMatrix<double> A, P;
+  mapped.build(A, num_extended_dofs_);
+  mappedProjection(P);
+  const Eigen::SparseMatrix<double> AP = A * P;
+  out += Eigen::SparseMatrix<double>(P.transpose() * AP);
 }
 
 void MechanicalSystem::project(Eigen::VectorXd& v) const {
@@ -120,6 +228,7 @@ void MechanicalSystem::projectMatrix(Eigen::SparseMatrix<double>& matrix) const 
 void MechanicalSystem::addToPositions(const Eigen::VectorXd& dx, double factor) {
   for (const auto& b : blocks_)
     b.state->addToPosition(dx.segment(b.offset, b.state->numDofs()), factor);
+  applyMappings();
 }
 
 double MechanicalSystem::kineticEnergy() const {

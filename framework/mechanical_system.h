@@ -21,6 +21,12 @@ class Node;
 /// its degrees of freedom: the plumbing that ODE solvers use to gather and scatter vectors, apply
 /// and assemble M, B, K, and project out fixed DoFs. It computes nothing physical itself: every
 /// force and matrix comes from the components.
+///
+/// Mapped states (outputs of mappings) have no DoFs of their own. Their positions and velocities
+/// are mapped down from the inputs (parents before children) after every change of the DoFs;
+/// forces and masses acting on them act on the DoFs through the mappings: f += Jᵀ f_mapped,
+/// df += Jᵀ (M, B, K)_mapped J dx, and the assembled matrix gets Jᵀ (M, B, K)_mapped J, with J
+/// the product of the mappings' Jacobians down to the DoFs.
 class MechanicalSystem {
  public:
   struct Block {
@@ -42,9 +48,15 @@ class MechanicalSystem {
   /// Global offset of a state's first DoF, or -1.
   long offset(const BaseMechanicalState* state) const;
 
-  /// Global vector from the states' deriv vectors, and back.
+  /// Outputs of mappings whose input is in this system, parents before children.
+  const std::vector<BaseMechanicalState*>& mappedStates() const { return mapped_; }
+
+  /// Global vector from the states' deriv vectors, and back. Scattering velocities also maps them
+  /// (with the positions) to the mapped states.
   void gather(DerivVec id, Eigen::VectorXd& out) const;
   void scatter(DerivVec id, const Eigen::VectorXd& in);
+  /// Positions and velocities of the mapped states from the DoFs (every mapping, in order).
+  void applyMappings();
   /// f(x, v): clears forces, adds every force field and gravity through the masses.
   void computeForce(Eigen::VectorXd& f);
   /// out = (m·M + b·B + k·K)·dx
@@ -55,7 +67,7 @@ class MechanicalSystem {
   void project(Eigen::VectorXd& v) const;
   /// Zeroes the rows and columns of fixed DoFs and puts 1 on their diagonal.
   void projectMatrix(Eigen::SparseMatrix<double>& matrix) const;
-  /// x ← x ⊕ factor·dx for every state.
+  /// x ← x ⊕ factor·dx for every state, then the mapped states follow.
   void addToPositions(const Eigen::VectorXd& dx, double factor);
   /// Recomputes the fixed-DoF mask (after a constraint's indices were edited).
   void updateFixedMask();
@@ -65,6 +77,12 @@ class MechanicalSystem {
 
  private:
   void collect(Node& node, bool is_top);
+  /// Orders the mappings (an input is a DoF state or the output of an earlier mapping) and
+  /// numbers the mapped states after the DoFs.
+  void orderMappings(std::vector<BaseMapping*> found);
+  bool touchesMappedState(const std::vector<BaseMechanicalState*>& states) const;
+  /// P = ∂(all states)/∂(DoFs): (numDofs() + mapped DoFs) x numDofs(), identity on the DoFs.
+  void mappedProjection(Eigen::SparseMatrix<double>& P) const;
 
   std::vector<Block> blocks_;
   std::unordered_map<const BaseMechanicalState*, Index> offsets_;
@@ -72,7 +90,17 @@ class MechanicalSystem {
   std::vector<BaseMass*> masses_;
   std::vector<BaseProjectiveConstraint*> projective_;
   std::vector<BaseMapping*> mappings_;
+  std::vector<BaseMechanicalState*> mapped_;
+  // Offsets of DoF states and of mapped states (numbered from num_dofs_), for the assembly of
+  // contributions that act on mapped states.
+  std::unordered_map<const BaseMechanicalState*, Index> extended_offsets_;
+  Index num_extended_dofs_ = 0;
+  // Components acting on mapped states (so through the mappings), and the others.
+  std::vector<BaseForceField*> direct_force_fields_, mapped_force_fields_;
+  std::vector<BaseMass*> direct_masses_, mapped_masses_;
   std::vector<char> fixed_;
+  // Kept between assemblies so the sparsity pattern is reused (assembly is logically const).
+  mutable PatternCachedAccumulator direct_accumulator_;
   Index num_dofs_ = 0;
 };
 

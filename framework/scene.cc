@@ -114,6 +114,23 @@ void Scene::resolveLinks() {
       }
       Component* target = context->findComponent(text.substr(1), self);
       if (!target) {
+        // SOFA lets a link name a node ("@../", "@/Liver"): it means the node's first component
+        // of the kind the link wants (its mechanical state, for a mapping's input).
+        std::string node_path = text.substr(1);
+        if (node_path.empty()) node_path = ".";
+        if (Node* target_node = context->findNode(node_path)) {
+          bool found = false;
+          for (const auto& c : target_node->components())
+            if (link->setTarget(c.get())) {
+              found = true;
+              break;
+            }
+          if (!found)
+            reportAt(diagnostics_, *owner,
+                     "attribute '" + link->name() + "': node " + target_node->path() + " (from \"" +
+                         text + "\") has no " + link->expected());
+          continue;
+        }
         reportAt(diagnostics_, *owner,
                  "attribute '" + link->name() + "': no component \"" + text.substr(1) +
                      "\" for link \"" + text + "\"" +

@@ -114,7 +114,8 @@ std::string haystackBinary() { return HAYSTACK_BINARY; }
 
 std::string scratchDir(const std::string& name) {
   namespace fs = std::filesystem;
-  const fs::path dir = fs::current_path() / "scratch" / name;
+  // Under the system's temporary folder, so a test run from anywhere leaves the tree clean.
+  const fs::path dir = fs::temp_directory_path() / "haystack-tests" / name;
   fs::remove_all(dir);
   fs::create_directories(dir);
   return dir.string();

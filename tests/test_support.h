@@ -56,7 +56,8 @@ CommandResult runCommand(const std::string& command);
 
 /// Path of the `haystack` executable.
 std::string haystackBinary();
-/// A fresh empty folder for the test's files (removed by the next run).
+/// A fresh empty folder for the test's files, under the temporary folder (emptied by the next
+/// run of the same test).
 std::string scratchDir(const std::string& name);
 
 }  // namespace haystack::testing

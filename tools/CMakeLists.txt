@@ -1,8 +1,24 @@
+# Mesh generation for `haystack mesh`, on Gmsh's C++ API (Debian's libgmsh-dev has no CMake
+# config, so find the header and the library directly).
+find_path(GMSH_INCLUDE_DIR gmsh.h REQUIRED)
+find_library(GMSH_LIBRARY gmsh REQUIRED)
+add_library(haystack_mesh STATIC
+  mesh/mesh_generator.cc
+  mesh/tet_mesh.cc
+)
+haystack_target_defaults(haystack_mesh)
+target_include_directories(haystack_mesh SYSTEM PRIVATE ${GMSH_INCLUDE_DIR})
+target_link_libraries(haystack_mesh PRIVATE ${GMSH_LIBRARY})
+
 add_executable(haystack
   haystack/main.cc
   haystack/run_command.cc
   haystack/list_command.cc
+  haystack/mesh_command.cc
+  haystack/bench_command.cc
 )
 haystack_target_defaults(haystack)
 target_include_directories(haystack SYSTEM PRIVATE ${CLI11_INCLUDE_DIR})
-target_link_libraries(haystack PRIVATE haystack_components haystack_framework)
+# Default data folders of `haystack bench` (overridable on its command line).
+target_compile_definitions(haystack PRIVATE HAYSTACK_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+target_link_libraries(haystack PRIVATE haystack_mesh haystack_components haystack_framework)

@@ -278,8 +278,8 @@ TEST_F(TetrahedronFemTest, CantileverConvergesToBeamTheory) {
       }
     tip = -tip / tip_nodes;
     error = std::abs(tip - expected) / expected;
-    std::printf("  %3dx%dx%-6d %10zu %12.4f %9.2f%%\n", nx, n, n, mesh.tetrahedra.size(),
-                tip * 1e3, 100 * error);
+    std::printf("  %3dx%dx%-6d %10zu %12.4f %9.2f%%\n", nx, n, n, mesh.tetrahedra.size(), tip * 1e3,
+                100 * error);
     EXPECT_LT(error, previous) << "the error falls as the mesh is refined";
     previous = error;
   }

@@ -264,3 +264,31 @@ TEST_F(SourceLinkTest, ALoadersTransformIsAppliedOnceThroughSrc) {
 
 }  // namespace
 }  // namespace haystack
+
+namespace haystack {
+namespace {
+
+class NodeLinkTest : public testing::DiagnosticsTest {};
+
+TEST_F(NodeLinkTest, ALinkToANodeTakesItsComponentOfTheRightKind) {
+  auto scene = loadText(R"(<Node name="root">
+  <Node name="A"><MechanicalObject name="dofs" position="0 0 0"/><CGLinearSolver name="cg"/></Node>
+  <Node name="B">
+    <EulerImplicitSolver name="ode" linearSolver="@../A/"/>
+    <MechanicalObject position="0 0 0"/>
+  </Node>
+</Node>)");
+  EXPECT_EQ(scene->root().findComponent("/B/ode")->findLink("linearSolver")->target(),
+            scene->root().findComponent("/A/cg"));
+  const std::string error = loadError(R"(<Node name="root">
+  <Node name="C"><MechanicalObject position="0 0 0"/></Node>
+  <EulerImplicitSolver name="ode" linearSolver="@C/"/>
+</Node>)");
+  EXPECT_NE(error.find("bad.scn:3: error: EulerImplicitSolver 'ode': attribute 'linearSolver': "
+                       "node /C (from \"@C/\") has no linear solver"),
+            std::string::npos)
+      << error;
+}
+
+}  // namespace
+}  // namespace haystack

@@ -17,5 +17,7 @@ struct Command {
 std::unique_ptr<Command> addRunCommand(CLI::App& app);
 std::unique_ptr<Command> addListCommand(CLI::App& app);
 std::unique_ptr<Command> addDescribeCommand(CLI::App& app);
+std::unique_ptr<Command> addMeshCommand(CLI::App& app);
+std::unique_ptr<Command> addBenchCommand(CLI::App& app);
 
 }  // namespace haystack::tools

@@ -15,6 +15,8 @@ int main(int argc, char** argv) {
   commands.push_back(haystack::tools::addRunCommand(app));
   commands.push_back(haystack::tools::addListCommand(app));
   commands.push_back(haystack::tools::addDescribeCommand(app));
+  commands.push_back(haystack::tools::addMeshCommand(app));
+  commands.push_back(haystack::tools::addBenchCommand(app));
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

@@ -1,0 +1,230 @@
+#include "components/io/vtu_exporter.h"
+
+#include <cstdint>
+#include <cstdio>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <iomanip>
+#include <sstream>
+
+#include "framework/node.h"
+
+namespace haystack::components {
+
+namespace {
+
+std::string base64(const std::string& bytes) {
+  static constexpr char kAlphabet[] =
+      "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
+  std::string out;
+  out.reserve((bytes.size() + 2) / 3 * 4);
+  std::size_t i = 0;
+  for (; i + 2 < bytes.size(); i += 3) {
+    const std::uint32_t v = (std::uint32_t(std::uint8_t(bytes[i])) << 16) |
+                            (std::uint32_t(std::uint8_t(bytes[i + 1])) << 8) |
+                            std::uint32_t(std::uint8_t(bytes[i + 2]));
+    for (int s = 18; s >= 0; s -= 6) out.push_back(kAlphabet[(v >> s) & 63]);
+  }
+  if (i < bytes.size()) {
+    std::uint32_t v = std::uint32_t(std::uint8_t(bytes[i])) << 16;
+    if (i + 1 < bytes.size()) v |= std::uint32_t(std::uint8_t(bytes[i + 1])) << 8;
+    out.push_back(kAlphabet[(v >> 18) & 63]);
+    out.push_back(kAlphabet[(v >> 12) & 63]);
+    out.push_back(i + 1 < bytes.size() ? kAlphabet[(v >> 6) & 63] : '=');
+    out.push_back('=');
+  }
+  return out;
+}
+
+/// Appends `value` to `bytes`, little-endian, whatever the host's order.
+template <class T>
+void appendLittleEndian(std::string& bytes, T value) {
+  std::uint64_t bits = 0;
+  std::memcpy(&bits, &value, sizeof(T));
+  for (std::size_t b = 0; b < sizeof(T); ++b) bytes.push_back(char((bits >> (8 * b)) & 0xFF));
+}
+
+/// One DataArray: VTK type name, components, values.
+template <class T>
+void writeArray(std::ostream& out, const char* type, const char* name, int components,
+                const std::vector<T>& values, bool binary) {
+  out << "        <DataArray type=\"" << type << "\"";
+  if (name) out << " Name=\"" << name << "\"";
+  if (components > 1) out << " NumberOfComponents=\"" << components << "\"";
+  out << " format=\"" << (binary ? "binary" : "ascii") << "\">\n";
+  if (binary) {
+    std::string header, data;
+    for (const T& v : values) appendLittleEndian(data, v);
+    appendLittleEndian(header, std::uint64_t{data.size()});
+    // Header and data encoded as two base64 streams, as VTK's own writer does.
+    out << "          " << base64(header) << base64(data) << "\n";
+  } else {
+    out << "         ";
+    for (std::size_t i = 0; i < values.size(); ++i) {
+      out << ' ';
+      if constexpr (sizeof(T) == 1)
+        out << int(values[i]);
+      else
+        out << values[i];
+      if (i % 12 == 11 && i + 1 < values.size()) out << "\n         ";
+    }
+    out << "\n";
+  }
+  out << "        </DataArray>\n";
+}
+
+std::string xmlEscape(const std::string& text) {
+  std::string out;
+  for (char c : text) {
+    if (c == '&')
+      out += "&amp;";
+    else if (c == '<')
+      out += "&lt;";
+    else if (c == '>')
+      out += "&gt;";
+    else if (c == '"')
+      out += "&quot;";
+    else
+      out += c;
+  }
+  return out;
+}
+
+}  // namespace
+
+VTUExporter::VTUExporter()
+    : filename_(this, "filename", "", "",
+                "path prefix of the files written: <prefix>_<step>.vtu and <prefix>.pvd"),
+      every_(this, "exportEveryNumberOfSteps", 1, "1", "steps between two files",
+             check::positiveInteger),
+      edges_(this, "edges", true, "", "write the topology's edges"),
+      triangles_(this, "triangles", true, "", "write the topology's triangles"),
+      tetras_(this, "tetras", true, "", "write the topology's tetrahedra"),
+      export_at_begin_(this, "exportAtBegin", true, "", "write the initial state too"),
+      binary_(this, "binary", false, "",
+              "inline base64 binary DataArrays (smaller) instead of ascii"),
+      mstate_(this, "mstate", "MechanicalObject", "the state (default: the node's)"),
+      topology_(this, "topology", "topology container", "the cells (default: the node's)") {}
+
+void VTUExporter::init() {
+  if (!mstate_) mstate_.set(node()->get<BaseMechanicalState>());
+  if (!mstate_) {
+    error("no MechanicalObject in this node to export");
+    return;
+  }
+  if (!topology_) topology_.set(node()->get<BaseTopology>());
+  if (filename_->empty()) error(filename_, "expected a path prefix");
+  reset();
+}
+
+void VTUExporter::reset() {
+  steps_ = 0;
+  written_ = 0;
+  series_.clear();
+}
+
+void VTUExporter::onBeginStep(double time, double) {
+  if (steps_ == 0 && written_ == 0 && series_.empty() && *export_at_begin_ && mstate_ &&
+      !filename_->empty())
+    write(0, time);
+}
+
+void VTUExporter::onEndStep(double time, double) {
+  if (!mstate_ || filename_->empty()) return;
+  ++steps_;
+  if (steps_ % *every_ == 0) write(++written_, time);
+}
+
+std::string VTUExporter::write(int index, double time) {
+  char suffix[32];
+  std::snprintf(suffix, sizeof(suffix), "_%05d.vtu", index);
+  const std::string path = *filename_ + suffix;
+  std::ofstream out(path);
+  if (!out) {
+    error(filename_, "cannot write \"" + path + "\"");
+    return "";
+  }
+  const bool binary = *binary_;
+  const auto points = mstate_->points();
+  std::vector<double> coordinates;
+  coordinates.reserve(3 * points.size());
+  for (const auto& p : points) coordinates.insert(coordinates.end(), {p.x(), p.y(), p.z()});
+
+  std::vector<std::int64_t> connectivity, offsets;
+  std::vector<std::uint8_t> types;
+  auto addCells = [&](const auto& cells, std::uint8_t type) {
+    for (const auto& cell : cells) {
+      for (const auto v : cell) connectivity.push_back(static_cast<std::int64_t>(v));
+      offsets.push_back(static_cast<std::int64_t>(connectivity.size()));
+      types.push_back(type);
+    }
+  };
+  if (topology_ && *edges_) addCells(topology_->edges(), 3);          // VTK_LINE
+  if (topology_ && *triangles_) addCells(topology_->triangles(), 5);  // VTK_TRIANGLE
+  if (topology_ && *tetras_) addCells(topology_->tetrahedra(), 10);   // VTK_TETRA
+  if (types.empty()) {
+    // Points only: one VTK_VERTEX per point, so ParaView shows them.
+    for (std::size_t i = 0; i < points.size(); ++i) {
+      connectivity.push_back(static_cast<std::int64_t>(i));
+      offsets.push_back(static_cast<std::int64_t>(i + 1));
+      types.push_back(1);
+    }
+  }
+
+  out << std::setprecision(17);
+  out << "<?xml version=\"1.0\"?>\n<!-- " << xmlEscape(mstate_->path()) << " t=" << time
+      << " s -->\n"
+      << "<VTKFile type=\"UnstructuredGrid\" version=\"1.0\" byte_order=\"LittleEndian\" "
+         "header_type=\"UInt64\">\n"
+      << "  <UnstructuredGrid>\n"
+      << "    <Piece NumberOfPoints=\"" << points.size() << "\" NumberOfCells=\"" << types.size()
+      << "\">\n";
+  if (mstate_->derivDim() == 3) {
+    const auto v = mstate_->deriv(DerivVec::kVelocity);
+    const std::vector<double> velocity(v.data(), v.data() + v.size());
+    out << "      <PointData Vectors=\"velocity\">\n";
+    writeArray(out, "Float64", "velocity", 3, velocity, binary);
+    out << "      </PointData>\n";
+  }
+  out << "      <Points>\n";
+  writeArray(out, "Float64", "Points", 3, coordinates, binary);
+  out << "      </Points>\n      <Cells>\n";
+  writeArray(out, "Int64", "connectivity", 1, connectivity, binary);
+  writeArray(out, "Int64", "offsets", 1, offsets, binary);
+  writeArray(out, "UInt8", "types", 1, types, binary);
+  out << "      </Cells>\n    </Piece>\n  </UnstructuredGrid>\n</VTKFile>\n";
+  out.close();
+  if (!out) {
+    error(filename_, "failed writing \"" + path + "\"");
+    return "";
+  }
+  series_.emplace_back(time, std::filesystem::path(path).filename().string());
+  if (!writePvd()) return "";
+  return path;
+}
+
+bool VTUExporter::writePvd() {
+  const std::string path = *filename_ + ".pvd";
+  std::ostringstream text;
+  // 12 digits: times summed from dt read as written (0.04, not 0.039999999999999994).
+  text << std::setprecision(12);
+  text << "<?xml version=\"1.0\"?>\n"
+       << "<VTKFile type=\"Collection\" version=\"0.1\" byte_order=\"LittleEndian\">\n"
+       << "  <Collection>\n";
+  // File names are relative to the .pvd, which sits beside the .vtu files.
+  for (const auto& [time, file] : series_)
+    text << "    <DataSet timestep=\"" << time << "\" group=\"\" part=\"0\" file=\""
+         << xmlEscape(file) << "\"/>\n";
+  text << "  </Collection>\n</VTKFile>\n";
+  std::ofstream out(path);
+  out << text.str();
+  out.close();
+  if (!out) {
+    error(filename_, "cannot write \"" + path + "\"");
+    return false;
+  }
+  return true;
+}
+
+}  // namespace haystack::components

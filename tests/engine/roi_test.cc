@@ -1,0 +1,184 @@
+// BoxROI and SphereROI: which points are selected (boundaries included), several regions, the
+// tetrahedra inside, a FixedConstraint linked to the indices, an edit of the box applied by
+// Scene::reinit(), and the errors for bad regions.
+
+#include <gtest/gtest.h>
+
+#include <string>
+#include <vector>
+
+#include "components/engine/box_roi.h"
+#include "components/engine/sphere_roi.h"
+#include "components/projectiveconstraint/fixed_constraint.h"
+#include "tests/spring_scenes.h"
+#include "tests/test_support.h"
+
+namespace haystack {
+namespace {
+
+using components::BoxROI;
+using components::FixedConstraint;
+using components::SphereROI;
+
+class RoiTest : public testing::DiagnosticsTest {
+ protected:
+  /// The errors of a scene that must fail, without the last line break.
+  std::string errors(const std::string& xml) {
+    std::string text = loadError(xml);
+    if (!text.empty() && text.back() == '\n') text.pop_back();
+    return text;
+  }
+};
+
+template <class T>
+T* find(Scene& scene, const std::string& path) {
+  auto* c = dynamic_cast<T*>(scene.root().findComponent(path));
+  EXPECT_NE(c, nullptr) << path;
+  return c;
+}
+
+TEST_F(RoiTest, BoxSelectsPointsInsideWithItsBoundary) {
+  // 0: a corner, 1: the opposite corner, 2: the centre, 3: outside in x, 4: just above zmax,
+  // 5: on a face.
+  auto scene = loadText(R"(<Node name="root">
+  <BoxROI name="roi" box="0 0 0 1 1 1"
+          position="0 0 0  1 1 1  0.5 0.5 0.5  2 0 0  1 1 1.000001  0.5 0 0.5"/>
+</Node>)");
+  auto* roi = find<BoxROI>(*scene, "roi");
+  EXPECT_EQ(roi->indices(), (std::vector<Index>{0, 1, 2, 5}));
+  EXPECT_EQ(roi->findField("pointsInROI")->print(), "0 0 0 1 1 1 0.5 0.5 0.5 0.5 0 0.5");
+}
+
+TEST_F(RoiTest, SeveralBoxesGiveEachPointOnceSorted) {
+  // Point 1 is in both boxes; point 3 only in the second; point 0 in the first.
+  auto scene = loadText(R"(<Node name="root">
+  <BoxROI name="roi" box="-1 -1 -1 0.5 0.5 0.5   0 0 0 2 2 2"
+          position="-0.5 0 0  0.2 0.2 0.2  5 5 5  1.5 1.5 1.5"/>
+</Node>)");
+  EXPECT_EQ(find<BoxROI>(*scene, "roi")->indices(), (std::vector<Index>{0, 1, 3}));
+}
+
+TEST_F(RoiTest, BoxSelectsTetrahedraWithAllPointsInside) {
+  auto scene = loadText(R"(<Node name="root">
+  <BoxROI name="roi" box="0 0 0 1 1 1" position="0 0 0  1 0 0  0 1 0  0 0 1  0 0 2"
+          tetrahedra="0 1 2 3  1 2 3 4"/>
+</Node>)");
+  auto* roi = find<BoxROI>(*scene, "roi");
+  EXPECT_EQ(roi->tetrahedronIndices(), (std::vector<Index>{0}));
+  EXPECT_EQ(roi->findField("tetrahedraInROI")->print(), "0 1 2 3");
+}
+
+TEST_F(RoiTest, SphereSelectsPointsWithinTheRadius) {
+  // Radius 1 around the origin (boundary point 1 included), radius 0.1 around (5, 0, 0).
+  auto scene = loadText(R"(<Node name="root">
+  <SphereROI name="two" centers="0 0 0  5 0 0" radii="1 0.1"
+             position="0 0 0  0 1 0  0.8 0.8 0  5.05 0 0  4.5 0 0"/>
+  <SphereROI name="shared" centers="0 0 0  5 0 0" radii="1"
+             position="0 0 0  0 1 0  0.8 0.8 0  5.05 0 0  4.5 0 0"/>
+</Node>)");
+  EXPECT_EQ(find<SphereROI>(*scene, "two")->indices(), (std::vector<Index>{0, 1, 3}));
+  EXPECT_EQ(find<SphereROI>(*scene, "shared")->indices(), (std::vector<Index>{0, 1, 3, 4}));
+}
+
+TEST_F(RoiTest, PointsDefaultToTheStateOfTheNode) {
+  auto scene = loadText(R"(<Node name="root">
+  <MechanicalObject name="dofs" position="0 0 0  1 0 0  2 0 0"/>
+  <SphereROI name="roi" centers="2 0 0" radii="1.5"/>
+</Node>)");
+  EXPECT_EQ(find<SphereROI>(*scene, "roi")->indices(), (std::vector<Index>{1, 2}));
+}
+
+// The spring block of spring_scenes.h with its bottom face (y = 0) fixed through a BoxROI.
+std::string blockFixedByRoi(const std::string& box) {
+  std::string xml = testing::springBlockScene(4, testing::kDirectSolver);
+  const std::size_t start = xml.find("<FixedConstraint");
+  const std::size_t end = xml.find("/>", start) + 2;
+  xml.replace(start, end - start,
+              "<BoxROI name=\"roi\" box=\"" + box +
+                  "\"/>\n    <FixedConstraint name=\"fix\" indices=\"@roi.indices\"/>");
+  return xml;
+}
+
+TEST_F(RoiTest, FixedConstraintTakesTheIndicesAndTheFixedNodesDoNotMove) {
+  auto scene = loadText(blockFixedByRoi("-1 -0.001 -1  1 0.001 1"));
+  auto* roi = find<BoxROI>(*scene, "/Block/roi");
+  auto* fix = find<FixedConstraint<Vec3Types>>(*scene, "/Block/fix");
+  auto* dofs = find<Vec3State>(*scene, "/Block/dofs");
+  // The bottom face of the 4 x 4 x 4 block: nodes (i, 0, k), index (4 i) 4 + k.
+  std::vector<Index> bottom;
+  for (Index i = 0; i < 4; ++i)
+    for (Index k = 0; k < 4; ++k) bottom.push_back(16 * i + k);
+  EXPECT_EQ(roi->indices(), bottom);
+  EXPECT_EQ(fix->indices(), bottom);
+
+  const std::vector<Vec3> before = dofs->x();
+  scene->step(20);
+  double sag = 0;
+  for (Index i = 0; i < dofs->size(); ++i) {
+    const bool fixed = std::find(bottom.begin(), bottom.end(), i) != bottom.end();
+    if (fixed)
+      EXPECT_EQ(dofs->x()[i], before[i]) << "fixed node " << i;
+    else
+      sag = std::max(sag, before[i].y() - dofs->x()[i].y());
+  }
+  EXPECT_GT(sag, 1e-3) << "the free nodes sag under gravity";
+}
+
+TEST_F(RoiTest, EditingTheBoxThenReinitMovesTheFixedRegion) {
+  auto scene = loadText(blockFixedByRoi("-1 -0.001 -1  1 0.001 1"));
+  auto* roi = find<BoxROI>(*scene, "/Block/roi");
+  auto* fix = find<FixedConstraint<Vec3Types>>(*scene, "/Block/fix");
+  auto* dofs = find<Vec3State>(*scene, "/Block/dofs");
+  scene->step(5);
+
+  // Hang the block by its top face instead (y = 0.3 ± 0.01).
+  auto* box = dynamic_cast<Data<std::vector<Vec6>>*>(roi->findField("box"));
+  ASSERT_NE(box, nullptr);
+  Vec6 top;
+  top << -1, 0.28, -1, 1, 0.32, 1;
+  box->setValue({top});
+  scene->reinit();
+  std::vector<Index> top_face;
+  for (Index i = 0; i < 4; ++i)
+    for (Index k = 0; k < 4; ++k) top_face.push_back(16 * i + 12 + k);
+  EXPECT_EQ(roi->indices(), top_face);
+  EXPECT_EQ(fix->indices(), top_face);
+
+  const std::vector<Vec3> before = dofs->x();
+  scene->step(20);
+  for (Index i : top_face) EXPECT_EQ(dofs->x()[i], before[i]) << "newly fixed node " << i;
+  EXPECT_LT(dofs->x()[0].y(), before[0].y() - 1e-3) << "a bottom node, now free, falls";
+}
+
+TEST_F(RoiTest, BadRegionsAreErrors) {
+  EXPECT_EQ(
+      errors(R"(<Node name="root">
+  <BoxROI name="roi" box="0 0 0 1 1 1  0 2 0 1 1 1" position="0 0 0"/>
+</Node>)"),
+      "bad.scn:2: error: BoxROI 'roi': attribute 'box': box 1: ymin 2 is greater than ymax 1");
+  EXPECT_EQ(errors(R"(<Node name="root">
+  <BoxROI name="roi" box="0 0 0 1 1" position="0 0 0"/>
+</Node>)"),
+            "bad.scn:2: error: BoxROI 'roi': attribute 'box': expected a multiple of 6 numbers (6 "
+            "per entry), got 5 numbers");
+  EXPECT_EQ(errors(R"(<Node name="root">
+  <SphereROI name="roi" centers="0 0 0" radii="0" position="0 0 0"/>
+</Node>)"),
+            "bad.scn:2: error: SphereROI 'roi': attribute 'radii': expected positive numbers, got "
+            "\"0\"");
+  EXPECT_EQ(errors(R"(<Node name="root">
+  <SphereROI name="roi" centers="0 0 0  1 0 0  2 0 0" radii="1 2" position="0 0 0"/>
+</Node>)"),
+            "bad.scn:2: error: SphereROI 'roi': attribute 'radii': expected 3 radii (one per "
+            "center) or one for all, got 2");
+  EXPECT_EQ(
+      errors(R"(<Node name="root">
+  <BoxROI name="roi" box="0 0 0 1 1 1"/>
+  <MechanicalObject name="dofs" position="0 0 0"/>
+</Node>)"),
+      "bad.scn:2: error: BoxROI 'roi': attribute 'position': no position given, and /dofs "
+      "comes after this engine: put the engine after it, or link position=\"@dofs.position\"");
+}
+
+}  // namespace
+}  // namespace haystack
