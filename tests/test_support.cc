@@ -1,6 +1,7 @@
 #include "tests/test_support.h"
 
 #include <sys/wait.h>
+#include <unistd.h>
 
 #include <array>
 #include <cstdio>
@@ -114,8 +115,16 @@ std::string haystackBinary() { return HAYSTACK_BINARY; }
 
 std::string scratchDir(const std::string& name) {
   namespace fs = std::filesystem;
-  // Under the system's temporary folder, so a test run from anywhere leaves the tree clean.
-  const fs::path dir = fs::temp_directory_path() / "haystack-tests" / name;
+  // Under the system's temporary folder, so a test run from anywhere leaves the tree clean, and
+  // named after the running test and process: CTest runs tests of one suite in parallel.
+  std::string unique = name;
+  if (const auto* info = ::testing::UnitTest::GetInstance()->current_test_info()) {
+    unique += std::string("-") + info->test_suite_name() + "." + info->name();
+    for (char& c : unique)
+      if (c == '/') c = '_';
+  }
+  unique += "-" + std::to_string(getpid());
+  const fs::path dir = fs::temp_directory_path() / "haystack-tests" / unique;
   fs::remove_all(dir);
   fs::create_directories(dir);
   return dir.string();
