@@ -178,28 +178,25 @@ void Scene::pullAndValidate(DataOwner& owner) {
   }
 }
 
-void Scene::throwIfErrors(int errors_before, const char* stage) {
-  if (diagnostics_.errorCount() > errors_before) {
-    (void)stage;
-    throw SceneError(diagnostics_.formatErrors());
-  }
+void Scene::throwIfErrors(int errors_before) {
+  if (diagnostics_.errorCount() > errors_before) throw SceneError(diagnostics_.formatErrors());
 }
 
 void Scene::init() {
   const int errors_before = diagnostics_.errorCount();
   resolveLinks();
-  throwIfErrors(errors_before, "links");
+  throwIfErrors(errors_before);
   root_->forEachNode([&](Node& n) { pullAndValidate(n); });
   root_->forEachComponent([&](Component& c) {
     pullAndValidate(c);
     c.init();
   });
-  throwIfErrors(errors_before, "init");
+  throwIfErrors(errors_before);
   // Solvers and loops see the finished graph: a second pass, children before parents.
   std::vector<Component*> all;
   root_->forEachComponent([&](Component& c) { all.push_back(&c); });
   for (auto it = all.rbegin(); it != all.rend(); ++it) (*it)->bwdInit();
-  throwIfErrors(errors_before, "init");
+  throwIfErrors(errors_before);
   root_->setTime(0.0);
   initialized_ = true;
 }
@@ -233,7 +230,7 @@ void Scene::reinit() {
   std::vector<Component*> all;
   root_->forEachComponent([&](Component& c) { all.push_back(&c); });
   for (auto it = all.rbegin(); it != all.rend(); ++it) (*it)->bwdInit();
-  throwIfErrors(errors_before, "reinit");
+  throwIfErrors(errors_before);
   root_->setTime(0.0);
 }
 

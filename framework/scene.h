@@ -56,7 +56,7 @@ class Scene {
  private:
   void resolveLinks();
   void pullAndValidate(DataOwner& owner);
-  void throwIfErrors(int errors_before, const char* stage);
+  void throwIfErrors(int errors_before);
 
   Diagnostics diagnostics_;
   TimingStats timing_;

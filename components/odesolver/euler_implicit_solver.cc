@@ -32,7 +32,6 @@ void EulerImplicitSolver::solve(double h) {
   if (system_.numDofs() == 0) return;
   const double rm = *rayleigh_mass_;
   const double rs = *rayleigh_stiffness_;
-  system_.updateFixedMask();
 
   TimingStats& timing = node()->timing();
   {
