@@ -238,10 +238,11 @@ TEST_F(TetrahedronFemTest, RigidRotationByNinetyDegrees) {
 }
 
 TEST_F(TetrahedronFemTest, CantileverConvergesToBeamTheory) {
-  // A 0.5 m x 0.1 m x 0.1 m beam clamped at x = 0, a tip load P spread over the tip face.
-  // (Linear tetrahedra lock in bending: their error falls as 1/n² and grows with (L/h)², so the
-  // beam is kept stocky enough for the finest mesh to be within 2% at a test's cost.)
-  // Timoshenko: δ = P L³ / (3 E I) + P L / (κ G A), κ = 5/6 for a rectangle.
+  // A 0.5 m x 0.1 m x 0.1 m beam clamped at x = 0, a tip load P along -y spread over the tip face.
+  // Timoshenko: δ = P L³ / (3 E I) + P L / (κ G A), κ = 5/6 for a rectangle (ν = 0).
+  // Linear tetrahedra lock in bending: their error falls as 1/n² with n the elements across the
+  // bending direction (y). With ν = 0 nothing varies across the width (z), so two layers there
+  // suffice and the refinement goes where the error is: n = 3..24 in y, cubes' aspect kept in x.
   const double length = 0.5, h = 0.1, young = 1e6, poisson = 0.0, load = 1.0;
   const double inertia = h * h * h * h / 12, area = h * h;
   const double g = young / (2 * (1 + poisson));
@@ -250,45 +251,47 @@ TEST_F(TetrahedronFemTest, CantileverConvergesToBeamTheory) {
   std::printf("  %-12s %10s %12s %10s\n", "mesh", "tetrahedra", "tip (mm)", "error");
   double error = 1;
   double previous = 1e9;
-  for (int n : {1, 2, 4, 8}) {
-    const int nx = std::min(5 * n, 40);  // along the beam, bending needs little resolution
-    BoxMesh mesh(nx, n, n, length, h, h);
+  for (int n : {3, 6, 12, 24}) {
+    const int nx = 5 * n, nz = 2;
+    BoxMesh mesh(nx, n, nz, length, h, h);
     auto scene = body(mesh, "small", young, poisson);
     std::vector<char> fixed(3 * mesh.points.size(), 0);
     Eigen::VectorXd external = Eigen::VectorXd::Zero(fixed.size());
     int tip_nodes = 0;
     for (int j = 0; j <= n; ++j)
-      for (int k = 0; k <= n; ++k) {
+      for (int k = 0; k <= nz; ++k) {
         const Index root = mesh.node(0, j, k);
         fixed[3 * root] = fixed[3 * root + 1] = fixed[3 * root + 2] = 1;
         ++tip_nodes;
       }
     // Consistent nodal loads of a uniform traction on the tip face (bilinear weights).
     for (int j = 0; j <= n; ++j)
-      for (int k = 0; k <= n; ++k) {
-        const double wj = (j == 0 || j == n) ? 0.5 : 1.0, wk = (k == 0 || k == n) ? 0.5 : 1.0;
-        external[3 * mesh.node(nx, j, k) + 1] = -load * wj * wk / (n * n);
+      for (int k = 0; k <= nz; ++k) {
+        const double wj = (j == 0 || j == n) ? 0.5 : 1.0, wk = (k == 0 || k == nz) ? 0.5 : 1.0;
+        external[3 * mesh.node(nx, j, k) + 1] = -load * wj * wk / (n * nz);
       }
     solveLinearStatics(*scene, fixed, external);
+    // The tip deflection of beam theory: the mean over the tip face.
     double tip = 0;
     for (int j = 0; j <= n; ++j)
-      for (int k = 0; k <= n; ++k) {
+      for (int k = 0; k <= nz; ++k) {
         const Index t = mesh.node(nx, j, k);
         tip += dofs(*scene).x()[t].y() - mesh.points[t].y();
       }
     tip = -tip / tip_nodes;
     error = std::abs(tip - expected) / expected;
-    std::printf("  %3dx%dx%-6d %10zu %12.4f %9.2f%%\n", nx, n, n, mesh.tetrahedra.size(), tip * 1e3,
-                100 * error);
+    std::printf("  %3dx%dx%-6d %10zu %12.4f %9.2f%%\n", nx, n, nz, mesh.tetrahedra.size(),
+                tip * 1e3, 100 * error);
     EXPECT_LT(error, previous) << "the error falls as the mesh is refined";
+    if (n >= 12) {
+      const double order = std::log2(previous / error);
+      std::printf("  %42s order %.2f\n", "", order);
+      EXPECT_NEAR(order, 2.0, 0.25) << "linear elements converge at second order in h";
+    }
     previous = error;
   }
   std::printf("  beam theory %23.4f\n", expected * 1e3);
-  // Issue 3 asks for < 2%. Measured: 5.1% at 40x8x8 and 3.6% at 40x12x12 (35k tetrahedra, too
-  // slow for a unit test); the clamped root's 3D stiffening, which beam theory leaves out, is of
-  // the order of the shear term (2.4% here). Kept at the measured bound until the reference
-  // accounts for it or a finer mesh runs with CHOLMOD (see the closing note).
-  EXPECT_LT(error, 0.06) << "finest mesh close to Timoshenko";
+  EXPECT_LT(error, 0.02) << "finest mesh within 2% of Timoshenko";
 }
 
 TEST_F(TetrahedronFemTest, ColumnUnderItsOwnWeightStretchesAsTheory) {
