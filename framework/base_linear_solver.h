@@ -5,6 +5,7 @@
 #include <Eigen/Core>
 #include <Eigen/Sparse>
 
+#include "framework/base_mechanical_state.h"
 #include "framework/component.h"
 
 namespace haystack {
@@ -18,6 +19,8 @@ class LinearSystem {
   virtual void multiply(const Eigen::VectorXd& x, Eigen::VectorXd& y) const = 0;
   /// The assembled matrix (both triangles stored).
   virtual void assemble(Eigen::SparseMatrix<double>& out) const = 0;
+  /// Where the DoFs of `state` start in this operator's vectors, or -1 if it has none.
+  virtual long stateOffset(const BaseMechanicalState* /*state*/) const { return -1; }
 };
 
 /// Solves A x = b for the operator last given to setSystem().
@@ -25,6 +28,10 @@ class BaseLinearSolver : public Component {
  public:
   /// Takes a new operator (a direct solver factorises it here).
   virtual void setSystem(const LinearSystem& system) = 0;
+  /// A new operator arrived, but the caller (an iterative solver using this one as its
+  /// preconditioner) keeps the current factorisation: only cheap updates belong here (a warped
+  /// preconditioner follows the rotations). The default keeps everything as it is.
+  virtual void followSystem(const LinearSystem& /*system*/) {}
   /// Solves with the current operator; may be called many times per setSystem().
   /// Returns false and reports an error if it could not.
   virtual bool solve(const Eigen::VectorXd& b, Eigen::VectorXd& x) = 0;

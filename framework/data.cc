@@ -49,6 +49,11 @@ std::optional<std::string> positiveInteger(const int& v) {
   return "expected a positive integer";
 }
 
+std::optional<std::string> nonNegativeInteger(const int& v) {
+  if (v >= 0) return std::nullopt;
+  return "expected an integer >= 0";
+}
+
 std::optional<std::string> positiveIndex(const Index& v) {
   if (v > 0) return std::nullopt;
   return "expected a positive integer";

@@ -178,6 +178,7 @@ std::optional<std::string> nonNegativeNumber(const double& v);
 /// Poisson's ratio of a stable isotropic solid: -1 < nu < 0.5.
 std::optional<std::string> poissonRatio(const double& v);
 std::optional<std::string> positiveInteger(const int& v);
+std::optional<std::string> nonNegativeInteger(const int& v);
 std::optional<std::string> positiveIndex(const Index& v);
 std::optional<std::string> nonNegativeNumbers(const std::vector<double>& v);
 std::optional<std::string> positiveNumbers(const std::vector<double>& v);

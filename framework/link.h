@@ -1,6 +1,7 @@
 #pragma once
 
 #include <string>
+#include <type_traits>
 
 namespace haystack {
 
@@ -71,5 +72,10 @@ class Link : public BaseLink {
 
 template <class T>
 haystack::Component* haystack::Link<T>::target() const {
-  return target_;
+  // T may be an interface that components implement beside Component.
+  if constexpr (std::is_base_of_v<haystack::Component, T>) {
+    return target_;
+  } else {
+    return dynamic_cast<haystack::Component*>(target_);
+  }
 }

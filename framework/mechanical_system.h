@@ -113,6 +113,9 @@ class ProjectedMBKSystem : public LinearSystem {
   Index size() const override { return system_.numDofs(); }
   void multiply(const Eigen::VectorXd& x, Eigen::VectorXd& y) const override;
   void assemble(Eigen::SparseMatrix<double>& out) const override;
+  long stateOffset(const BaseMechanicalState* state) const override {
+    return system_.offset(state);
+  }
 
  private:
   MechanicalSystem& system_;

@@ -221,6 +221,24 @@ Vec12 TetrahedronFEMForceField::exactDForce(const Element& e, const std::array<V
   return -blockApply(dq, e.k0 * d) - blockApply(rotation, e.k0 * dd);
 }
 
+void TetrahedronFEMForceField::nodeRotations(std::vector<Mat3>& out) const {
+  const std::size_t n = mstate_ ? mstate_->x().size() : 0;
+  out.assign(n, Mat3::Zero());
+  for (std::size_t t = 0; t < elements_.size(); ++t)
+    for (Index node : elements_[t].nodes) out[node] += rotations_[t];
+  for (auto& r : out) {
+    if (r.isZero()) {
+      r.setIdentity();
+      continue;
+    }
+    // The rotation nearest to the sum (polar factor of its SVD).
+    Eigen::JacobiSVD<Mat3> svd(r, Eigen::ComputeFullU | Eigen::ComputeFullV);
+    Mat3 u = svd.matrixU();
+    if ((u * svd.matrixV().transpose()).determinant() < 0) u.col(2) *= -1;
+    r = u * svd.matrixV().transpose();
+  }
+}
+
 void TetrahedronFEMForceField::addForce() {
   auto& f = mstate_->f();
   for (std::size_t t = 0; t < elements_.size(); ++t) {

@@ -8,6 +8,7 @@
 #include <Eigen/Core>
 
 #include "framework/base_force_field.h"
+#include "framework/base_rotation_finder.h"
 #include "framework/base_topology.h"
 #include "framework/data.h"
 #include "framework/link.h"
@@ -58,7 +59,7 @@ Eigen::Matrix<double, 6, 6> isotropicElasticity(double young_modulus, double poi
 /// from the rest shape X, and R the element's rotation (identity for method small).
 /// Potential energy ½ dᵀ K0 d with d = Rᵀ x − X; f is its exact gradient for small, polar and svd
 /// (the polar rotation makes the rotation term vanish for isotropic materials), not for large.
-class TetrahedronFEMForceField : public BaseForceField {
+class TetrahedronFEMForceField : public BaseForceField, public BaseRotationFinder {
  public:
   TetrahedronFEMForceField();
   void init() override;
@@ -76,6 +77,11 @@ class TetrahedronFEMForceField : public BaseForceField {
   const Eigen::Matrix<double, 12, 12>& restStiffness(Index e) const { return elements_[e].k0; }
   /// The rotation of element e (rest to current) at the last addForce().
   const Mat3& rotation(Index e) const { return rotations_[e]; }
+
+  /// Rotation finder: each node gets the rotation nearest to the mean of its elements'
+  /// rotations (SOFA's choice), identity if it belongs to no element.
+  const BaseMechanicalState* rotatedState() const override { return mstate_.get(); }
+  void nodeRotations(std::vector<Mat3>& out) const override;
 
  private:
   struct Element {

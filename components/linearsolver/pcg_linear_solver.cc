@@ -16,7 +16,14 @@ PCGLinearSolver::PCGLinearSolver()
       update_step_(this, "update_step", 1, "1",
                    "refresh the preconditioner every this many systems (time steps)",
                    check::positiveInteger),
+      refresh_iterations_(this, "refresh_iterations", 0, "1",
+                          "also refresh the preconditioner after a solve that needed more than "
+                          "this many iterations (0: only every update_step systems)",
+                          check::nonNegativeInteger),
       build_preconditioner_(this, "build_precond", true, "", "SOFA's flag; accepted"),
+      warm_start_(this, "warmStart", false, "",
+                  "start from the previous solution instead of zero (steps of a slowly "
+                  "varying motion need fewer iterations)"),
       preconditioner_(this, "preconditioner", "linear solver",
                       "the preconditioner (default: the other linear solver of this node)") {}
 
@@ -38,7 +45,10 @@ void PCGLinearSolver::init() {
 }
 
 void PCGLinearSolver::reset() {
+  previous_.resize(0);
   systems_seen_ = 0;
+  since_refresh_ = 0;
+  refresh_next_ = false;
   refreshes_ = 0;
   last_iterations_ = 0;
   last_ratio_ = 0;
@@ -46,11 +56,19 @@ void PCGLinearSolver::reset() {
 
 void PCGLinearSolver::setSystem(const LinearSystem& system) {
   system_ = &system;
-  if (*use_preconditioner_ && preconditioner_ && systems_seen_ % *update_step_ == 0) {
-    ScopedTiming t(node()->timing(), "pcg: preconditioner refresh");
-    preconditioner_->setSystem(system);
-    ++refreshes_;
+  if (*use_preconditioner_ && preconditioner_) {
+    if (systems_seen_ == 0 || since_refresh_ >= *update_step_ || refresh_next_) {
+      ScopedTiming t(node()->timing(), "pcg: preconditioner refresh");
+      preconditioner_->setSystem(system);
+      ++refreshes_;
+      since_refresh_ = 0;
+      refresh_next_ = false;
+    } else {
+      ScopedTiming t(node()->timing(), "pcg: preconditioner follows");
+      preconditioner_->followSystem(system);
+    }
   }
+  ++since_refresh_;
   ++systems_seen_;
 }
 
@@ -64,12 +82,28 @@ bool PCGLinearSolver::solve(const Eigen::VectorXd& b, Eigen::VectorXd& x) {
     ScopedTiming t(node()->timing(), "pcg: preconditioner solves");
     return preconditioner_->solve(in, out);
   };
-  x.setZero(b.size());
+  const bool warm = *warm_start_ && previous_.size() == b.size();
+  if (warm) {
+    x = previous_;
+  } else {
+    x.setZero(b.size());
+  }
   const double norm_b = b.norm();
   last_iterations_ = 0;
   last_ratio_ = 0;
-  if (norm_b == 0) return true;
-  r_ = b;
+  if (norm_b == 0) {
+    x.setZero(b.size());
+    previous_ = x;
+    return true;
+  }
+  if (warm) {
+    system_->multiply(x, q_);
+    r_ = b - q_;
+    last_ratio_ = r_.norm() / norm_b;
+    if (last_ratio_ <= *tolerance_) return true;
+  } else {
+    r_ = b;
+  }
   if (!apply_preconditioner(r_, z_)) return false;
   p_ = z_;
   double rz = r_.dot(z_);
@@ -91,6 +125,8 @@ bool PCGLinearSolver::solve(const Eigen::VectorXd& b, Eigen::VectorXd& x) {
     p_ = z_ + (rz_next / rz) * p_;
     rz = rz_next;
   }
+  if (*warm_start_) previous_ = x;
+  if (*refresh_iterations_ > 0 && last_iterations_ > *refresh_iterations_) refresh_next_ = true;
   return true;
 }
 

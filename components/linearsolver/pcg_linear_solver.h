@@ -12,7 +12,8 @@ namespace haystack::components {
 
 /// Preconditioned conjugate gradient (SOFA's PCGLinearSolver): products with the operator are
 /// matrix-free, and the preconditioner is another linear solver (typically a SparseLDLSolver)
-/// whose factorisation is refreshed only every `update_step` systems. Between refreshes the old
+/// whose factorisation is refreshed only every `update_step` systems, and also after a solve that
+/// needed more than `refresh_iterations` iterations (when set). Between refreshes the old
 /// factorisation of a slowly changing matrix (a corotational organ) stays an excellent
 /// preconditioner, so a few iterations reach the tolerance without paying a factorisation per step.
 /// Stops when |r|/|b| ≤ tolerance or after `iterations`; lastResidualRatio() says where it stopped.
@@ -35,14 +36,19 @@ class PCGLinearSolver : public BaseLinearSolver {
   Data<double> tolerance_;
   Data<bool> use_preconditioner_;
   Data<int> update_step_;
+  Data<int> refresh_iterations_;
   Data<bool> build_preconditioner_;
+  Data<bool> warm_start_;
   Link<BaseLinearSolver> preconditioner_;
   const LinearSystem* system_ = nullptr;
   long systems_seen_ = 0;
+  long since_refresh_ = 0;
+  bool refresh_next_ = false;  // the last solve took more than refresh_iterations
   int refreshes_ = 0;
   int last_iterations_ = 0;
   double last_ratio_ = 0;
   Eigen::VectorXd r_, z_, p_, q_;
+  Eigen::VectorXd previous_;  // the last solution, for warmStart
 };
 
 }  // namespace haystack::components

@@ -60,6 +60,29 @@ TEST_F(PcgLinearSolverTest, MatchesTheDirectSolverWithAnOccasionalFactorisation)
   EXPECT_LT(difference, 1e-6 * motion);
 }
 
+TEST_F(PcgLinearSolverTest, RefreshesAfterASolveThatTookTooManyIterations) {
+  auto pcg = sagging(
+      "<PCGLinearSolver name=\"pcg\" iterations=\"100\" tolerance=\"1e-9\" "
+      "update_step=\"1000\" refresh_iterations=\"4\" preconditioner=\"@ldl\"/>"
+      "<SparseLDLSolver name=\"ldl\"/>");
+  auto* solver = dynamic_cast<components::PCGLinearSolver*>(pcg->root().findComponent("/body/pcg"));
+  ASSERT_NE(solver, nullptr);
+  int expected_refreshes = 1;  // the first system
+  bool refresh_next = false;
+  for (int step = 0; step < 30; ++step) {
+    pcg->step();
+    if (step > 0 && refresh_next) ++expected_refreshes;
+    EXPECT_EQ(solver->preconditionerRefreshes(), expected_refreshes) << "step " << step;
+    // Right after a refresh the factor is exact: one iteration.
+    if (step == 0 || refresh_next) {
+      EXPECT_EQ(solver->lastIterations(), 1) << "step " << step;
+    }
+    refresh_next = solver->lastIterations() > 4;
+  }
+  EXPECT_GT(expected_refreshes, 2) << "the beam's fall makes the factor stale now and then";
+  EXPECT_LT(expected_refreshes, 20) << "but not at every step";
+}
+
 TEST_F(PcgLinearSolverTest, NeedsAPreconditionerOrSaysSo) {
   const std::string error = loadError(
       "<Node name=\"root\"><EulerImplicitSolver/>\n<PCGLinearSolver name=\"pcg\"/>"

@@ -29,9 +29,17 @@ struct SolverSetup {
 
 const SolverSetup kSolvers[] = {
     {"SparseLDL every step", "<SparseLDLSolver name=\"solver\"/>"},
-    {"PCG, factor every 10 steps",
-     "<PCGLinearSolver name=\"solver\" iterations=\"200\" tolerance=\"1e-6\" update_step=\"10\" "
+    {"PCG, LDL every 10 steps",
+     "<PCGLinearSolver name=\"solver\" iterations=\"200\" tolerance=\"1e-3\" update_step=\"10\" "
      "preconditioner=\"@ldl\"/><SparseLDLSolver name=\"ldl\"/>"},
+    {"PCG, warped LDL once",
+     "<PCGLinearSolver name=\"solver\" iterations=\"200\" tolerance=\"1e-3\" "
+     "update_step=\"1000000\" preconditioner=\"@warp\"/><WarpPreconditioner name=\"warp\"/>"
+     "<SparseLDLSolver name=\"ldl\"/>"},
+    {"PCG, warped LDL if > 10 it.",
+     "<PCGLinearSolver name=\"solver\" iterations=\"200\" tolerance=\"1e-3\" "
+     "update_step=\"1000000\" refresh_iterations=\"10\" preconditioner=\"@warp\"/>"
+     "<WarpPreconditioner name=\"warp\"/><SparseLDLSolver name=\"ldl\"/>"},
 };
 
 /// A structured box of nx x ny x nz cubes, 6 tetrahedra each, as MeshTopology attributes.
@@ -70,15 +78,27 @@ Box makeBox(int nx, int ny, int nz, double size) {
   return box;
 }
 
+/// N: the force of the pressed case, chosen so the liver moves by about the 25 mm the paper
+/// reports for its tumours.
+constexpr double kPressForce = 0.5;
+
+/// What loads a body in a benchmark case.
+enum class Load {
+  kSag,    // gravity, from rest: the worst case for a reused factorisation
+  kPress,  // no gravity, 1.5 N pressed on a patch of the surface: what an insertion does
+};
+
 std::string bodyScene(const std::string& topology_xml, const std::string& fixed_xml,
-                      const char* method, double young, const char* solver) {
+                      const std::string& load_xml, Load load, const char* method, double young,
+                      const char* solver) {
   std::ostringstream xml;
-  xml << "<Node name=\"root\" dt=\"0.01\" gravity=\"0 -9.81 0\"><Node name=\"body\">"
+  xml << "<Node name=\"root\" dt=\"0.01\" gravity=\""
+      << (load == Load::kSag ? "0 -9.81 0" : "0 0 0") << "\"><Node name=\"body\">"
       << "<EulerImplicitSolver rayleighMass=\"0.1\" rayleighStiffness=\"0.1\"/>" << solver
       << topology_xml << "<MechanicalObject name=\"dofs\"/>"
       << "<MeshMatrixMass massDensity=\"1000\" lumping=\"1\"/>" << fixed_xml
-      << "<TetrahedronFEMForceField method=\"" << method << "\" youngModulus=\"" << young
-      << "\" poissonRatio=\"0.45\"/></Node></Node>";
+      << (load == Load::kPress ? load_xml : "") << "<TetrahedronFEMForceField method=\"" << method
+      << "\" youngModulus=\"" << young << "\" poissonRatio=\"0.45\"/></Node></Node>";
   return xml.str();
 }
 
@@ -86,10 +106,14 @@ struct Result {
   double ms_per_step = 0;
   std::map<std::string, TimingStats::Entry> phases;
   std::size_t dofs = 0;
+  std::vector<Vec3> final_positions;
+  double max_displacement = 0;  // m, from the initial positions
 };
 
 Result runSteps(const std::string& xml, int steps) {
   auto scene = instantiateScene(parseSceneText(xml, "bench"), components::defaultFactory());
+  auto* dofs = dynamic_cast<BaseMechanicalState*>(scene->root().findComponent("body/dofs"));
+  const std::vector<Vec3> initial = dofs ? dofs->points() : std::vector<Vec3>{};
   scene->step();  // first step: symbolic analysis, allocations
   scene->timing().clear();
   const auto start = Clock::now();
@@ -100,13 +124,28 @@ Result runSteps(const std::string& xml, int steps) {
   scene->root().forEachComponent([&](Component& c) {
     if (auto* s = dynamic_cast<BaseMechanicalState*>(&c)) r.dofs += s->numDofs();
   });
+  if (dofs) {
+    r.final_positions = dofs->points();
+    for (std::size_t i = 0; i < initial.size(); ++i)
+      r.max_displacement = std::max(r.max_displacement, (r.final_positions[i] - initial[i]).norm());
+  }
   return r;
+}
+
+double maxDistance(const std::vector<Vec3>& a, const std::vector<Vec3>& b) {
+  double d = 0;
+  for (std::size_t i = 0; i < a.size() && i < b.size(); ++i) d = std::max(d, (a[i] - b[i]).norm());
+  return d;
 }
 
 void printPhases(const Result& r, int steps) {
   for (const auto& [phase, entry] : r.phases)
     std::printf("      %-36s %9.3f ms/step  (%ld calls)\n", phase.c_str(),
                 entry.seconds * 1e3 / steps, entry.calls);
+  const auto products = r.phases.find("pcg: operator products");
+  if (products != r.phases.end())
+    std::printf("      %-36s %9.1f per step\n", "PCG iterations",
+                static_cast<double>(products->second.calls) / steps);
 }
 
 struct BenchCommand : Command {
@@ -116,7 +155,11 @@ struct BenchCommand : Command {
   bool table = true;
 
   int run() override {
-    std::printf("haystack bench fem: %d implicit steps of 0.01 s after one warm-up step\n", steps);
+    std::printf(
+        "haystack bench fem: %d implicit steps of 0.01 s after one warm-up step\n"
+        "  PCG stops at |r|/|b| <= 1e-3; 'vs LDL' is the largest node distance from the\n"
+        "  SparseLDL run after the same steps.\n",
+        steps);
     struct Mesh {
       const char* label;
       const char* file;
@@ -128,6 +171,14 @@ struct BenchCommand : Command {
         {"liver (corotational, E = 1 kPa)", "liver.msh", "large", 1000, -0.085},
         {"abdominal wall (linear, E = 5 kPa)", "abdominal_wall.msh", "small", 5000, -0.10},
     };
+    struct Case {
+      Load load;
+      const char* label;
+    };
+    const Case cases[] = {
+        {Load::kPress, "pressed: 0.5 N on a 15 mm patch of the surface, no gravity"},
+        {Load::kSag, "sagging under gravity from rest, held at one end (worst case)"},
+    };
     for (const auto& m : meshes) {
       const std::string path = mesh_dir + "/" + m.file;
       if (!std::filesystem::exists(path)) {
@@ -137,17 +188,30 @@ struct BenchCommand : Command {
       const std::string topology =
           "<MeshGmshLoader name=\"loader\" filename=\"" + path +
           "\"/><TetrahedronSetTopologyContainer name=\"topology\" src=\"@loader\"/>";
-      // Fixed nodes from a box, so the benchmark needs no engine: found once from the mesh.
-      const std::string fixed = fixedNodes(topology, m.fixed_below_x);
+      // Fixed and loaded nodes from the mesh, so the benchmark needs no engine.
+      std::string fixed, load;
+      regions(topology, m.fixed_below_x, fixed, load);
       std::printf("\n  %s: %s\n", m.label, path.c_str());
-      for (const auto& s : kSolvers) {
-        try {
-          const Result r = runSteps(bodyScene(topology, fixed, m.method, m.young, s.xml), steps);
-          std::printf("    %-28s %9.2f ms/step  (%zu DoFs)\n", s.name, r.ms_per_step, r.dofs);
-          printPhases(r, steps);
-        } catch (const InputError& e) {
-          std::fprintf(stderr, "%s", e.what());
-          return 1;
+      for (const auto& c : cases) {
+        std::printf("   %s\n", c.label);
+        std::vector<Vec3> reference;
+        for (const auto& s : kSolvers) {
+          try {
+            const Result r =
+                runSteps(bodyScene(topology, fixed, load, c.load, m.method, m.young, s.xml), steps);
+            std::printf("    %-28s %9.2f ms/step  (%zu DoFs, moved up to %.1f mm", s.name,
+                        r.ms_per_step, r.dofs, r.max_displacement * 1e3);
+            if (reference.empty()) {
+              reference = r.final_positions;
+              std::printf(")\n");
+            } else {
+              std::printf(", vs LDL %.2g mm)\n", maxDistance(reference, r.final_positions) * 1e3);
+            }
+            printPhases(r, steps);
+          } catch (const InputError& e) {
+            std::fprintf(stderr, "%s", e.what());
+            return 1;
+          }
         }
       }
     }
@@ -155,17 +219,46 @@ struct BenchCommand : Command {
     return 0;
   }
 
-  std::string fixedNodes(const std::string& topology, double below_x) {
+  /// A FixedConstraint on the nodes with x < below_x, and a ConstantForceField of kPressForce
+  /// on the nodes within 15 mm of the surface point at the middle of the body's thinnest side,
+  /// pushing inwards.
+  void regions(const std::string& topology, double below_x, std::string& fixed, std::string& load) {
     auto scene = instantiateScene(parseSceneText("<Node name=\"root\">" + topology +
                                                      "<MechanicalObject name=\"dofs\"/></Node>",
                                                  "bench"),
                                   components::defaultFactory());
     auto* dofs = dynamic_cast<BaseMechanicalState*>(scene->root().findComponent("dofs"));
-    std::ostringstream indices;
     const auto points = dofs->points();
-    for (std::size_t i = 0; i < points.size(); ++i)
-      if (points[i].x() < below_x) indices << i << ' ';
-    return "<FixedConstraint indices=\"" + indices.str() + "\"/>";
+    Vec3 low = points.front(), high = points.front();
+    for (const auto& p : points) {
+      low = low.cwiseMin(p);
+      high = high.cwiseMax(p);
+    }
+    int axis = 0;
+    (high - low).minCoeff(&axis);
+    const Vec3 center = (low + high) / 2;
+    std::size_t top = 0;
+    double top_height = -1e300;
+    for (std::size_t i = 0; i < points.size(); ++i) {
+      Vec3 off = points[i] - center;
+      off[axis] = 0;
+      if (off.norm() < 0.02 && points[i][axis] > top_height) {
+        top = i;
+        top_height = points[i][axis];
+      }
+    }
+    std::ostringstream fixed_indices, loaded_indices;
+    for (std::size_t i = 0; i < points.size(); ++i) {
+      if (points[i].x() < below_x) fixed_indices << i << ' ';
+      if ((points[i] - points[top]).norm() < 0.015) loaded_indices << i << ' ';
+    }
+    Vec3 force = Vec3::Zero();
+    force[axis] = -kPressForce;
+    std::ostringstream total;
+    total << force.x() << ' ' << force.y() << ' ' << force.z();
+    fixed = "<FixedConstraint indices=\"" + fixed_indices.str() + "\"/>";
+    load = "<ConstantForceField indices=\"" + loaded_indices.str() + "\" totalForce=\"" +
+           total.str() + "\"/>";
   }
 
   void printScalingTable() {
@@ -185,8 +278,9 @@ struct BenchCommand : Command {
       counts.push_back(static_cast<double>(box.count));
       std::printf("    %10zu %8d", box.count, 3 * (2 * n + 1) * (n + 1) * (n + 1));
       for (std::size_t s = 0; s < std::size(kSolvers); ++s) {
-        const Result r = runSteps(bodyScene(topology, fixed, "large", 1000, kSolvers[s].xml),
-                                  std::max(3, steps / 4));
+        const Result r =
+            runSteps(bodyScene(topology, fixed, "", Load::kSag, "large", 1000, kSolvers[s].xml),
+                     std::max(3, steps / 4));
         times[s].push_back(r.ms_per_step);
         std::printf(" %28.2f", r.ms_per_step);
       }
