@@ -14,9 +14,10 @@ PACKAGES=(
   libeigen3-dev libsuitesparse-dev libtinyxml2-dev libassimp-dev liburdfdom-dev
   liblcm-dev liblcm-bin libglib2.0-dev libgtest-dev libgmock-dev
   libcli11-dev nlohmann-json3-dev libgmsh-dev
-  # CHOLMOD's BLAS: OpenBLAS, single-threaded (2.5x faster factorisations than the reference
-  # BLAS; its threaded build spins when parallel simulations share the cores).
-  libopenblas0-serial
+  # CHOLMOD's BLAS: OpenBLAS (2.5x faster factorisations than the reference BLAS), the threaded
+  # build: it is safe to call from parallel scene instances (Debian's serial build is not);
+  # SparseLDLSolver sets it to one thread per call.
+  libopenblas0-pthread
 )
 
 install_missing() {

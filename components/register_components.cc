@@ -15,6 +15,8 @@ void registerAllComponents(Factory& factory) {
   registerIoComponents(factory);
   registerEngineComponents(factory);
   registerMappingComponents(factory);
+  registerConstraintCorrectionComponents(factory);
+  registerConstraintComponents(factory);
   registerSofaCompatibility(factory);
   factory.addTemplateAlias("Vec3", "Vec3d");
   factory.addTemplateAlias("Rigid3", "Rigid3d");

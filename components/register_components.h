@@ -17,6 +17,8 @@ void registerAnimationLoopComponents(Factory& factory);
 void registerIoComponents(Factory& factory);
 void registerEngineComponents(Factory& factory);
 void registerMappingComponents(Factory& factory);
+void registerConstraintCorrectionComponents(Factory& factory);
+void registerConstraintComponents(Factory& factory);
 /// SOFA's visual and GUI components, and its stateless topology helpers: accepted and ignored.
 void registerSofaCompatibility(Factory& factory);
 

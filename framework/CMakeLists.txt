@@ -1,5 +1,7 @@
 add_library(haystack_framework STATIC
+  base_linear_solver.cc
   component.cc
+  constraint_set.cc
   data.cc
   data_owner.cc
   data_traits.cc

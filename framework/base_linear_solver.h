@@ -37,6 +37,14 @@ class BaseLinearSolver : public Component {
   virtual bool solve(const Eigen::VectorXd& b, Eigen::VectorXd& x) = 0;
   /// Iterations and residual of the last solve, for logs and benchmarks.
   virtual std::string lastSolveSummary() const { return ""; }
+
+  /// W += factor · J A⁻¹ Jᵀ for the current operator, J with few rows (constraint rows). The
+  /// default solves once per row; a direct solver does sparse triangular solves instead.
+  virtual bool addJMInvJt(const Eigen::SparseMatrix<double, Eigen::RowMajor>& j, double factor,
+                          Eigen::MatrixXd& w);
+  /// The solver whose A⁻¹ the constraint corrections use, both for W and for the corrective
+  /// motion, so the two agree: itself, or for an iterative solver its preconditioner.
+  virtual BaseLinearSolver* complianceSolver() { return this; }
 };
 
 }  // namespace haystack

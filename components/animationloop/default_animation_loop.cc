@@ -5,20 +5,16 @@
 
 namespace haystack::components {
 
-namespace {
-
-void solveActive(Node& node, double dt) {
+void DefaultAnimationLoop::integrateActive(Node& node, double dt) {
   if (!node.isActive()) return;
   for (auto* solver : node.getAll<BaseOdeSolver>()) solver->solve(dt);
-  for (const auto& child : node.children()) solveActive(*child, dt);
+  for (const auto& child : node.children()) integrateActive(*child, dt);
 }
-
-}  // namespace
 
 void DefaultAnimationLoop::step(Node& root, double dt) {
   const double t = root.time();
   root.forEachComponent([&](Component& c) { c.onBeginStep(t, dt); });
-  solveActive(root, dt);
+  integrateActive(root, dt);
   root.setTime(t + dt);
   root.forEachComponent([&](Component& c) { c.onEndStep(t + dt, dt); });
 }

@@ -9,6 +9,8 @@ namespace haystack::components {
 class DefaultAnimationLoop : public BaseAnimationLoop {
  public:
   void step(Node& root, double dt) override;
+  /// Every ODE solver of the active part of the subtree integrates its objects, parents first.
+  static void integrateActive(Node& node, double dt);
 };
 
 }  // namespace haystack::components

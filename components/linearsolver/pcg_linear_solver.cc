@@ -130,6 +130,11 @@ bool PCGLinearSolver::solve(const Eigen::VectorXd& b, Eigen::VectorXd& x) {
   return true;
 }
 
+BaseLinearSolver* PCGLinearSolver::complianceSolver() {
+  if (*use_preconditioner_ && preconditioner_) return preconditioner_->complianceSolver();
+  return this;
+}
+
 std::string PCGLinearSolver::lastSolveSummary() const {
   return "PCG: " + std::to_string(last_iterations_) +
          " iterations, |r|/|b| = " + std::to_string(last_ratio_) + ", " +

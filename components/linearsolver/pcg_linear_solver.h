@@ -25,6 +25,9 @@ class PCGLinearSolver : public BaseLinearSolver {
   void setSystem(const LinearSystem& system) override;
   bool solve(const Eigen::VectorXd& b, Eigen::VectorXd& x) override;
   std::string lastSolveSummary() const override;
+  /// Constraint corrections use the preconditioner's A⁻¹ (SOFA's choice with a PCG): W and the
+  /// corrective motion from one factorisation, consistent with each other.
+  BaseLinearSolver* complianceSolver() override;
 
   int lastIterations() const { return last_iterations_; }
   double lastResidualRatio() const { return last_ratio_; }

@@ -2,17 +2,38 @@
 
 #include <cholmod.h>
 
+#include <dlfcn.h>
+
 #include <cstring>
+#include <mutex>
 
 #include "framework/node.h"
 #include "framework/timing.h"
 
 namespace haystack::components {
 
+namespace {
+
+// CHOLMOD's dense kernels go to the system BLAS. With OpenBLAS (threaded build, which is safe
+// to call from several threads at once, unlike Debian's serial one), one BLAS thread per call:
+// scene instances run in parallel on their own threads, and OpenBLAS's worker threads spin and
+// wait when the other core is busy. Looked up at run time, so any BLAS links.
+void useOneBlasThreadPerCall() {
+  static std::once_flag once;
+  std::call_once(once, [] {
+    using SetThreads = void (*)(int);
+    if (auto* set = reinterpret_cast<SetThreads>(dlsym(RTLD_DEFAULT, "openblas_set_num_threads")))
+      set(1);
+  });
+}
+
+}  // namespace
+
 struct SparseLDLSolver::Cholmod {
   cholmod_common common;
   cholmod_factor* factor = nullptr;
   Cholmod() {
+    useOneBlasThreadPerCall();
     cholmod_start(&common);
     common.print = 0;  // errors are reported through the component, not printed by CHOLMOD
     common.error_handler = nullptr;
@@ -147,6 +168,50 @@ bool SparseLDLSolver::solve(const Eigen::VectorXd& b, Eigen::VectorXd& x) {
   x = Eigen::Map<const Eigen::VectorXd>(static_cast<const double*>(solution->x), b.size());
   cholmod_free_dense(&solution, &c);
   return true;
+}
+
+bool SparseLDLSolver::addJMInvJt(const Eigen::SparseMatrix<double, Eigen::RowMajor>& j,
+                                 double factor, Eigen::MatrixXd& w) {
+  if (!ready_) return false;
+  ScopedTiming t(node()->timing(), "sparse LDL: J A^-1 J^T");
+  auto& c = cholmod_->common;
+  Eigen::SparseMatrix<double> jt = j.transpose();  // n x rows, column-major
+  jt.makeCompressed();
+  cholmod_sparse b{};
+  b.nrow = static_cast<size_t>(jt.rows());
+  b.ncol = static_cast<size_t>(jt.cols());
+  b.nzmax = static_cast<size_t>(jt.nonZeros());
+  b.p = jt.outerIndexPtr();
+  b.i = jt.innerIndexPtr();
+  b.x = jt.valuePtr();
+  b.stype = 0;
+  b.itype = CHOLMOD_INT;
+  b.xtype = CHOLMOD_REAL;
+  b.dtype = CHOLMOD_DOUBLE;
+  b.sorted = 1;
+  b.packed = 1;
+  cholmod_sparse* pb = cholmod_spsolve(CHOLMOD_P, cholmod_->factor, &b, &c);
+  cholmod_sparse* y = pb ? cholmod_spsolve(CHOLMOD_L, cholmod_->factor, pb, &c) : nullptr;
+  cholmod_sparse* z = y ? cholmod_spsolve(CHOLMOD_D, cholmod_->factor, y, &c) : nullptr;
+  const bool ok = z != nullptr;
+  if (ok) {
+    auto view = [](cholmod_sparse* m) {
+      return Eigen::Map<const Eigen::SparseMatrix<double>>(
+          static_cast<int>(m->nrow), static_cast<int>(m->ncol),
+          static_cast<int>(static_cast<int*>(m->p)[m->ncol]), static_cast<int*>(m->p),
+          static_cast<int*>(m->i), static_cast<double*>(m->x));
+    };
+    const Eigen::SparseMatrix<double> yz =
+        Eigen::SparseMatrix<double>(view(y).transpose()) * view(z);
+    w += factor * Eigen::MatrixXd(yz);
+  } else {
+    error("CHOLMOD could not solve for the constraint rows (status " + std::to_string(c.status) +
+          ")");
+  }
+  if (pb) cholmod_free_sparse(&pb, &c);
+  if (y) cholmod_free_sparse(&y, &c);
+  if (z) cholmod_free_sparse(&z, &c);
+  return ok;
 }
 
 double SparseLDLSolver::factorNonZeros() const { return cholmod_->common.lnz; }

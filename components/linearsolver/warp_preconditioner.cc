@@ -94,6 +94,31 @@ bool WarpPreconditioner::solve(const Eigen::VectorXd& b, Eigen::VectorXd& x) {
   return true;
 }
 
+bool WarpPreconditioner::addJMInvJt(const Eigen::SparseMatrix<double, Eigen::RowMajor>& j,
+                                    double factor, Eigen::MatrixXd& w) {
+  if (!inner_) return false;
+  if (offset_ < 0) return inner_->addJMInvJt(j, factor, w);
+  // (J Q)(r, 3n + k) = Σ_c J(r, 3n + c) Q_n(c, k) on the rotated state's DoFs.
+  std::vector<Eigen::Triplet<double>> turned;
+  const long end = offset_ + 3 * static_cast<long>(since_factor_.size());
+  for (int r = 0; r < j.outerSize(); ++r)
+    for (Eigen::SparseMatrix<double, Eigen::RowMajor>::InnerIterator it(j, r); it; ++it) {
+      const long col = it.col();
+      if (col < offset_ || col >= end) {
+        turned.emplace_back(r, it.col(), it.value());
+        continue;
+      }
+      const long n = (col - offset_) / 3;
+      const int c = static_cast<int>((col - offset_) % 3);
+      const Mat3& q = since_factor_[static_cast<std::size_t>(n)];
+      for (int k = 0; k < 3; ++k)
+        turned.emplace_back(r, static_cast<int>(offset_ + 3 * n + k), it.value() * q(c, k));
+    }
+  Eigen::SparseMatrix<double, Eigen::RowMajor> jq(j.rows(), j.cols());
+  jq.setFromTriplets(turned.begin(), turned.end());
+  return inner_->addJMInvJt(jq, factor, w);
+}
+
 std::string WarpPreconditioner::lastSolveSummary() const {
   return "Warp: " + std::to_string(refactorizations_) + " refactorisations in " +
          std::to_string(systems_seen_) + " systems" +

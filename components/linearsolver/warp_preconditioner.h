@@ -28,6 +28,9 @@ class WarpPreconditioner : public BaseLinearSolver {
   void followSystem(const LinearSystem& system) override;
   bool solve(const Eigen::VectorXd& b, Eigen::VectorXd& x) override;
   std::string lastSolveSummary() const override;
+  /// J Q A_f⁻¹ Qᵀ Jᵀ: J's rows turned by the node rotations, then the inner solver's.
+  bool addJMInvJt(const Eigen::SparseMatrix<double, Eigen::RowMajor>& j, double factor,
+                  Eigen::MatrixXd& w) override;
 
   /// How many times the inner solver factorised since init.
   int refactorizations() const { return refactorizations_; }

@@ -29,6 +29,7 @@ void EulerImplicitSolver::init() {
 void EulerImplicitSolver::bwdInit() { system_.build(*node()); }
 
 void EulerImplicitSolver::solve(double h) {
+  last_dt_ = h;
   if (system_.numDofs() == 0) return;
   const double rm = *rayleigh_mass_;
   const double rs = *rayleigh_stiffness_;

@@ -23,7 +23,11 @@ class EulerImplicitSolver : public BaseOdeSolver {
   void bwdInit() override;
   void solve(double dt) override;
 
-  MechanicalSystem& system() { return system_; }
+  MechanicalSystem* system() override { return &system_; }
+  BaseLinearSolver* linearSolver() override { return linear_solver_.get(); }
+  /// Backward Euler: b = h (f + ...), x ← x + h v.
+  double velocityFactor() const override { return last_dt_; }
+  double positionFactor() const override { return last_dt_; }
 
  private:
   Data<double> rayleigh_stiffness_;
@@ -31,6 +35,7 @@ class EulerImplicitSolver : public BaseOdeSolver {
   Data<double> vdamping_;
   Link<BaseLinearSolver> linear_solver_;
   MechanicalSystem system_;
+  double last_dt_ = 0;  // s
   Eigen::VectorXd f_, v_, b_, tmp_, dv_;
 };
 

@@ -1,0 +1,94 @@
+#include "components/animationloop/free_motion_animation_loop.h"
+
+#include "components/animationloop/default_animation_loop.h"
+#include "framework/node.h"
+#include "framework/timing.h"
+
+namespace haystack::components {
+
+namespace {
+
+template <class T>
+void collectActive(Node& node, std::vector<T*>& out) {
+  if (!node.isActive()) return;
+  for (auto* c : node.getAll<T>()) out.push_back(c);
+  for (const auto& child : node.children()) collectActive(*child, out);
+}
+
+}  // namespace
+
+FreeMotionAnimationLoop::FreeMotionAnimationLoop()
+    : constraint_solver_(this, "constraintSolver", "constraint solver",
+                         "the solver of the constraint forces (default: the one in this node)") {}
+
+void FreeMotionAnimationLoop::init() {
+  if (!constraint_solver_) constraint_solver_.set(node()->get<BaseConstraintSolver>());
+  if (!constraint_solver_)
+    error("no constraint solver in this node (add a GenericConstraintSolver)");
+}
+
+void FreeMotionAnimationLoop::step(Node& root, double dt) {
+  const double t = root.time();
+  TimingStats& timing = root.timing();
+  root.forEachComponent([&](Component& c) { c.onBeginStep(t, dt); });
+  {
+    ScopedTiming s(timing, "free motion");
+    DefaultAnimationLoop::integrateActive(root, dt);
+  }
+  std::vector<BaseConstraint*> constraints;
+  collectActive(root, constraints);
+  std::vector<Index> first_rows;
+  set_.clear();
+  {
+    ScopedTiming s(timing, "constraints: build");
+    for (auto* c : constraints) {
+      first_rows.push_back(set_.numRows());
+      c->buildConstraints(set_);
+    }
+  }
+  const Index rows = set_.numRows();
+  lambda_.setZero(rows);
+  w_.setZero(rows, rows);
+  if (rows > 0 && constraint_solver_) {
+    std::vector<BaseConstraintCorrection*> corrections;
+    collectActive(root, corrections);
+    std::vector<std::pair<BaseConstraintCorrection*, ConstraintJacobian>> responders;
+    for (auto* state : set_.states()) {
+      BaseConstraintCorrection* found = nullptr;
+      for (auto* c : corrections)
+        if (c->state() == state) found = c;
+      if (!found) {
+        error("constraint rows act on " + state->describe() +
+              ", which has no constraint correction (add a LinearSolverConstraintCorrection "
+              "beside it)");
+        continue;
+      }
+      responders.emplace_back(found, set_.jacobian(state));
+    }
+    {
+      ScopedTiming s(timing, "constraints: compliance W");
+      for (auto& [correction, h] : responders) correction->addCompliance(h, w_);
+    }
+    lambda_ = set_.initialGuess();
+    bool solved = false;
+    {
+      ScopedTiming s(timing, "constraints: solve");
+      solved = constraint_solver_->solveConstraints(w_, set_, lambda_);
+    }
+    if (solved) {
+      ScopedTiming s(timing, "constraints: correction");
+      for (auto& [correction, h] : responders) correction->applyCorrection(h, lambda_);
+    } else {
+      lambda_.setZero(rows);
+    }
+  }
+  for (std::size_t i = 0; i < constraints.size(); ++i) {
+    const Index first = first_rows[i];
+    const Index end = i + 1 < constraints.size() ? first_rows[i + 1] : rows;
+    constraints[i]->storeLambda(first, lambda_.segment(first, end - first));
+  }
+  root.setTime(t + dt);
+  root.forEachComponent([&](Component& c) { c.onEndStep(t + dt, dt); });
+}
+
+}  // namespace haystack::components

@@ -1,0 +1,41 @@
+#pragma once
+
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "framework/base_animation_loop.h"
+#include "framework/base_constraint.h"
+#include "framework/base_constraint_correction.h"
+#include "framework/base_constraint_solver.h"
+#include "framework/constraint_set.h"
+#include "framework/link.h"
+
+namespace haystack::components {
+
+/// One step with Lagrangian constraints (SOFA's FreeMotionAnimationLoop; paper Eq. 10–14):
+/// (1) every ODE solver integrates its objects without constraint forces (the free motion);
+/// (2) the constraints add their rows at the free positions: Jacobians H, free violations,
+///     laws; each constrained object's constraint correction adds its compliance to
+///     W = Σ H C Hᵀ;
+/// (3) the constraint solver finds the forces λ;
+/// (4) each constrained object moves by its response to Hᵀ λ, and the constraints are told λ.
+class FreeMotionAnimationLoop : public BaseAnimationLoop {
+ public:
+  FreeMotionAnimationLoop();
+  void init() override;
+  void step(Node& root, double dt) override;
+
+  /// The last step's constraint rows, compliance and forces (for reports and tests).
+  const ConstraintSet& lastConstraints() const { return set_; }
+  const Eigen::MatrixXd& lastCompliance() const { return w_; }
+  const Eigen::VectorXd& lastLambda() const { return lambda_; }
+
+ private:
+  Link<BaseConstraintSolver> constraint_solver_;
+  ConstraintSet set_;
+  Eigen::MatrixXd w_;
+  Eigen::VectorXd lambda_;
+};
+
+}  // namespace haystack::components

@@ -1,0 +1,22 @@
+#pragma once
+
+#include <Eigen/Core>
+
+#include "framework/base_mechanical_state.h"
+#include "framework/component.h"
+#include "framework/constraint_set.h"
+
+namespace haystack {
+
+/// How one object responds to constraint forces (SOFA's constraint corrections): its compliance
+/// seen from the constraint rows, and the corrective motion for given forces.
+class BaseConstraintCorrection : public Component {
+ public:
+  virtual BaseMechanicalState* state() const = 0;
+  /// W += H C Hᵀ (m/N): C the object's compliance over the step (positions per force).
+  virtual void addCompliance(const ConstraintJacobian& h, Eigen::MatrixXd& w) = 0;
+  /// Moves the object by its response to the forces Hᵀ λ: x += C Hᵀ λ, v accordingly.
+  virtual void applyCorrection(const ConstraintJacobian& h, const Eigen::VectorXd& lambda) = 0;
+};
+
+}  // namespace haystack

@@ -1,0 +1,18 @@
+#include "framework/base_linear_solver.h"
+
+namespace haystack {
+
+bool BaseLinearSolver::addJMInvJt(const Eigen::SparseMatrix<double, Eigen::RowMajor>& j,
+                                  double factor, Eigen::MatrixXd& w) {
+  // One solve per row: column r of A⁻¹ Jᵀ, then W(:, r) += factor · J z.
+  Eigen::VectorXd row, z;
+  for (int r = 0; r < j.rows(); ++r) {
+    row = Eigen::VectorXd(j.row(r).transpose());
+    if (row.squaredNorm() == 0) continue;
+    if (!solve(row, z)) return false;
+    w.col(r) += factor * (j * z);
+  }
+  return true;
+}
+
+}  // namespace haystack

@@ -1,0 +1,73 @@
+// Compliance in constraint space: the direct solver's sparse forward solves and the warped
+// factor give J A⁻¹ Jᵀ as one solve per row does; the corrections' W and motion agree.
+
+#include <gtest/gtest.h>
+
+#include <random>
+#include <Eigen/Eigenvalues>
+#include <sstream>
+
+#include "framework/base_linear_solver.h"
+#include "framework/base_mechanical_state.h"
+#include "tests/fem_scenes.h"
+#include "tests/test_support.h"
+
+namespace haystack {
+namespace {
+
+using testing::BoxMesh;
+
+class ConstraintComplianceTest : public testing::DiagnosticsTest {
+ protected:
+  std::unique_ptr<Scene> beam(const std::string& solvers) {
+    BoxMesh mesh(8, 2, 2, 0.16, 0.04, 0.04);
+    std::ostringstream clamped;
+    for (int j = 0; j <= 2; ++j)
+      for (int k = 0; k <= 2; ++k) clamped << mesh.node(0, j, k) << ' ';
+    std::ostringstream xml;
+    xml << "<Node name=\"root\" dt=\"0.02\" gravity=\"0 -9.81 0\"><Node name=\"body\">"
+        << "<EulerImplicitSolver rayleighMass=\"1\" rayleighStiffness=\"0.01\"/>" << solvers
+        << "<MeshTopology position=\"" << mesh.positionsText() << "\" tetrahedra=\""
+        << mesh.tetrahedraText() << "\"/><MechanicalObject name=\"dofs\"/>"
+        << "<MeshMatrixMass massDensity=\"1000\" lumping=\"1\"/><FixedConstraint indices=\""
+        << clamped.str() << "\"/><TetrahedronFEMForceField youngModulus=\"30000\" "
+        << "poissonRatio=\"0.45\"/></Node></Node>";
+    return loadText(xml.str(), "beam.scn");
+  }
+  /// A few sparse rows on random free and fixed DoFs (fixed seed).
+  static Eigen::SparseMatrix<double, Eigen::RowMajor> randomRows(int rows, int n) {
+    std::mt19937 random(7);
+    std::uniform_int_distribution<int> dof(0, n - 1);
+    std::uniform_real_distribution<double> value(-1, 1);
+    std::vector<Eigen::Triplet<double>> entries;
+    for (int r = 0; r < rows; ++r)
+      for (int k = 0; k < 6; ++k) entries.emplace_back(r, dof(random), value(random));
+    Eigen::SparseMatrix<double, Eigen::RowMajor> j(rows, n);
+    j.setFromTriplets(entries.begin(), entries.end());
+    return j;
+  }
+};
+
+TEST_F(ConstraintComplianceTest, SparseForwardSolvesEqualOneSolvePerRow) {
+  for (const char* solvers :
+       {"<SparseLDLSolver name=\"solver\"/>",
+        "<PCGLinearSolver name=\"pcg\" update_step=\"1000\" preconditioner=\"@solver\"/>"
+        "<WarpPreconditioner name=\"solver\"/><SparseLDLSolver/>"}) {
+    auto scene = beam(solvers);
+    scene->step(5);  // the warp's rotations are not the identity any more
+    auto* solver = dynamic_cast<BaseLinearSolver*>(scene->root().findComponent("/body/solver"));
+    ASSERT_NE(solver, nullptr);
+    auto* dofs = dynamic_cast<BaseMechanicalState*>(scene->root().findComponent("/body/dofs"));
+    const auto j = randomRows(7, static_cast<int>(dofs->numDofs()));
+    Eigen::MatrixXd fast = Eigen::MatrixXd::Zero(7, 7), reference = Eigen::MatrixXd::Zero(7, 7);
+    ASSERT_TRUE(solver->addJMInvJt(j, 0.5, fast));
+    ASSERT_TRUE(solver->BaseLinearSolver::addJMInvJt(j, 0.5, reference));
+    EXPECT_LT((fast - reference).norm(), 1e-10 * reference.norm()) << solvers;
+    EXPECT_LT((fast - fast.transpose()).norm(), 1e-12 * fast.norm()) << "W is symmetric";
+    Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> eigen(fast);
+    EXPECT_GT(eigen.eigenvalues().minCoeff(), 0) << "and positive definite";
+  }
+}
+
+}  // namespace
+}  // namespace haystack
