@@ -23,11 +23,21 @@ void UniformMass<DataTypes>::init() {
                               : "expected 1 number, got " + std::to_string(vm.size()));
     return;
   }
-  if (total_mass_.isSet() && vertex_mass_.isSet()) {
+  // SOFA's rule for Rigid3d: with both, totalMass gives the mass and vertexMass keeps giving the
+  // inertia (per unit mass); so N frames share a total mass with a chosen inertia.
+  const bool rigid_inertia_with_total = rigid && vm.size() == 11 && total_mass_.isSet();
+  if (total_mass_.isSet() && vertex_mass_.isSet() && !rigid_inertia_with_total) {
     error(total_mass_, "give either totalMass or vertexMass, not both");
     return;
   }
   const Index n = state->size();
+  if (rigid_inertia_with_total) {
+    std::string first;
+    detail::appendDouble(first, vm[0]);
+    info(
+        "totalMass gives each frame's mass; vertexMass gives the inertia per unit mass (its mass " +
+        first + " is not used)");
+  }
   if (total_mass_.isSet() || !vertex_mass_.isSet()) {
     // SOFA's default when neither is given: vertexMass 1.
     node_mass_ = total_mass_.isSet() ? (n > 0 ? *total_mass_ / n : 0.0) : vm[0];
