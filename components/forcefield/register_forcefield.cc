@@ -1,3 +1,4 @@
+#include "components/forcefield/beam_fem_force_field.h"
 #include "components/forcefield/constant_force_field.h"
 #include "components/forcefield/mesh_spring_force_field.h"
 #include "components/forcefield/spring_force_field.h"
@@ -17,6 +18,8 @@ void registerForceFieldComponents(Factory& factory) {
   factory.add<TetrahedronFEMForceField>("TetrahedronFEMForceField", "Vec3d",
                                         "linear or corotational elasticity on tetrahedra");
   factory.addAlias("TetrahedralCorotationalFEMForceField", "TetrahedronFEMForceField");
+  factory.add<BeamFEMForceField>("BeamFEMForceField", "Rigid3d",
+                                 "corotational Timoshenko beams on the edges of a topology");
 }
 
 }  // namespace haystack::components
