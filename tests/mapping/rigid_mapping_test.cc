@@ -1,0 +1,261 @@
+// RigidMapping (Rigid3d → Vec3d): positions and velocities of points carried by frames (local
+// offsets, world positions with globalToLocalCoords, one frame per point), Jᵀ as the adjoint of
+// J, J against finite differences, and through the solver: a force on a carried point pushes
+// and turns a free body as Newton–Euler says, a body hung by a spring from a point settles below
+// it, and reset() replays a run.
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <random>
+#include <sstream>
+#include <string>
+
+#include "components/mapping/rigid_mapping.h"
+#include "framework/mechanical_system.h"
+#include "tests/spring_scenes.h"
+#include "tests/test_support.h"
+
+namespace haystack {
+namespace {
+
+using components::RigidMapping;
+
+class RigidMappingTest : public testing::DiagnosticsTest {};
+
+template <class T>
+T* find(Scene& scene, const std::string& path) {
+  auto* c = dynamic_cast<T*>(scene.root().findComponent(path));
+  EXPECT_NE(c, nullptr) << path;
+  return c;
+}
+
+const Quat kTurn0(Eigen::AngleAxisd(0.8, Vec3(1, 2, -1).normalized()));
+const Quat kTurn1(Eigen::AngleAxisd(-2.1, Vec3(0, 1, 3).normalized()));
+const Vec3 kCenter0(0.1, -0.2, 0.3), kCenter1(-0.4, 0.5, 0.05);
+
+std::string text(const Vec3& v) {
+  std::ostringstream s;
+  s.precision(17);
+  s << v.x() << ' ' << v.y() << ' ' << v.z();
+  return s.str();
+}
+std::string text(const Quat& q) {
+  std::ostringstream s;
+  s.precision(17);
+  s << q.x() << ' ' << q.y() << ' ' << q.z() << ' ' << q.w();
+  return s.str();
+}
+
+/// Two frames, and a child node of three points with a RigidMapping holding `attributes`.
+std::string twoFrames(const std::string& points, const std::string& attributes) {
+  return "<Node name=\"root\" gravity=\"0 0 0\"><Node name=\"body\">"
+         "<MechanicalObject name=\"frames\" template=\"Rigid3d\" position=\"" +
+         text(kCenter0) + " " + text(kTurn0) + "  " + text(kCenter1) + " " + text(kTurn1) +
+         "\"/><Node name=\"points\"><MechanicalObject name=\"points\" template=\"Vec3d\" "
+         "position=\"" +
+         points + "\"/><RigidMapping name=\"map\" " + attributes + "/></Node></Node></Node>";
+}
+
+const std::vector<Vec3> kOffsets = {Vec3(0.1, 0, 0), Vec3(0, 0.2, -0.1), Vec3(0.3, -0.1, 0.2)};
+const char* kOffsetText = "0.1 0 0  0 0.2 -0.1  0.3 -0.1 0.2";
+
+TEST_F(RigidMappingTest, PointsFollowTheirFrames) {
+  auto scene = loadText(twoFrames(kOffsetText, "rigidIndexPerPoint=\"0 1 1\""));
+  auto* frames = find<Rigid3State>(*scene, "/body/frames");
+  auto* points = find<Vec3State>(*scene, "/body/points/points");
+  auto* map = find<RigidMapping>(*scene, "/body/points/map");
+  const Rigid3 f[2] = {frames->x()[0], frames->x()[1]};
+  const int frame_of[3] = {0, 1, 1};
+  for (int i = 0; i < 3; ++i) {
+    EXPECT_EQ(map->frames()[i], static_cast<Index>(frame_of[i]));
+    const Rigid3& fr = f[frame_of[i]];
+    EXPECT_LT((points->x()[i] - (fr.center + fr.orientation * kOffsets[i])).norm(), 1e-15) << i;
+  }
+  // Velocities: v + ω × r.
+  auto& v = frames->vec(DerivVec::kVelocity);
+  v[0] << 1, 2, 3, 0.4, -0.5, 0.6;
+  v[1] << -1, 0, 2, 2, 1, -3;
+  map->apply();
+  for (int i = 0; i < 3; ++i) {
+    const Rigid3& fr = f[frame_of[i]];
+    const Vec6& w = v[frame_of[i]];
+    const Vec3 expected = w.head<3>() + w.tail<3>().cross(fr.orientation * kOffsets[i]);
+    EXPECT_LT((points->v()[i] - expected).norm(), 1e-14) << i;
+  }
+  // The same frame for every point: `index`.
+  auto one = loadText(twoFrames(kOffsetText, "index=\"1\""));
+  const auto& p1 = find<Vec3State>(*one, "/body/points/points")->x();
+  for (int i = 0; i < 3; ++i)
+    EXPECT_LT((p1[i] - (kCenter1 + kTurn1.normalized() * kOffsets[i])).norm(), 1e-15);
+}
+
+TEST_F(RigidMappingTest, GlobalToLocalCoordsKeepsTheWorldPositionsAndFollows) {
+  const std::string world = "0.2 0.1 0  -0.3 0.4 0.2  1 1 1";
+  auto scene = loadText(twoFrames(world, "rigidIndexPerPoint=\"1 0 1\" globalToLocalCoords=\"1\""));
+  auto* frames = find<Rigid3State>(*scene, "/body/frames");
+  auto* points = find<Vec3State>(*scene, "/body/points/points");
+  auto* map = find<RigidMapping>(*scene, "/body/points/map");
+  const std::vector<Vec3> given = {Vec3(0.2, 0.1, 0), Vec3(-0.3, 0.4, 0.2), Vec3(1, 1, 1)};
+  for (int i = 0; i < 3; ++i) EXPECT_LT((points->x()[i] - given[i]).norm(), 1e-15) << i;
+  const Rigid3 f1 = frames->x()[1];
+  EXPECT_LT((map->offsets()[0] - f1.orientation.conjugate() * (given[0] - f1.center)).norm(),
+            1e-15);
+  // Turn and move frame 1: its points turn about its origin, rigidly.
+  const Quat g(Eigen::AngleAxisd(1.0, Vec3::UnitZ()));
+  const Vec3 shift(0.5, 0, -0.25);
+  frames->x()[1].center = f1.center + shift;
+  frames->x()[1].orientation = g * f1.orientation;
+  map->apply();
+  for (int i : {0, 2})
+    EXPECT_LT((points->x()[i] - (f1.center + shift + g * (given[i] - f1.center))).norm(), 1e-14);
+  EXPECT_LT((points->x()[1] - given[1]).norm(), 1e-15) << "frame 0 did not move";
+}
+
+TEST_F(RigidMappingTest, JacobianTransposeIsTheAdjointAndMatchesTheMatrix) {
+  auto scene = loadText(twoFrames(kOffsetText, "rigidIndexPerPoint=\"0 1 0\""));
+  auto* frames = find<Rigid3State>(*scene, "/body/frames");
+  auto* points = find<Vec3State>(*scene, "/body/points/points");
+  auto* map = find<RigidMapping>(*scene, "/body/points/map");
+  std::mt19937 rng(3);
+  std::normal_distribution<double> g;
+  Eigen::VectorXd dx(12), f(9);
+  for (auto& c : dx) c = g(rng);
+  for (auto& c : f) c = g(rng);
+  frames->deriv(DerivVec::kDx) = dx;
+  map->applyJ();
+  const Eigen::VectorXd jdx = points->deriv(DerivVec::kDx);
+  for (DerivVec id : {DerivVec::kForce, DerivVec::kDf}) {
+    frames->clear(id);
+    points->deriv(id) = f;
+    map->applyJT(id);
+    const Eigen::VectorXd jtf = frames->deriv(id);
+    EXPECT_NEAR(jdx.dot(f), dx.dot(jtf), 1e-13 * jdx.norm() * f.norm());
+    Eigen::SparseMatrix<double> j;
+    map->getJ(j);
+    ASSERT_EQ(j.rows(), 9);
+    ASSERT_EQ(j.cols(), 12);
+    EXPECT_LT((j * dx - jdx).norm(), 1e-14 * jdx.norm());
+    EXPECT_LT((Eigen::SparseMatrix<double>(j.transpose()) * f - jtf).norm(), 1e-14 * jtf.norm());
+  }
+  // Jᵀ f is the force and the torque of the point forces about each frame's origin.
+  frames->clear(DerivVec::kForce);
+  points->deriv(DerivVec::kForce) = f;
+  map->applyJT(DerivVec::kForce);
+  const Vec3 r2 = points->x()[2] - frames->x()[0].center;
+  const Vec3 r0 = points->x()[0] - frames->x()[0].center;
+  const Vec3 f0 = f.segment<3>(0), f2 = f.segment<3>(6);
+  EXPECT_LT((frames->f()[0].head<3>() - (f0 + f2)).norm(), 1e-14);
+  EXPECT_LT((frames->f()[0].tail<3>() - (r0.cross(f0) + r2.cross(f2))).norm(), 1e-14);
+}
+
+TEST_F(RigidMappingTest, JacobianMatchesFiniteDifferences) {
+  // Perturbations applied as the solver applies them: x ← x ⊕ ε d (world rotation vectors).
+  auto scene = loadText(twoFrames(kOffsetText, "rigidIndexPerPoint=\"1 0 1\""));
+  auto* frames = find<Rigid3State>(*scene, "/body/frames");
+  auto* points = find<Vec3State>(*scene, "/body/points/points");
+  auto* map = find<RigidMapping>(*scene, "/body/points/map");
+  std::mt19937 rng(17);
+  std::normal_distribution<double> g;
+  for (int trial = 0; trial < 3; ++trial) {
+    Eigen::VectorXd d(12);
+    for (auto& c : d) c = g(rng);
+    const std::vector<Rigid3> saved = frames->x();
+    Eigen::SparseMatrix<double> j;
+    map->getJ(j);
+    const double eps = 1e-6;
+    auto at = [&](double factor) {
+      frames->x() = saved;
+      frames->addToPosition(d, factor);
+      map->apply();
+      Eigen::VectorXd out(9);
+      for (int i = 0; i < 3; ++i) out.segment<3>(3 * i) = points->x()[i];
+      return out;
+    };
+    const Eigen::VectorXd fd = (at(eps) - at(-eps)) / (2 * eps);
+    const Eigen::VectorXd jd = j * d;
+    EXPECT_LT((fd - jd).norm(), 1e-9 * jd.norm()) << trial;
+    frames->x() = saved;
+    map->apply();
+  }
+}
+
+/// A free rigid body (mass 2 kg, inertia diag(0.1, 0.2, 0.3) kg m² in its frame, turned) with
+/// a point carried at `offset` holding `extra`.
+std::string body(const std::string& solver, const Vec3& offset, const std::string& extra,
+                 const std::string& body_extra = "", const std::string& gravity = "0 0 0") {
+  return "<Node name=\"root\" dt=\"0.01\" gravity=\"" + gravity +
+         "\"><Node name=\"body\"><EulerImplicitSolver name=\"ode\" rayleighMass=\"2\"/>" + solver +
+         "<MechanicalObject name=\"frame\" template=\"Rigid3d\" position=\"" + text(kCenter0) +
+         " " + text(kTurn0) +
+         "\"/><UniformMass name=\"mass\" vertexMass=\"2 1 0.05 0 0 0 0.1 0 0 0 " + "0.15\"/>" +
+         body_extra + "<Node name=\"handle\"><MechanicalObject name=\"point\" template=\"Vec3d\" " +
+         "position=\"" + text(offset) + "\"/><RigidMapping name=\"map\"/>" + extra +
+         "</Node></Node></Node>";
+}
+
+TEST_F(RigidMappingTest, ForceOnACarriedPointPushesAndTurnsTheBody) {
+  // One step of backward Euler from rest with a constant force F on the point at r = R p:
+  // ((1 + h rm) M) dv = h [F; r × F] (no stiffness), so v = h/(1 + h rm) M⁻¹ [F; r × F].
+  const Vec3 offset(0.3, -0.1, 0.2), force(1.0, -2.0, 0.5);
+  for (const char* solver : {testing::kDirectSolver, testing::kConvergedCG}) {
+    auto scene = loadText(
+        body(solver, offset, "<ConstantForceField name=\"push\" force=\"" + text(force) + "\"/>"));
+    auto* frame = find<Rigid3State>(*scene, "/body/frame");
+    const Mat3 r0 = frame->x()[0].orientation.toRotationMatrix();
+    const Vec3 lever = r0 * offset;
+    scene->step(1);
+    const double h = 0.01, scale = h / (1 + h * 2);
+    const Mat3 inertia = r0 * Vec3(0.1, 0.2, 0.3).asDiagonal() * r0.transpose();
+    const Vec3 v = scale * force / 2, w = scale * inertia.inverse() * lever.cross(force);
+    EXPECT_LT((frame->v()[0].head<3>() - v).norm(), 1e-12 * v.norm()) << solver;
+    EXPECT_LT((frame->v()[0].tail<3>() - w).norm(), 1e-10 * w.norm()) << solver;
+    EXPECT_LT((frame->x()[0].center - (kCenter0 + h * v)).norm(), 1e-14);
+    const Quat turned = Quat(Eigen::AngleAxisd(h * w.norm(), w.normalized())) * kTurn0;
+    EXPECT_LT(turned.angularDistance(frame->x()[0].orientation), 1e-12);
+    // The carried point went with the body.
+    auto* point = find<Vec3State>(*scene, "/body/handle/point");
+    EXPECT_LT((point->x()[0] - (frame->x()[0].center + frame->x()[0].orientation * offset)).norm(),
+              1e-15);
+  }
+}
+
+TEST_F(RigidMappingTest, BodyHungByASpringSettlesBelowTheAnchor) {
+  // A 2 kg body hung from a fixed anchor by a zero-length spring (k = 1000 N/m) on a point 0.2 m
+  // from its centre, released with that point level with the centre: it swings, is damped, and
+  // settles with its centre right below the anchor, the point above the centre, the spring
+  // stretched by m g / k.
+  const Vec3 anchor = kCenter0 + kTurn0 * Vec3(0.2, 0, 0);
+  const std::string anchor_node =
+      "<Node name=\"anchor\"><MechanicalObject name=\"anchor\" template=\"Vec3d\" position=\"" +
+      text(anchor) + "\"/><FixedConstraint indices=\"0\"/></Node>";
+  const std::string spring =
+      "<StiffSpringForceField name=\"spring\" object1=\"@../anchor/anchor\" object2=\"@point\" "
+      "spring=\"0 0 1000 0 0\"/>";
+  auto scene =
+      loadText(body(testing::kDirectSolver, Vec3(0.2, 0, 0), spring, anchor_node, "0 -9.81 0"));
+  auto* frame = find<Rigid3State>(*scene, "/body/frame");
+  auto* point = find<Vec3State>(*scene, "/body/handle/point");
+  scene->step(2000);
+  const double stretch = 2 * 9.81 / 1000;
+  const Vec3 centre = frame->x()[0].center;
+  EXPECT_LT((point->x()[0] - (anchor - Vec3(0, stretch, 0))).norm(), 1e-6);
+  EXPECT_LT((centre - (anchor - Vec3(0, stretch + 0.2, 0))).norm(), 1e-6);
+  EXPECT_LT(frame->v()[0].norm(), 1e-6) << "settled";
+  // reset() replays the same run.
+  scene->reset();
+  EXPECT_LT((point->x()[0] - anchor).norm(), 1e-15);
+  scene->step(2000);
+  EXPECT_EQ(frame->x()[0].center, centre);
+}
+
+TEST_F(RigidMappingTest, SofaTemplateSpellingIsAccepted) {
+  for (const char* spelling : {"Rigid3d,Vec3d", "Rigid3,Vec3", "Rigid3,Vec3d"}) {
+    auto scene =
+        loadText(twoFrames(kOffsetText, std::string("template=\"") + spelling + "\" index=\"0\""));
+    EXPECT_NE(find<RigidMapping>(*scene, "/body/points/map"), nullptr) << spelling;
+  }
+}
+
+}  // namespace
+}  // namespace haystack
