@@ -1,6 +1,7 @@
 #include "components/forcefield/beam_fem_force_field.h"
 
 #include <cmath>
+#include <sstream>
 #include <string>
 
 #include "framework/node.h"
@@ -146,11 +147,9 @@ void BeamFEMForceField::init() {
   }
   const double r = *radius_, ri = *radius_inner_;
   if (!(ri < r)) {
-    std::string text;
-    detail::appendDouble(text, ri);
-    std::string limit;
-    detail::appendDouble(limit, r);
-    error(radius_inner_, "must be smaller than radius (" + limit + " m), got " + text);
+    std::ostringstream message;  // 6 digits, as written in scenes: 0.0007 rather than 7e-04
+    message << "must be smaller than radius (" << r << " m), got " << ri;
+    error(radius_inner_, message.str());
     return;
   }
   const double e_mod = *young_modulus_, nu = *poisson_ratio_;

@@ -619,5 +619,37 @@ TEST_F(BeamFemTest, NeedleSagsUnderItsOwnWeight) {
   EXPECT_EQ(x[20].center, tip);
 }
 
+TEST_F(BeamFemTest, BadInputGetsAClearError) {
+  // (The scene files under tests/data/malformed/ cover radiusInner >= radius, a negative Young's
+  // modulus, an edge out of range, no topology, and points instead of frames.)
+  auto scene = [](const std::string& lines, const std::string& beam_attributes,
+                  const std::string& positions = "0 0 0 0 0 0 1  0.1 0 0 0 0 0 1") {
+    return "<Node name=\"root\"><MechanicalObject name=\"dofs\" template=\"Rigid3d\" position=\"" +
+           positions + "\"/><MeshTopology name=\"topo\" " + lines +
+           "/><BeamFEMForceField name=\"beam\" " + beam_attributes + "/></Node>";
+  };
+  EXPECT_NE(loadError(scene("lines=\"0 1 1 1\"", ""))
+                .find("BeamFEMForceField 'beam': edge 1 (1, 1) joins a node to itself"),
+            std::string::npos);
+  EXPECT_NE(loadError(scene("lines=\"0 1\"", "", "0 0 0 0 0 0 1  0 0 0 0 0 0 1"))
+                .find("BeamFEMForceField 'beam': edge 0 (0, 1) has zero length: its nodes are at "
+                      "the same rest position"),
+            std::string::npos);
+  EXPECT_NE(loadError(scene("lines=\"0 1\"", "radius=\"0\""))
+                .find("attribute 'radius': expected a positive number, got \"0\""),
+            std::string::npos);
+  EXPECT_NE(loadError(scene("lines=\"0 1\"", "radius=\"0.001\" radiusInner=\"0.001\""))
+                .find("attribute 'radiusInner': must be smaller than radius (0.001 m), got 0.001"),
+            std::string::npos);
+  EXPECT_NE(loadError(scene("lines=\"0 1\"", "poissonRatio=\"0.5\"")).find("poissonRatio"),
+            std::string::npos);
+  EXPECT_NE(loadError(scene("lines=\"0 1\"", "tangent=\"exactly\"")).find("attribute 'tangent'"),
+            std::string::npos);
+  EXPECT_NE(loadError(scene("position=\"0 0 0  0.1 0 0\"", ""))
+                .find("BeamFEMForceField 'beam': the topology /topo has no edges: the beams are "
+                      "its lines"),
+            std::string::npos);
+}
+
 }  // namespace
 }  // namespace haystack
