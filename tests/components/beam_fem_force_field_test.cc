@@ -651,5 +651,17 @@ TEST_F(BeamFemTest, BadInputGetsAClearError) {
             std::string::npos);
 }
 
+TEST_F(BeamFemTest, ShippedNeedleSceneSettlesOnTimoshenkosDeflection) {
+  // scenes/examples/needle_cantilever.scn, as a SOFA user writes it: the tip load comes through a
+  // point carried by the tip frame.
+  auto scene =
+      instantiateScene(parseSceneFile(HAYSTACK_SCENES_DIR "/examples/needle_cantilever.scn"),
+                       components::defaultFactory());
+  scene->step(40);
+  auto* tip = dynamic_cast<Vec3State*>(scene->root().findComponent("/Needle/Tip/tip"));
+  ASSERT_NE(tip, nullptr);
+  EXPECT_NEAR(-tip->x()[0].y(), Needle().tipDeflection(0.01), 1e-3 * 1.71e-3);
+}
+
 }  // namespace
 }  // namespace haystack
