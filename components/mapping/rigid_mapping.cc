@@ -25,8 +25,8 @@ std::string countFrames(Index n) { return std::to_string(n) + (n == 1 ? " frame"
 }  // namespace
 
 RigidMapping::RigidMapping()
-    : index_(this, "index", 0, "1", "the input frame that carries every point"),
-      rigid_index_per_point_(this, "rigidIndexPerPoint", {}, "1",
+    : index_(this, "index", 0, "", "the input frame that carries every point"),
+      rigid_index_per_point_(this, "rigidIndexPerPoint", {}, "",
                              "the input frame of each output point (n_out), instead of index"),
       global_to_local_(this, "globalToLocalCoords", false, "",
                        "the output's initial positions are world positions (converted to "
