@@ -1,8 +1,9 @@
 // Corotational Timoshenko beams (BeamFEMForceField): the element matrix, a cantilever needle
 // against Timoshenko's tip deflection for 1 to 40 elements (solid and tube), the shear term on a
 // stubby beam, exact pure bending, tension and torsion, large deflections against the elastica,
-// derivatives by finite differences (at rest, deformed, rotated), rigid motions, the solver path
-// (SparseLDL and CG) and a needle with its own weight.
+// derivatives by finite differences (at rest, deformed, rotated; exact, symmetric and corotated
+// tangents), rigid motions, the implicit solver (SparseLDL and CG), UniformMass over the frames
+// and a needle under its own weight, bad input, and the shipped needle scene.
 
 #include <gtest/gtest.h>
 
@@ -603,8 +604,8 @@ TEST_F(BeamFemTest, NeedleSagsUnderItsOwnWeight) {
   const double kga = spec.kappa() * spec.shearModulus() * spec.area();
   double expected = 0;
   for (int i = 1; i <= 20; ++i) {
-    const double xi = spec.length * i / 20, load = node_mass * 9.81;
-    expected += load * xi * xi * (3 * spec.length - xi) / (6 * ei) + load * xi / kga;
+    const double xi = spec.length * i / 20, weight = node_mass * 9.81;
+    expected += weight * xi * xi * (3 * spec.length - xi) / (6 * ei) + weight * xi / kga;
   }
   const auto& x = dofs(*scene).x();
   const double sag = -x[20].center.y();
