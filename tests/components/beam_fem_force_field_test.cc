@@ -382,8 +382,11 @@ TEST_P(BeamDerivativeTest, TangentMatchesFiniteDifferences) {
   auto scene = deformed(tangent, state);
   for (unsigned seed = 1; seed <= 3; ++seed) {
     const auto r = testing::checkDerivatives(beam(*scene), seed, 1e-6);
-    std::printf("  %-9s %-8s seed %u: K d vs FD %.2e, matrix vs product %.1e, f vs -dE %.1e\n",
-                tangent, state, seed, r.product_vs_fd, r.matrix_vs_product, r.force_vs_energy);
+    // (Without deformation f and dE are both ~0: their ratio means nothing and is not shown.)
+    char energy[32] = "-";
+    if (r.force_norm > 1e-9) std::snprintf(energy, sizeof(energy), "%.1e", r.force_vs_energy);
+    std::printf("  %-9s %-15s seed %u: K d vs FD %.2e, matrix vs product %.1e, f vs -dE %s\n",
+                tangent, state, seed, r.product_vs_fd, r.matrix_vs_product, energy);
     EXPECT_LT(r.product_vs_fd, 1e-6) << tangent << " " << state << " seed " << seed;
     EXPECT_LT(r.matrix_vs_product, 1e-12);
     if (std::string(state) == "deformed" || std::string(state) == "rotated") {
