@@ -17,6 +17,7 @@ void registerAllComponents(Factory& factory) {
   registerMappingComponents(factory);
   registerConstraintCorrectionComponents(factory);
   registerConstraintComponents(factory);
+  registerConstraintSolverComponents(factory);
   registerSofaCompatibility(factory);
   factory.addTemplateAlias("Vec3", "Vec3d");
   factory.addTemplateAlias("Rigid3", "Rigid3d");

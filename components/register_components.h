@@ -19,6 +19,7 @@ void registerEngineComponents(Factory& factory);
 void registerMappingComponents(Factory& factory);
 void registerConstraintCorrectionComponents(Factory& factory);
 void registerConstraintComponents(Factory& factory);
+void registerConstraintSolverComponents(Factory& factory);
 /// SOFA's visual and GUI components, and its stateless topology helpers: accepted and ignored.
 void registerSofaCompatibility(Factory& factory);
 

@@ -110,6 +110,11 @@ class ProjectedMBKSystem : public LinearSystem {
  public:
   ProjectedMBKSystem(MechanicalSystem& system, double m, double b, double k)
       : system_(system), m_(m), b_(b), k_(k) {}
+  void setCoefficients(double m, double b, double k) {
+    m_ = m;
+    b_ = b;
+    k_ = k;
+  }
   Index size() const override { return system_.numDofs(); }
   void multiply(const Eigen::VectorXd& x, Eigen::VectorXd& y) const override;
   void assemble(Eigen::SparseMatrix<double>& out) const override;

@@ -1,26 +1,11 @@
 #include "components/constraint/bilateral_lagrangian_constraint.h"
 
-#include <Eigen/Dense>
+#include "components/constraintsolver/constraint_resolution.h"
 
 #include "framework/node.h"
 #include "framework/state_access.h"
 
 namespace haystack::components {
-
-namespace {
-
-/// The bilateral law: W_jj λ_new = W_jj λ − d, a 3x3 solve.
-class BilateralPoint : public ConstraintResolution {
- public:
-  BilateralPoint() : ConstraintResolution(3) {}
-  void resolve(const Eigen::Ref<const Eigen::MatrixXd>& w,
-               const Eigen::Ref<const Eigen::VectorXd>& d,
-               Eigen::Ref<Eigen::VectorXd> f) const override {
-    f -= w.ldlt().solve(d);
-  }
-};
-
-}  // namespace
 
 BilateralLagrangianConstraint::BilateralLagrangianConstraint()
     : first_point_(this, "first_point", {}, "", "nodes of object1"),
@@ -38,6 +23,11 @@ void BilateralLagrangianConstraint::init() {
                              std::to_string(second_point_->size()));
     return;
   }
+}
+
+void BilateralLagrangianConstraint::bwdInit() {
+  // After every init(): the objects may sit in child nodes, initialised after this one.
+  if (!object1_ || !object2_) return;
   for (Index i : *first_point_)
     if (i >= object1_->size())
       error(first_point_, "index " + std::to_string(i) + " out of range (object1 has " +
@@ -49,11 +39,13 @@ void BilateralLagrangianConstraint::init() {
   forces_.assign(first_point_->size(), Vec3::Zero());
 }
 
+void BilateralLagrangianConstraint::reset() { forces_.assign(first_point_->size(), Vec3::Zero()); }
+
 void BilateralLagrangianConstraint::buildConstraints(ConstraintSet& set) {
   if (!object1_ || !object2_) return;
   for (std::size_t i = 0; i < first_point_->size(); ++i) {
     const Index a = (*first_point_)[i], b = (*second_point_)[i];
-    const Index row = set.addBlock(std::make_unique<BilateralPoint>());
+    const Index row = set.addBlock(std::make_unique<BilateralResolution>(3));
     const Vec3 gap = object2_->x()[b] - object1_->x()[a];
     for (int c = 0; c < 3; ++c) {
       const Vec3 axis = Vec3::Unit(c);

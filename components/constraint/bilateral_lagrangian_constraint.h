@@ -16,6 +16,9 @@ class BilateralLagrangianConstraint : public BaseConstraint {
  public:
   BilateralLagrangianConstraint();
   void init() override;
+  void bwdInit() override;
+  /// Forgets the last forces (the warm start), so a rerun is bit-identical.
+  void reset() override;
   void buildConstraints(ConstraintSet& set) override;
   void storeLambda(Index first_row, const Eigen::Ref<const Eigen::VectorXd>& lambda) override;
 

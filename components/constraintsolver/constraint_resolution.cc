@@ -76,10 +76,6 @@ Eigen::Vector2d minimiseOnDisc(const Eigen::Matrix2d& t, const Eigen::Vector2d& 
 
 }  // namespace
 
-ConstraintResolution::ConstraintResolution(int size) : size_(size) {
-  HAYSTACK_ASSERT(size >= 1, "a constraint block has at least one row");
-}
-
 UnilateralResolution::UnilateralResolution(double max_force)
     : ConstraintResolution(1), max_force_(max_force) {
   HAYSTACK_ASSERT(max_force >= 0, "the maximal force of a unilateral contact is ≥ 0");

@@ -12,7 +12,7 @@ namespace haystack::components {
 namespace {
 
 /// Checks that the problem is well formed and returns its largest block size.
-int checkProblem(const ConstraintProblem& problem) {
+int checkProblem(const ConstraintProblemView& problem) {
   const Eigen::Index n = problem.d_free.size();
   HAYSTACK_ASSERT(problem.W.rows() == n && problem.W.cols() == n,
                   "W is " + std::to_string(problem.W.rows()) + "x" +
@@ -43,7 +43,7 @@ double blockError(const Eigen::Ref<const Eigen::MatrixXd>& w_block,
 
 }  // namespace
 
-GaussSeidelResult solveProjectedGaussSeidel(const ConstraintProblem& problem,
+GaussSeidelResult solveProjectedGaussSeidel(const ConstraintProblemView& problem,
                                             Eigen::VectorXd& lambda, int max_iterations,
                                             double tolerance, double sor) {
   const int largest = checkProblem(problem);
@@ -100,7 +100,8 @@ GaussSeidelResult solveProjectedGaussSeidel(const ConstraintProblem& problem,
   return result;
 }
 
-Eigen::VectorXd computeViolations(const ConstraintProblem& problem, const Eigen::VectorXd& lambda) {
+Eigen::VectorXd computeViolations(const ConstraintProblemView& problem,
+                                  const Eigen::VectorXd& lambda) {
   checkProblem(problem);
   HAYSTACK_ASSERT(lambda.size() == problem.d_free.size(), "one force per constraint row");
   Eigen::VectorXd d = problem.d_free;
@@ -108,7 +109,8 @@ Eigen::VectorXd computeViolations(const ConstraintProblem& problem, const Eigen:
   return d;
 }
 
-double complementarityResidual(const ConstraintProblem& problem, const Eigen::VectorXd& lambda) {
+double complementarityResidual(const ConstraintProblemView& problem,
+                               const Eigen::VectorXd& lambda) {
   const Eigen::VectorXd d = computeViolations(problem, lambda);
   double worst = 0;
   Eigen::Index row = 0;

@@ -21,6 +21,19 @@ struct ConstraintProblem {
   std::vector<std::unique_ptr<ConstraintResolution>> blocks;
 };
 
+/// A problem whose parts live elsewhere (a step's ConstraintSet and the compliance built beside
+/// it); what the functions below read. A ConstraintProblem converts to it.
+struct ConstraintProblemView {
+  const Eigen::MatrixXd& W;
+  const Eigen::VectorXd& d_free;
+  const std::vector<std::unique_ptr<ConstraintResolution>>& blocks;
+  ConstraintProblemView(const Eigen::MatrixXd& w, const Eigen::VectorXd& d,
+                        const std::vector<std::unique_ptr<ConstraintResolution>>& b)
+      : W(w), d_free(d), blocks(b) {}
+  ConstraintProblemView(const ConstraintProblem& p)  // NOLINT: implicit on purpose
+      : W(p.W), d_free(p.d_free), blocks(p.blocks) {}
+};
+
 /// How a Gauss-Seidel solve ended.
 struct GaussSeidelResult {
   /// Sweeps made, 0..max_iterations.
@@ -49,18 +62,19 @@ struct GaussSeidelResult {
 ///
 /// The violations are kept up to date incrementally (d += W_·j Δλ_j after each block whose forces
 /// changed), so a sweep costs O(n · rows that changed) and reads W by columns only.
-GaussSeidelResult solveProjectedGaussSeidel(const ConstraintProblem& problem,
+GaussSeidelResult solveProjectedGaussSeidel(const ConstraintProblemView& problem,
                                             Eigen::VectorXd& lambda, int max_iterations,
                                             double tolerance, double sor = 1.0);
 
 /// The violations d = d_free + W λ, (n), m, for forces lambda (n, N).
-Eigen::VectorXd computeViolations(const ConstraintProblem& problem, const Eigen::VectorXd& lambda);
+Eigen::VectorXd computeViolations(const ConstraintProblemView& problem,
+                                  const Eigen::VectorXd& lambda);
 
 /// How far lambda (n, N) is from satisfying every law, in m: the largest component of
 /// W_jj (λ_j^law − λ_j) over the blocks, where λ_j^law is one local solve of block j from the
 /// violations of lambda (0 exactly at a solution). For a unilateral row this is |min(W_jj λ_j,
 /// d_j)|, the natural complementarity residual with the force expressed as a displacement.
 /// A row with W_jj = 0 moves nothing and counts as satisfied: check its violation directly.
-double complementarityResidual(const ConstraintProblem& problem, const Eigen::VectorXd& lambda);
+double complementarityResidual(const ConstraintProblemView& problem, const Eigen::VectorXd& lambda);
 
 }  // namespace haystack::components

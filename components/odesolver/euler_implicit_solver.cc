@@ -44,11 +44,11 @@ void EulerImplicitSolver::solve(double h) {
     b_ = h * (f_ + tmp_);
     system_.project(b_);
   }
-  ProjectedMBKSystem matrix(system_, 1.0 + h * rm, -h, -h * (h + rs));
+  matrix_.setCoefficients(1.0 + h * rm, -h, -h * (h + rs));
   dv_.setZero(system_.numDofs());
   {
     ScopedTiming t(timing, "linear solver: set system");
-    linear_solver_->setSystem(matrix);
+    linear_solver_->setSystem(matrix_);
   }
   {
     ScopedTiming t(timing, "linear solver: solve");

@@ -35,6 +35,9 @@ class EulerImplicitSolver : public BaseOdeSolver {
   Data<double> vdamping_;
   Link<BaseLinearSolver> linear_solver_;
   MechanicalSystem system_;
+  // The last step's operator, kept alive: solvers may be asked to solve with it after the step
+  // (constraint corrections).
+  ProjectedMBKSystem matrix_{system_, 1.0, 0.0, 0.0};
   double last_dt_ = 0;  // s
   Eigen::VectorXd f_, v_, b_, tmp_, dv_;
 };

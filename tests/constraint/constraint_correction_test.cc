@@ -3,8 +3,8 @@
 
 #include <gtest/gtest.h>
 
-#include <random>
 #include <Eigen/Eigenvalues>
+#include <random>
 #include <sstream>
 
 #include "framework/base_linear_solver.h"

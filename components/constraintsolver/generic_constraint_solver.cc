@@ -1,0 +1,60 @@
+#include "components/constraintsolver/generic_constraint_solver.h"
+
+#include "framework/node.h"
+
+namespace haystack::components {
+
+namespace {
+
+std::optional<std::string> relaxationFactor(const double& v) {
+  if (v > 0 && v < 2) return std::nullopt;
+  return "expected a factor in (0, 2)";
+}
+
+}  // namespace
+
+GenericConstraintSolver::GenericConstraintSolver()
+    : max_iterations_(this, "maxIterations", 1000, "1", "maximal number of Gauss-Seidel sweeps",
+                      check::positiveInteger),
+      tolerance_(this, "tolerance", 1e-3, "m",
+                 "stop when a sweep changes the violations by less than this in sum",
+                 check::nonNegativeNumber),
+      sor_(this, "sor", 1.0, "1", "successive over-relaxation factor", relaxationFactor),
+      scale_tolerance_(this, "scaleTolerance", true, "",
+                       "multiply the tolerance by the number of rows (SOFA's default)"),
+      warm_start_(this, "warmStart", true, "",
+                  "start from the constraints' forces of the last step instead of zero"),
+      allow_unconverged_(this, "allowUnconverged", true, "",
+                         "accept the forces after maxIterations sweeps (with a warning once); "
+                         "false: the step fails with an error") {
+  addFieldAlias(&max_iterations_, "maxIt");
+}
+
+bool GenericConstraintSolver::solveConstraints(const Eigen::MatrixXd& w, const ConstraintSet& set,
+                                               Eigen::VectorXd& lambda) {
+  if (!*warm_start_) lambda.setZero(set.numRows());
+  const double tolerance =
+      *tolerance_ * (*scale_tolerance_ ? static_cast<double>(set.numRows()) : 1.0);
+  last_ = solveProjectedGaussSeidel(ConstraintProblemView(w, set.violations(), set.blocks()),
+                                    lambda, *max_iterations_, tolerance, *sor_);
+  if (!last_.converged) {
+    if (!*allow_unconverged_) {
+      error("Gauss-Seidel did not converge in " + std::to_string(*max_iterations_) +
+            " sweeps (error " + std::to_string(last_.residual) + " m for a tolerance of " +
+            std::to_string(tolerance) + " m)");
+      return false;
+    }
+    if (unconverged_steps_++ == 0)
+      warning("Gauss-Seidel stopped unconverged after " + std::to_string(*max_iterations_) +
+              " sweeps (error " + std::to_string(last_.residual) +
+              " m); further such steps are counted, not reported");
+  }
+  return true;
+}
+
+std::string GenericConstraintSolver::lastSolveSummary() const {
+  return "Gauss-Seidel: " + std::to_string(last_.iterations) + " sweeps, error " +
+         std::to_string(last_.residual) + " m" + (last_.converged ? "" : " (unconverged)");
+}
+
+}  // namespace haystack::components

@@ -1,0 +1,39 @@
+#pragma once
+
+#include <string>
+
+#include "components/constraintsolver/projected_gauss_seidel.h"
+#include "framework/base_constraint_solver.h"
+#include "framework/data.h"
+
+namespace haystack::components {
+
+/// Projected block Gauss-Seidel on the constraint rows of a step (SOFA's GenericConstraintSolver,
+/// renamed BlockGaussSeidelConstraintSolver in recent SOFA): warm-started from the constraints'
+/// own guesses (their forces of the last step), it sweeps at most maxIterations times and stops
+/// when the summed change of the violations over a sweep falls under tolerance (m; multiplied by
+/// the number of rows when scaleTolerance is set, as SOFA does).
+class GenericConstraintSolver : public BaseConstraintSolver {
+ public:
+  GenericConstraintSolver();
+  void reset() override {
+    last_ = {};
+    unconverged_steps_ = 0;
+  }
+  bool solveConstraints(const Eigen::MatrixXd& w, const ConstraintSet& set,
+                        Eigen::VectorXd& lambda) override;
+  std::string lastSolveSummary() const override;
+  const GaussSeidelResult& lastResult() const { return last_; }
+
+ private:
+  Data<int> max_iterations_;
+  Data<double> tolerance_;
+  Data<double> sor_;
+  Data<bool> scale_tolerance_;
+  Data<bool> warm_start_;
+  Data<bool> allow_unconverged_;
+  GaussSeidelResult last_;
+  long unconverged_steps_ = 0;
+};
+
+}  // namespace haystack::components
