@@ -231,11 +231,25 @@ void TetrahedronFEMForceField::nodeRotations(std::vector<Mat3>& out) const {
       r.setIdentity();
       continue;
     }
-    // The rotation nearest to the sum (polar factor of its SVD).
-    Eigen::JacobiSVD<Mat3> svd(r, Eigen::ComputeFullU | Eigen::ComputeFullV);
-    Mat3 u = svd.matrixU();
-    if ((u * svd.matrixV().transpose()).determinant() < 0) u.col(2) *= -1;
-    r = u * svd.matrixV().transpose();
+    // The rotation nearest to the sum: its polar factor, by Newton's iteration
+    // X <- (X + X^-T) / 2 (quadratic; a sum of nearby rotations is well conditioned), with the
+    // SVD as the fallback for a degenerate or reflected sum.
+    Mat3 x = r * (std::sqrt(3.0) / r.norm());
+    bool converged = false;
+    if (x.determinant() > 1e-6) {
+      for (int it = 0; it < 20 && !converged; ++it) {
+        const Mat3 next = 0.5 * (x + x.inverse().transpose());
+        converged = (next - x).squaredNorm() < 1e-28;
+        x = next;
+      }
+    }
+    if (!converged) {
+      Eigen::JacobiSVD<Mat3> svd(r, Eigen::ComputeFullU | Eigen::ComputeFullV);
+      Mat3 u = svd.matrixU();
+      if ((u * svd.matrixV().transpose()).determinant() < 0) u.col(2) *= -1;
+      x = u * svd.matrixV().transpose();
+    }
+    r = x;
   }
 }
 
