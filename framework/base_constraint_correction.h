@@ -15,8 +15,11 @@ class BaseConstraintCorrection : public Component {
   virtual BaseMechanicalState* state() const = 0;
   /// W += H C Hᵀ (m/N): C the object's compliance over the step (positions per force).
   virtual void addCompliance(const ConstraintJacobian& h, Eigen::MatrixXd& w) = 0;
-  /// Moves the object by its response to the forces Hᵀ λ: x += C Hᵀ λ, v accordingly.
-  virtual void applyCorrection(const ConstraintJacobian& h, const Eigen::VectorXd& lambda) = 0;
+  /// Moves the object by its response to the forces Hᵀ λ: x += C Hᵀ λ, v accordingly, and adds
+  /// the motion along the rows, H Δx (m), to `row_motion` (it equals W λ when the compliance
+  /// is exact; an approximate one, e.g. from a preconditioner, makes them differ).
+  virtual void applyCorrection(const ConstraintJacobian& h, const Eigen::VectorXd& lambda,
+                               Eigen::VectorXd& row_motion) = 0;
 };
 
 }  // namespace haystack

@@ -29,6 +29,8 @@ class ConstraintSet {
   void addVec3(Index row, BaseMechanicalState* state, Index node, const Vec3& direction,
                int first = 0);
   void setViolation(Index row, double d) { violations_[row] = d; }
+  /// All violations at once (numRows()), e.g. for a second solve from corrected positions.
+  void replaceViolations(const Eigen::VectorXd& d) { violations_ = d; }
   void setInitialGuess(Index row, double lambda) { initial_[row] = lambda; }
 
   Index numRows() const { return static_cast<Index>(violations_.size()); }

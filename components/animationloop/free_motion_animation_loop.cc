@@ -18,7 +18,14 @@ void collectActive(Node& node, std::vector<T*>& out) {
 }  // namespace
 
 FreeMotionAnimationLoop::FreeMotionAnimationLoop()
-    : constraint_solver_(this, "constraintSolver", "constraint solver",
+    : refinements_(this, "refinements", 3, "1",
+                   "at most this many passes when the rows did not move by W λ (approximate W)",
+                   check::nonNegativeInteger),
+      refinement_tolerance_(this, "refinementTolerance", 1e-8, "m",
+                            "a refinement pass is made while a row's motion differs from W λ "
+                            "by more than this",
+                            check::nonNegativeNumber),
+      constraint_solver_(this, "constraintSolver", "constraint solver",
                          "the solver of the constraint forces (default: the one in this node)") {}
 
 void FreeMotionAnimationLoop::init() {
@@ -75,9 +82,34 @@ void FreeMotionAnimationLoop::step(Node& root, double dt) {
       ScopedTiming s(timing, "constraints: solve");
       solved = constraint_solver_->solveConstraints(w_, set_, lambda_);
     }
+    last_refinements_ = 0;
     if (solved) {
-      ScopedTiming s(timing, "constraints: correction");
-      for (auto& [correction, h] : responders) correction->applyCorrection(h, lambda_);
+      Eigen::VectorXd moved = Eigen::VectorXd::Zero(rows);
+      {
+        ScopedTiming s(timing, "constraints: correction");
+        for (auto& [correction, h] : responders) correction->applyCorrection(h, lambda_, moved);
+      }
+      // The rows moved by `moved`; W predicted W λ. While they differ (an approximate W),
+      // solve again from the current λ for the violations as they are, d = base + W λ with
+      // base = actual − W λ, and move by the change of λ.
+      const Eigen::VectorXd free_violations = set_.violations();
+      Eigen::VectorXd actual = free_violations + moved;
+      Eigen::VectorXd mismatch = moved - w_ * lambda_;
+      while (last_refinements_ < *refinements_ &&
+             mismatch.lpNorm<Eigen::Infinity>() > *refinement_tolerance_) {
+        ScopedTiming s(timing, "constraints: refinement");
+        ++last_refinements_;
+        set_.replaceViolations(actual - w_ * lambda_);
+        Eigen::VectorXd next = lambda_;
+        if (!constraint_solver_->solveConstraints(w_, set_, next)) break;
+        const Eigen::VectorXd change = next - lambda_;
+        moved.setZero(rows);
+        for (auto& [correction, h] : responders) correction->applyCorrection(h, change, moved);
+        actual += moved;
+        mismatch = moved - w_ * change;
+        lambda_ = next;
+      }
+      set_.replaceViolations(free_violations);
     } else {
       lambda_.setZero(rows);
     }

@@ -9,6 +9,7 @@
 #include "framework/base_constraint_correction.h"
 #include "framework/base_constraint_solver.h"
 #include "framework/constraint_set.h"
+#include "framework/data.h"
 #include "framework/link.h"
 
 namespace haystack::components {
@@ -20,6 +21,10 @@ namespace haystack::components {
 ///     W = Σ H C Hᵀ;
 /// (3) the constraint solver finds the forces λ;
 /// (4) each constrained object moves by its response to Hᵀ λ, and the constraints are told λ.
+/// When W is approximate (from a preconditioner), the rows do not move exactly by W λ; then up to
+/// `refinements` passes solve again for the remaining violation with the same W and move the
+/// objects by the response to the change of λ, until the rows' motion agrees with W λ to
+/// `refinementTolerance`.
 class FreeMotionAnimationLoop : public BaseAnimationLoop {
  public:
   FreeMotionAnimationLoop();
@@ -30,9 +35,14 @@ class FreeMotionAnimationLoop : public BaseAnimationLoop {
   const ConstraintSet& lastConstraints() const { return set_; }
   const Eigen::MatrixXd& lastCompliance() const { return w_; }
   const Eigen::VectorXd& lastLambda() const { return lambda_; }
+  /// Refinement passes made in the last step.
+  int lastRefinements() const { return last_refinements_; }
 
  private:
+  Data<int> refinements_;
+  Data<double> refinement_tolerance_;
   Link<BaseConstraintSolver> constraint_solver_;
+  int last_refinements_ = 0;
   ConstraintSet set_;
   Eigen::MatrixXd w_;
   Eigen::VectorXd lambda_;

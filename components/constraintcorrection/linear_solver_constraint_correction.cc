@@ -76,11 +76,11 @@ void LinearSolverConstraintCorrection::addCompliance(const ConstraintJacobian& h
 }
 
 void LinearSolverConstraintCorrection::applyCorrection(const ConstraintJacobian& h,
-                                                       const Eigen::VectorXd& lambda) {
+                                                       const Eigen::VectorXd& lambda,
+                                                       Eigen::VectorXd& row_motion) {
   if (!ode_solver_ || !ode_solver_->system() || !state_) return;
   BaseLinearSolver* solver = linear_solver_ ? linear_solver_.get() : ode_solver_->linearSolver();
   if (!solver) return;
-  solver = solver->complianceSolver();
   std::vector<int> rows;
   const auto hs = systemRows(h, rows);
   if (rows.empty()) return;
@@ -99,6 +99,8 @@ void LinearSolverConstraintCorrection::applyCorrection(const ConstraintJacobian&
   v += dv;
   system.scatter(DerivVec::kVelocity, v);
   system.addToPositions(dv, ode_solver_->positionFactor());
+  const Eigen::VectorXd moved = hs * (ode_solver_->positionFactor() * dv);
+  for (std::size_t a = 0; a < rows.size(); ++a) row_motion[rows[a]] += moved[static_cast<long>(a)];
 }
 
 }  // namespace haystack::components

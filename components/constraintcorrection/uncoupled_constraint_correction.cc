@@ -73,12 +73,14 @@ void UncoupledConstraintCorrection::addCompliance(const ConstraintJacobian& h, E
 }
 
 void UncoupledConstraintCorrection::applyCorrection(const ConstraintJacobian& h,
-                                                    const Eigen::VectorXd& lambda) {
+                                                    const Eigen::VectorXd& lambda,
+                                                    Eigen::VectorXd& row_motion) {
   if (!state_) return;
   const Eigen::VectorXd dx = complianceMatrix() * (h.transpose() * lambda);
   const double dt = node()->dt();
   state_->addToPosition(dx, 1.0);
   if (dt > 0) state_->deriv(DerivVec::kVelocity) += dx / dt;
+  row_motion += h * dx;
 }
 
 }  // namespace haystack::components

@@ -21,7 +21,8 @@ class UncoupledConstraintCorrection : public BaseConstraintCorrection {
   void init() override;
   BaseMechanicalState* state() const override { return state_.get(); }
   void addCompliance(const ConstraintJacobian& h, Eigen::MatrixXd& w) override;
-  void applyCorrection(const ConstraintJacobian& h, const Eigen::VectorXd& lambda) override;
+  void applyCorrection(const ConstraintJacobian& h, const Eigen::VectorXd& lambda,
+                       Eigen::VectorXd& row_motion) override;
 
  private:
   /// The compliance block of node n (derivDim x derivDim).

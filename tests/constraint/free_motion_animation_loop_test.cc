@@ -88,6 +88,35 @@ TEST_F(FreeMotionTest, AHeldTipMovesAsAFixedOne) {
   EXPECT_LT(hold->forces()[0].y(), 0.0) << "object2 (the anchor) is pulled down, the beam up";
 }
 
+TEST_F(FreeMotionTest, AWarpedFactorIsRefinedToTheDirectAnswer) {
+  // W from the rotated factor of the first step, the motion from PCG: the rows do not move by
+  // exactly W λ, and the refinement passes close the gap.
+  const char* pcg =
+      "<PCGLinearSolver iterations=\"100\" tolerance=\"1e-10\" update_step=\"1000\" "
+      "preconditioner=\"@warp\"/><WarpPreconditioner name=\"warp\"/><SparseLDLSolver/>";
+  auto direct = beam(true, "<SparseLDLSolver/>", "large");
+  auto iterative = beam(true, pcg, "large");
+  auto loop = [](Scene& s) {
+    return dynamic_cast<components::FreeMotionAnimationLoop*>(s.root().get<BaseAnimationLoop>());
+  };
+  int refinements = 0;
+  for (int step = 0; step < 20; ++step) {
+    direct->step();
+    iterative->step();
+    EXPECT_EQ(loop(*direct)->lastRefinements(), 0) << "an exact W needs none";
+    EXPECT_LE(loop(*iterative)->lastRefinements(), 3);
+    refinements += loop(*iterative)->lastRefinements();
+    EXPECT_LT((x(*iterative)[tip()] - mesh_.points[tip()]).norm(), 1e-7) << "step " << step;
+  }
+  EXPECT_GT(refinements, 10) << "the stale factor's W is not exact";
+  double motion = 0, difference = 0;
+  for (std::size_t i = 0; i < x(*direct).size(); ++i) {
+    motion = std::max(motion, (x(*direct)[i] - mesh_.points[i]).norm());
+    difference = std::max(difference, (x(*direct)[i] - x(*iterative)[i]).norm());
+  }
+  EXPECT_LT(difference, 1e-3 * motion);
+}
+
 TEST_F(FreeMotionTest, ResetAndRerunAreBitIdentical) {
   auto held = beam(true, "<SparseLDLSolver/>", "large");
   held->step(15);
