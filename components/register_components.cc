@@ -18,6 +18,7 @@ void registerAllComponents(Factory& factory) {
   registerConstraintCorrectionComponents(factory);
   registerConstraintComponents(factory);
   registerConstraintSolverComponents(factory);
+  registerControllerComponents(factory);
   registerSofaCompatibility(factory);
   factory.addTemplateAlias("Vec3", "Vec3d");
   factory.addTemplateAlias("Rigid3", "Rigid3d");

@@ -20,6 +20,7 @@ void registerMappingComponents(Factory& factory);
 void registerConstraintCorrectionComponents(Factory& factory);
 void registerConstraintComponents(Factory& factory);
 void registerConstraintSolverComponents(Factory& factory);
+void registerControllerComponents(Factory& factory);
 /// SOFA's visual and GUI components, and its stateless topology helpers: accepted and ignored.
 void registerSofaCompatibility(Factory& factory);
 
