@@ -1,0 +1,368 @@
+#include "components/constraint/needle_insertion_constraint.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+#include <Eigen/Dense>
+
+#include "components/constraintsolver/constraint_resolution.h"
+#include "components/topology/topology_container.h"
+#include "framework/node.h"
+
+namespace haystack::components {
+
+namespace {
+
+/// A unit vector perpendicular to the unit vector a, chosen the same way for the same a.
+Vec3 perpendicular(const Vec3& a) {
+  int least = 0;
+  for (int c = 1; c < 3; ++c)
+    if (std::abs(a[c]) < std::abs(a[least])) least = c;
+  return a.cross(Vec3::Unit(least)).normalized();
+}
+
+/// Barycentric weights of p in the tetrahedron (x0, x1, x2, x3); false if it is flat.
+bool barycentric(const std::array<Vec3, 4>& x, const Vec3& p, std::array<double, 4>& w) {
+  Mat3 m;
+  m << x[1] - x[0], x[2] - x[0], x[3] - x[0];
+  Eigen::FullPivLU<Mat3> lu(m);
+  if (!lu.isInvertible()) return false;
+  const Vec3 b = lu.solve(p - x[0]);
+  w = {1 - b.sum(), b[0], b[1], b[2]};
+  return true;
+}
+
+}  // namespace
+
+NeedleInsertionConstraint::NeedleInsertionConstraint()
+    : needle_link_(this, "needle", "mechanical state",
+                   "the needle: MechanicalObject<Rigid3d>, nodes along the shaft, the last the "
+                   "tip"),
+      tissue_link_(this, "tissue", "mechanical state",
+                   "the tissue: MechanicalObject<Vec3d> whose nodes the tetrahedra refer to"),
+      topology_(this, "tissueTopology", "topology container",
+                "the tissue's tetrahedra; their boundary is the puncturable surface (default: "
+                "the topology of the tissue's node or above)"),
+      puncture_force_(this, "punctureForce", 1.0, "N",
+                      "contact force at which the tip punctures the tissue surface, >= 0",
+                      check::nonNegativeNumber),
+      cutting_force_(this, "cuttingForce", 0.5, "N",
+                     "axial force the tissue opposes to the tip while it cuts a new path, >= 0",
+                     check::nonNegativeNumber),
+      friction_force_(this, "frictionForce", 0.05, "N",
+                      "axial stick/slip threshold of each shaft point, >= 0 (the total friction "
+                      "grows as depth / pointSpacing)",
+                      check::nonNegativeNumber),
+      point_spacing_(this, "pointSpacing", 0.005, "m",
+                     "advance of the tip between two shaft points created along the path, > 0",
+                     check::positiveNumber) {}
+
+void NeedleInsertionConstraint::init() {
+  needle_ = nullptr;
+  tissue_ = nullptr;
+  if (!needle_link_) {
+    error("attribute 'needle': required (a MechanicalObject<Rigid3d>)");
+    return;
+  }
+  if (!tissue_link_) {
+    error("attribute 'tissue': required (a MechanicalObject<Vec3d>)");
+    return;
+  }
+  needle_ = dynamic_cast<MechanicalState<Rigid3Types>*>(needle_link_.get());
+  if (!needle_) {
+    error("attribute 'needle': " + needle_link_->path() + " is " + needle_link_->templateName() +
+          ", expected Rigid3d");
+    return;
+  }
+  tissue_ = dynamic_cast<MechanicalState<Vec3Types>*>(tissue_link_.get());
+  if (!tissue_) {
+    needle_ = nullptr;
+    error("attribute 'tissue': " + tissue_link_->path() + " is " + tissue_link_->templateName() +
+          ", expected Vec3d");
+    return;
+  }
+  if (!topology_)
+    for (Node* n = tissue_->node(); n && !topology_; n = n->parent())
+      if (auto* t = n->get<TopologyContainer>()) topology_.set(t);
+  if (!topology_ || topology_->tetrahedra().empty()) {
+    error("the tissue " + tissue_->path() + " has no tetrahedra" +
+          (topology_ ? " (topology " + topology_->path() + ")" : std::string()) +
+          ": the needle cuts and slides in a tetrahedral mesh");
+    needle_ = nullptr;
+    return;
+  }
+}
+
+void NeedleInsertionConstraint::bwdInit() {
+  // After every init(): the states may sit in child nodes, initialised after this one.
+  if (!needle_ || !tissue_) return;
+  for (const auto& t : topology_->tetrahedra())
+    for (Index v : t)
+      if (v >= tissue_->size()) {
+        error("the tetrahedra of " + topology_->path() + " refer to node " + std::to_string(v) +
+              ", but " + tissue_->path() + " has " + std::to_string(tissue_->size()));
+        needle_ = nullptr;
+        return;
+      }
+  const auto& x0 = needle_->x0();
+  if (x0.size() < 2) {
+    error("attribute 'needle': " + needle_->path() + " has " + std::to_string(x0.size()) +
+          " node(s); the shaft needs at least 2");
+    needle_ = nullptr;
+    return;
+  }
+  arc_.assign(x0.size(), 0.0);
+  for (std::size_t i = 1; i < x0.size(); ++i) {
+    const double length = (x0[i].center - x0[i - 1].center).norm();
+    if (!(length > 0)) {
+      error("attribute 'needle': nodes " + std::to_string(i - 1) + " and " + std::to_string(i) +
+            " of " + needle_->path() + " coincide at rest");
+      needle_ = nullptr;
+      return;
+    }
+    arc_[i] = arc_[i - 1] + length;
+  }
+  reset();
+}
+
+void NeedleInsertionConstraint::reset() {
+  punctured_ = false;
+  contact_force_ = 0;
+  tip_point_ = {};
+  entry_ = {};
+  tip_lambda_.setZero();
+  shaft_.clear();
+  needle_force_.setZero();
+  built_.clear();
+}
+
+std::vector<NeedleInsertionConstraint::BuiltRows> NeedleInsertionConstraint::lastRows() const {
+  std::vector<BuiltRows> rows;
+  for (const auto& b : built_)
+    rows.push_back({b.kind, b.kind == RowKind::kPuncture ? 1u : static_cast<Index>(3 - b.first)});
+  return rows;
+}
+
+double NeedleInsertionConstraint::axialForce() const {
+  if (!needle_) return 0;
+  return -elementAxis(static_cast<Index>(needle_->size() - 2)).dot(needle_force_);
+}
+
+Vec3 NeedleInsertionConstraint::position(const TissuePoint& p) const {
+  Vec3 x = Vec3::Zero();
+  for (int k = 0; k < 4; ++k) x += p.weights[k] * tissue_->x()[p.nodes[k]];
+  return x;
+}
+
+NeedleInsertionConstraint::NeedlePoint NeedleInsertionConstraint::needlePointAt(
+    double sigma) const {
+  const Index last = static_cast<Index>(arc_.size() - 2);
+  Index e = 0;
+  while (e < last && sigma > arc_[e + 1]) ++e;
+  const double s = (sigma - arc_[e]) / (arc_[e + 1] - arc_[e]);
+  return {e, std::clamp(s, 0.0, 1.0)};
+}
+
+Vec3 NeedleInsertionConstraint::needlePosition(const NeedlePoint& p) const {
+  const auto& x = needle_->x();
+  return (1 - p.s) * x[p.element].center + p.s * x[p.element + 1].center;
+}
+
+Vec3 NeedleInsertionConstraint::elementAxis(Index element) const {
+  const auto& x = needle_->x();
+  return (x[element + 1].center - x[element].center).normalized();
+}
+
+NeedleInsertionConstraint::TissuePoint NeedleInsertionConstraint::locate(const Vec3& p,
+                                                                         Index hint) const {
+  const auto& tets = topology_->tetrahedra();
+  const auto& x = tissue_->x();
+  TissuePoint best;
+  double best_min = -std::numeric_limits<double>::infinity();
+  auto tryTet = [&](Index t) {
+    const auto& tet = tets[t];
+    std::array<double, 4> w;
+    if (!barycentric({x[tet[0]], x[tet[1]], x[tet[2]], x[tet[3]]}, p, w)) return false;
+    const double least = *std::min_element(w.begin(), w.end());
+    if (least > best_min) {
+      best_min = least;
+      best = {t, {tet[0], tet[1], tet[2], tet[3]}, w};
+    }
+    return least >= -1e-12;
+  };
+  if (hint < tets.size() && tryTet(hint)) return best;
+  for (Index t = 0; t < tets.size(); ++t)
+    if (tryTet(t)) return best;
+  return best;
+}
+
+double NeedleInsertionConstraint::project(const Vec3& p) const {
+  const auto& x = needle_->x();
+  double best_sigma = 0, best_distance = std::numeric_limits<double>::infinity();
+  for (std::size_t e = 0; e + 1 < x.size(); ++e) {
+    const Vec3 a = x[e].center, ab = x[e + 1].center - a;
+    const double t = std::clamp((p - a).dot(ab) / ab.squaredNorm(), 0.0, 1.0);
+    const double distance = (a + t * ab - p).squaredNorm();
+    if (distance < best_distance) {
+      best_distance = distance;
+      best_sigma = arc_[e] + t * (arc_[e + 1] - arc_[e]);
+    }
+  }
+  return best_sigma;
+}
+
+void NeedleInsertionConstraint::addPointRows(ConstraintSet& set, Index base, RowKind kind,
+                                             Index point, const NeedlePoint& np,
+                                             const TissuePoint& tp, double axial_threshold,
+                                             bool one_sided, bool lateral, const Vec3& warm) {
+  const Vec3 axis = elementAxis(np.element);
+  const Vec3 e1 = perpendicular(axis), e2 = axis.cross(e1);
+  const std::array<Vec3, 3> dir{e1, e2, -axis};
+  const Vec3 gap = needlePosition(np) - position(tp);
+  const int first = lateral ? 0 : 2;  // rows: lateral 1, lateral 2, axial
+  const Index row = lateral ? set.addBlock(std::make_unique<BilateralResolution>(2)) : 0;
+  const Index axial_row = set.addBlock(std::make_unique<ThresholdResolution>(
+      axial_threshold, one_sided ? ThresholdResolution::Sides::kPositiveOnly
+                                 : ThresholdResolution::Sides::kBothDirections));
+  for (int r = first; r < 3; ++r) {
+    const Index i = r == 2 ? axial_row : row + static_cast<Index>(r);
+    if (np.s < 1) set.addVec3(i, needle_, np.element, (1 - np.s) * dir[r]);
+    if (np.s > 0) set.addVec3(i, needle_, np.element + 1, np.s * dir[r]);
+    for (int k = 0; k < 4; ++k)
+      if (tp.weights[k] != 0) set.addVec3(i, tissue_, tp.nodes[k], -tp.weights[k] * dir[r]);
+    set.setViolation(i, dir[r].dot(gap));
+    set.setInitialGuess(i, warm[r]);
+  }
+  built_.push_back({kind, (lateral ? row : axial_row) - base, point, first, dir});
+}
+
+void NeedleInsertionConstraint::addPunctureRow(ConstraintSet& set, Index base) {
+  const auto& x = tissue_->x();
+  const auto& nx = needle_->x();
+  const Index tip_node = static_cast<Index>(nx.size() - 1);
+  const Vec3 tip = nx[tip_node].center;
+  const Vec3 axis = elementAxis(tip_node - 1);
+  // The boundary triangle that the tip axis meets nearest to the tip, facing the needle.
+  double best_t = std::numeric_limits<double>::infinity();
+  const Triangle* hit = nullptr;
+  Vec3 normal = Vec3::Zero();
+  for (const auto& tri : topology_->boundaryTriangles()) {
+    const Vec3 a = x[tri[0]], b = x[tri[1]], c = x[tri[2]];
+    const Vec3 n = (b - a).cross(c - a);
+    const double facing = n.dot(axis);
+    if (!(facing < 0)) continue;
+    const double t = n.dot(a - tip) / facing;
+    if (std::abs(t) >= best_t) continue;
+    const Vec3 q = tip + t * axis;
+    // Inside test with signed areas (tolerance: the axis through an edge or a vertex).
+    const double tol = -1e-9 * n.squaredNorm();
+    if ((b - a).cross(q - a).dot(n) < tol || (c - b).cross(q - b).dot(n) < tol ||
+        (a - c).cross(q - c).dot(n) < tol)
+      continue;
+    best_t = std::abs(t);
+    hit = &tri;
+    normal = n.normalized();
+  }
+  if (!hit) return;
+  const Vec3 a = x[(*hit)[0]], b = x[(*hit)[1]], c = x[(*hit)[2]];
+  const double d = normal.dot(tip - a);
+  // Weights of the orthogonal projection of the tip on the triangle's plane (possibly outside
+  // the triangle by the tolerance): with them and a fixed normal, H is the exact derivative.
+  const Vec3 q = tip - d * normal;
+  const double area = (b - a).cross(c - a).dot(normal);
+  const double wa = (c - b).cross(q - b).dot(normal) / area;
+  const double wb = (a - c).cross(q - c).dot(normal) / area;
+  const std::array<double, 3> w{wa, wb, 1 - wa - wb};
+  const Index row = set.addBlock(std::make_unique<UnilateralResolution>(*puncture_force_));
+  set.addVec3(row, needle_, tip_node, normal);
+  for (int k = 0; k < 3; ++k) set.addVec3(row, tissue_, (*hit)[k], -w[k] * normal);
+  set.setViolation(row, d);
+  set.setInitialGuess(row, std::min(contact_force_, *puncture_force_));
+  built_.push_back({RowKind::kPuncture, row - base, 0, 0, {normal, Vec3::Zero(), Vec3::Zero()}});
+}
+
+void NeedleInsertionConstraint::buildConstraints(ConstraintSet& set) {
+  built_.clear();
+  if (!needle_ || !tissue_) return;
+  const Index base = set.numRows();
+  if (!punctured_) {
+    addPunctureRow(set, base);
+    return;
+  }
+  const Index n = static_cast<Index>(needle_->size());
+  // A shaft point just created at the tip (less than half a spacing behind it) holds the tip
+  // laterally: the tip's own lateral rows would nearly repeat its rows (same tetrahedron, almost
+  // the same weights and needle point), and Gauss-Seidel stalls on such near-redundant rows.
+  const bool tip_lateral =
+      shaft_.empty() ||
+      elementAxis(n - 2).dot(needle_->x()[n - 1].center - position(shaft_.back().tissue)) >=
+          0.5 * *point_spacing_;
+  addPointRows(set, base, RowKind::kTip, 0, {n - 2, 1.0}, tip_point_, *cutting_force_, true,
+               tip_lateral, tip_lambda_);
+  for (Index i = 0; i < shaft_.size(); ++i)
+    addPointRows(set, base, RowKind::kShaft, i, needlePointAt(shaft_[i].sigma), shaft_[i].tissue,
+                 *friction_force_, false, true, shaft_[i].lambda);
+}
+
+void NeedleInsertionConstraint::storeLambda(Index /*first_row*/,
+                                            const Eigen::Ref<const Eigen::VectorXd>& lambda) {
+  if (!needle_ || !tissue_) return;
+  needle_force_.setZero();
+  bool puncture_now = false;
+  contact_force_ = 0;
+  for (const auto& b : built_) {
+    if (b.offset >= lambda.size()) continue;
+    switch (b.kind) {
+      case RowKind::kPuncture:
+        contact_force_ = lambda[b.offset];
+        needle_force_ += contact_force_ * b.dir[0];
+        // Saturated at the puncture force (up to the solver's round-off): the surface gives way.
+        puncture_now = contact_force_ >= *puncture_force_ * (1 - 1e-9);
+        break;
+      case RowKind::kTip:
+      case RowKind::kShaft: {
+        Vec3 f = Vec3::Zero();
+        for (int r = b.first; r < 3; ++r) f[r] = lambda[b.offset + r - b.first];
+        (b.kind == RowKind::kTip ? tip_lambda_ : shaft_[b.point].lambda) = f;
+        for (int r = 0; r < 3; ++r) needle_force_ += f[r] * b.dir[r];
+        break;
+      }
+    }
+  }
+  if (puncture_now) {
+    punctured_ = true;
+    contact_force_ = 0;
+    const Index tip_node = static_cast<Index>(needle_->size() - 1);
+    tip_point_ = locate(needle_->x()[tip_node].center, 0);
+    entry_ = tip_point_;
+    tip_lambda_.setZero();
+    return;
+  }
+  if (punctured_) advance();
+}
+
+void NeedleInsertionConstraint::advance() {
+  const Index tip_node = static_cast<Index>(needle_->size() - 1);
+  const Vec3 tip = needle_->x()[tip_node].center;
+  const Vec3 axis = elementAxis(tip_node - 1);
+  const double spacing = *point_spacing_;
+  // The cut extends: the tip went ahead of the point where it last cut.
+  if (axis.dot(tip - position(tip_point_)) > 0) tip_point_ = locate(tip, tip_point_.tetrahedron);
+  // Shaft points: re-projected on the shaft; those ahead of the tip (retraction) removed.
+  const double length = arc_.back();
+  std::erase_if(shaft_, [&](const ShaftPoint& p) {
+    return axis.dot(position(p.tissue) - tip) > 1e-3 * spacing;
+  });
+  for (auto& p : shaft_) p.sigma = std::min(project(position(p.tissue)), length);
+  // A new point each time the tip has advanced pointSpacing past the newest one (or the entry).
+  const Vec3 newest = shaft_.empty() ? position(entry_) : position(shaft_.back().tissue);
+  if (axis.dot(tip - newest) >= spacing) {
+    ShaftPoint p;
+    p.tissue = locate(tip, tip_point_.tetrahedron);
+    p.sigma = length;
+    shaft_.push_back(p);
+  }
+}
+
+}  // namespace haystack::components

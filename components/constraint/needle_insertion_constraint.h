@@ -1,0 +1,152 @@
+#pragma once
+
+#include <array>
+#include <vector>
+
+#include "framework/base_constraint.h"
+#include "framework/base_mechanical_state.h"
+#include "framework/data.h"
+#include "framework/link.h"
+
+namespace haystack::components {
+
+class TopologyContainer;
+
+/// A flexible needle inserted into one tissue (paper §4.4; Duriez et al. 2009): puncture of the
+/// tissue surface, cutting at the tip, friction along the shaft, all as Lagrangian constraint
+/// rows solved by the constraint solver (FreeMotionAnimationLoop).
+///
+/// Needle: a Rigid3d state whose nodes 0..n−1 lie along the shaft in index order, node n−1 the
+/// tip; the shaft is the polyline of the frame origins. Needle coordinate σ (m): rest arc length
+/// from node 0. The axis near a point of element (i, i+1) is the chord x_{i+1} − x_i normalised;
+/// the tip axis `a` is that of the last element.
+/// Tissue: a Vec3d state with tetrahedra (its topology); the puncturable surface is the boundary
+/// of the tetrahedra (TopologyContainer::boundaryTriangles, outward normals).
+///
+/// Rows (violation d in m, d = dir·(X − P), X the needle point, P the tissue point; λ in N,
+/// λ > 0 pushes the needle along dir and the tissue against it):
+/// - puncture (before the tip entered): one unilateral row, dir = n the outward normal of the
+///   boundary triangle that the tip axis meets (nearest along the axis, facing the needle), P the
+///   orthogonal projection of the tip on its plane; law UnilateralResolution(punctureForce). When
+///   the force found reaches punctureForce the surface is punctured.
+/// - tip (inside): P the material point where the tip last cut, barycentric in its tetrahedron;
+///   two lateral bilateral rows (dir ⊥ a) and an axial row dir = −a with
+///   ThresholdResolution(cuttingForce, positive only): the tissue resists the advance up to the
+///   cutting force and does not hold the needle back on retraction. After a step in which the tip
+///   moved ahead of P, P is moved to the tip (the cut extends).
+/// - shaft: each tissue point created along the path (every pointSpacing of advance, at the tip)
+///   is tied to the needle point of coordinate σ it faced at the end of the last step: two lateral
+///   bilateral rows and an axial row ThresholdResolution(frictionForce, both directions),
+///   dir = −axis. After each step σ is re-projected (closest point of the shaft), so the point
+///   slides along the needle when it slips; points ahead of the tip are removed (retraction).
+///
+/// Jacobians: needle side (1 − s) on node i's translation and s on node i+1's for a point at
+/// parameter s of element (i, i+1); tissue side −w_k on the nodes of the point's tetrahedron
+/// (barycentric weights w_k, fixed at creation). The directions (normal, axis, lateral basis) are
+/// evaluated at the free-motion positions and held fixed in H, as SOFA does: H is the exact
+/// derivative of d when the needle point and the tissue point coincide (where the points are
+/// created and re-anchored), and misses a term of order |X − P| / element length otherwise. The
+/// rotation DoFs of the frames get no entries (the frame origins carry the shaft).
+///
+/// State (cleared by reset()): punctured flag, tip point, shaft points, warm starts.
+class NeedleInsertionConstraint : public BaseConstraint {
+ public:
+  /// A material point of the tissue: its tetrahedron and barycentric weights (sum 1).
+  struct TissuePoint {
+    Index tetrahedron = 0;
+    std::array<Index, 4> nodes{};
+    std::array<double, 4> weights{};
+  };
+  /// A tissue point along the cut path, tied to the needle at coordinate sigma (m).
+  struct ShaftPoint {
+    TissuePoint tissue;
+    double sigma = 0;
+    Vec3 lambda = Vec3::Zero();  // last forces: lateral 1, lateral 2, axial (N)
+  };
+  enum class RowKind { kPuncture, kTip, kShaft };
+
+  NeedleInsertionConstraint();
+  void init() override;
+  void bwdInit() override;
+  void reset() override;
+  void buildConstraints(ConstraintSet& set) override;
+  void storeLambda(Index first_row, const Eigen::Ref<const Eigen::VectorXd>& lambda) override;
+
+  /// Whether the tip has punctured the surface.
+  bool punctured() const { return punctured_; }
+  /// The last force of the puncture contact (N, ≥ 0), 0 once punctured.
+  double contactForce() const { return contact_force_; }
+  /// The last axial force of the tip row (cutting resistance, N, in [0, cuttingForce]).
+  double cuttingResistance() const { return tip_lambda_[2]; }
+  /// The last net force of all rows on the needle, N, world frame.
+  const Vec3& needleForce() const { return needle_force_; }
+  /// The last axial resistance: −a·needleForce(), N (positive when the tissue holds the needle
+  /// back).
+  double axialForce() const;
+  /// The tip's current material point in the tissue (valid when punctured()).
+  const TissuePoint& tipPoint() const { return tip_point_; }
+  const std::vector<ShaftPoint>& shaftPoints() const { return shaft_; }
+  /// The position of a tissue point at the tissue's current positions, m, world frame.
+  Vec3 position(const TissuePoint& p) const;
+  /// The rows of the last build, in order, one entry per point: its kind and number of rows
+  /// (puncture: 1; tip and shaft: 2 lateral rows then the axial one; the tip: only the axial one
+  /// while the newest shaft point is less than pointSpacing/2 behind it).
+  struct BuiltRows {
+    RowKind kind;
+    Index rows;
+  };
+  std::vector<BuiltRows> lastRows() const;
+
+ private:
+  struct NeedlePoint {
+    Index element = 0;  // between nodes element and element + 1
+    double s = 0;       // in [0, 1]
+  };
+  /// A block of rows added by the last build.
+  struct Built {
+    RowKind kind;
+    Index offset;             // first row, relative to this constraint's first row
+    Index point;              // shaft point index (kShaft)
+    int first;                // first direction used: 0, or 2 (the axial row only)
+    std::array<Vec3, 3> dir;  // row directions (1 used by kPuncture)
+  };
+
+  NeedlePoint needlePointAt(double sigma) const;
+  Vec3 needlePosition(const NeedlePoint& p) const;
+  Vec3 elementAxis(Index element) const;
+  /// The tetrahedron containing p (current positions), `hint` tried first; when p is in none,
+  /// the one it is least outside of, with extrapolated weights.
+  TissuePoint locate(const Vec3& p, Index hint) const;
+  /// Closest point of the shaft to p, as a needle coordinate (m).
+  double project(const Vec3& p) const;
+  void addPointRows(ConstraintSet& set, Index base, RowKind kind, Index point,
+                    const NeedlePoint& np, const TissuePoint& tp, double axial_threshold,
+                    bool one_sided, bool lateral, const Vec3& warm);
+  void addPunctureRow(ConstraintSet& set, Index base);
+  /// End of step (positions corrected): cut path, shaft points.
+  void advance();
+
+  // Parameters.
+  Link<BaseMechanicalState> needle_link_;
+  Link<BaseMechanicalState> tissue_link_;
+  Link<TopologyContainer> topology_;
+  Data<double> puncture_force_;
+  Data<double> cutting_force_;
+  Data<double> friction_force_;
+  Data<double> point_spacing_;
+  MechanicalState<Rigid3Types>* needle_ = nullptr;
+  MechanicalState<Vec3Types>* tissue_ = nullptr;
+  std::vector<double> arc_;  // rest arc length at each needle node, m (n)
+
+  // State.
+  bool punctured_ = false;
+  double contact_force_ = 0;  // N; also the warm start of the puncture row
+  TissuePoint tip_point_;
+  TissuePoint entry_;  // where the tip entered (the first point of the path)
+  Vec3 tip_lambda_ = Vec3::Zero();
+  std::vector<ShaftPoint> shaft_;
+  Vec3 needle_force_ = Vec3::Zero();
+  std::vector<Built> built_;
+};
+
+}  // namespace haystack::components

@@ -1,0 +1,279 @@
+// NeedleInsertionConstraint: a stiff needle driven along x into a soft block fixed at its far
+// side. Puncture, cutting at the tip, friction along the shaft, the Jacobians of every row kind
+// against finite differences, and reset.
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <sstream>
+
+#include "components/constraint/needle_insertion_constraint.h"
+#include "framework/base_mechanical_state.h"
+#include "framework/constraint_set.h"
+#include "tests/fem_scenes.h"
+#include "tests/test_support.h"
+
+namespace haystack {
+namespace {
+
+using components::NeedleInsertionConstraint;
+using RowKind = NeedleInsertionConstraint::RowKind;
+using testing::BoxMesh;
+
+struct Forces {
+  double puncture = 0.2, cutting = 0.1, friction = 0.02, spacing = 0.004;
+};
+
+class NeedleInsertionTest : public testing::DiagnosticsTest {
+ protected:
+  // 2 cm cube, 4x4x4 cells (384 tetrahedra), its face x = 0.02 fixed.
+  BoxMesh mesh_{4, 4, 4, 0.02, 0.02, 0.02};
+  static constexpr int kNodes = 5;           // needle frames
+  static constexpr double kSegment = 0.005;  // m
+  static constexpr double kGap = 0.002;      // tip to surface at start, m
+  static constexpr double kStep = 2e-4;      // base advance per step, m (2 cm/s at dt = 0.01)
+  // An entry off the mesh's vertices and edges (a path along a line of edges would put several
+  // shaft points on one edge, whose lateral rows are then redundant).
+  static constexpr double kY = 0.0113, kZ = 0.0087;
+
+  std::unique_ptr<Scene> scene(const Forces& f, double y = 0.01, double z = 0.01) {
+    std::ostringstream far, xml, frames, lines;
+    for (int j = 0; j <= mesh_.ny; ++j)
+      for (int k = 0; k <= mesh_.nz; ++k) far << mesh_.node(mesh_.nx, j, k) << ' ';
+    frames.precision(17);
+    for (int i = 0; i < kNodes; ++i)
+      frames << -kGap - (kNodes - 1 - i) * kSegment << ' ' << y << ' ' << z << " 0 0 0 1 ";
+    for (int i = 0; i + 1 < kNodes; ++i) lines << i << ' ' << i + 1 << ' ';
+    xml << "<Node name=\"root\" dt=\"0.01\" gravity=\"0 0 0\">"
+        << "<FreeMotionAnimationLoop/><GenericConstraintSolver name=\"gs\" tolerance=\"1e-12\" "
+           "maxIterations=\"2000\"/>"
+        << "<Node name=\"tissue\"><EulerImplicitSolver rayleighMass=\"0.1\" "
+           "rayleighStiffness=\"0\"/><SparseLDLSolver/>"
+        << "<MeshTopology name=\"topo\" position=\"" << mesh_.positionsText() << "\" tetrahedra=\""
+        << mesh_.tetrahedraText() << "\"/><MechanicalObject name=\"dofs\"/>"
+        << "<MeshMatrixMass massDensity=\"1000\" lumping=\"1\"/><FixedConstraint indices=\""
+        << far.str() << "\"/><TetrahedronFEMForceField method=\"small\" youngModulus=\"20000\" "
+        << "poissonRatio=\"0.45\"/><LinearSolverConstraintCorrection/></Node>"
+        << "<Node name=\"needle\"><EulerImplicitSolver rayleighMass=\"1\"/><SparseLDLSolver/>"
+        << "<MechanicalObject name=\"frames\" template=\"Rigid3d\" position=\"" << frames.str()
+        << "\"/><MeshTopology lines=\"" << lines.str() << "\"/>"
+        << "<UniformMass totalMass=\"0.0002\" vertexMass=\"1 1 2.016e-07 0 0 0 2.18e-06 0 0 0 "
+           "2.18e-06\"/><FixedConstraint indices=\"0\"/>"
+        << "<BeamFEMForceField radius=\"0.000635\" youngModulus=\"2e11\" poissonRatio=\"0.3\"/>"
+        << "<LinearSolverConstraintCorrection/></Node>"
+        << "<NeedleInsertionConstraint name=\"insertion\" needle=\"@needle/frames\" "
+           "tissue=\"@tissue/dofs\" punctureForce=\""
+        << f.puncture << "\" cuttingForce=\"" << f.cutting << "\" frictionForce=\"" << f.friction
+        << "\" pointSpacing=\"" << f.spacing << "\"/></Node>";
+    return loadText(xml.str(), "needle.scn");
+  }
+  static Rigid3State& needle(Scene& s) {
+    return *dynamic_cast<Rigid3State*>(s.root().findComponent("/needle/frames"));
+  }
+  static Vec3State& tissue(Scene& s) {
+    return *dynamic_cast<Vec3State*>(s.root().findComponent("/tissue/dofs"));
+  }
+  static NeedleInsertionConstraint& insertion(Scene& s) {
+    return *dynamic_cast<NeedleInsertionConstraint*>(s.root().findComponent("insertion"));
+  }
+  /// Step `k` (from 0) of the drive: the base is put at its start + (k + 1) kStep along x.
+  static void drive(Scene& s, int k) {
+    Rigid3State& n = needle(s);
+    n.x()[0].center.x() = n.x0()[0].center.x() + (k + 1) * kStep;
+    s.step();
+  }
+  static Vec3 tip(Scene& s) { return needle(s).x().back().center; }
+};
+
+TEST_F(NeedleInsertionTest, ContactForceGrowsWithIndentationUntilPuncture) {
+  auto s = scene({});
+  auto& c = insertion(*s);
+  const Index surface = mesh_.node(0, 2, 2);  // the node the needle aims at
+  double last_force = 0, indent_at_puncture = 0;
+  int puncture_step = -1, contact_steps = 0;
+  for (int k = 0; k < 60 && puncture_step < 0; ++k) {
+    drive(*s, k);
+    if (c.punctured()) {
+      puncture_step = k;
+      indent_at_puncture = tip(*s).x();
+      break;
+    }
+    const double force = c.contactForce();
+    EXPECT_LT(force, 0.2) << "no puncture before the puncture force, step " << k;
+    if (force > 0) {
+      ++contact_steps;
+      EXPECT_GT(force, last_force) << "the force grows with indentation, step " << k;
+      // The tip stays on the surface, which it pushes in.
+      // (Within a few µm: the contact is with the plane of one of the triangles around the node,
+      // which tilt as the surface is pushed in.)
+      EXPECT_NEAR(tip(*s).x(), tissue(*s).x()[surface].x(), 1e-5);
+      EXPECT_GT(tissue(*s).x()[surface].x(), 0.0);
+    }
+    last_force = force;
+  }
+  ASSERT_GE(puncture_step, 0);
+  EXPECT_GE(contact_steps, 5) << "the force builds up over several steps";
+  EXPECT_GT(last_force, 0.15);
+  EXPECT_GT(indent_at_puncture, 0.0);
+  RecordProperty("contact_steps", contact_steps);
+  std::printf("puncture at step %d, force before %.4f N, tip x %.3f mm, %d contact steps\n",
+              puncture_step, last_force, 1e3 * indent_at_puncture, contact_steps);
+}
+
+TEST_F(NeedleInsertionTest, InsideTheTipCutsAtTheCuttingForceAndGoesStraight) {
+  auto s = scene({.puncture = 0.2, .cutting = 0.1, .friction = 0.0, .spacing = 0.004}, kY, kZ);
+  auto& c = insertion(*s);
+  int k = 0;
+  for (; k < 60 && !c.punctured(); ++k) drive(*s, k);
+  ASSERT_TRUE(c.punctured());
+  int cutting_steps = 0;
+  double deviation = 0;
+  for (int i = 0; i < 40; ++i, ++k) {
+    drive(*s, k);
+    const Vec3 t = tip(*s);
+    deviation = std::max(deviation, std::hypot(t.y() - kY, t.z() - kZ));
+    if (i >= 5) {
+      EXPECT_NEAR(c.cuttingResistance(), 0.1, 1e-9) << "step " << i;
+      EXPECT_NEAR(c.axialForce(), 0.1, 1e-5) << "no friction: the axial force is the cutting";
+      ++cutting_steps;
+    }
+  }
+  EXPECT_GT(tip(*s).x(), 0.007) << "the tip went well inside";
+  EXPECT_LT(deviation, 1e-4);
+  std::printf("cutting: axial force %.6f N, tip x %.2f mm, lateral deviation %.3g mm\n",
+              c.axialForce(), 1e3 * tip(*s).x(), 1e3 * deviation);
+}
+
+TEST_F(NeedleInsertionTest, FrictionGrowsWithTheShaftPoints) {
+  auto s = scene({.puncture = 0.2, .cutting = 0.1, .friction = 0.02, .spacing = 0.004}, kY, kZ);
+  auto& c = insertion(*s);
+  int k = 0;
+  double peak = 0;
+  for (; k < 60 && !c.punctured(); ++k) {
+    drive(*s, k);
+    peak = std::max(peak, c.contactForce());
+  }
+  ASSERT_TRUE(c.punctured());
+  std::vector<std::pair<std::size_t, double>> samples;  // (shaft points, axial force)
+  double lowest_after = 1e9;
+  for (int i = 0; i < 80; ++i, ++k) {
+    drive(*s, k);
+    if (i < 5) lowest_after = std::min(lowest_after, c.axialForce());
+    samples.emplace_back(c.shaftPoints().size(), c.axialForce());
+  }
+  EXPECT_LT(lowest_after, peak) << "the force drops after the puncture peak";
+  ASSERT_GE(samples.back().first, 4u) << "depth " << tip(*s).x();
+  // Once every point slides, the axial force is cutting + n * friction.
+  const auto [n, force] = samples.back();
+  EXPECT_NEAR(force, 0.1 + 0.02 * static_cast<double>(n), 0.02 + 1e-6);
+  EXPECT_GT(force, samples[10].second + 0.02);
+  std::printf("friction: peak %.4f N, after %.4f N; depth %.2f mm: %zu points, %.4f N\n", peak,
+              lowest_after, 1e3 * tip(*s).x(), n, force);
+  for (std::size_t i = 0; i < samples.size(); i += 6)
+    std::printf("  step %2zu: %zu points, axial %.4f N\n", i, samples[i].first, samples[i].second);
+}
+
+/// max |Δd/Δq − H| over the DoFs the rows touch, for rows of `kind`, by central differences;
+/// `largest_violation`: max |d| of those rows, m.
+double jacobianError(NeedleInsertionConstraint& c, Rigid3State& needle, Vec3State& tissue,
+                     RowKind kind, int& rows_checked, double& largest_violation) {
+  ConstraintSet set;
+  c.buildConstraints(set);
+  std::vector<Index> rows;
+  Index r = 0;
+  for (const auto& built : c.lastRows()) {
+    if (built.kind == kind)
+      for (Index i = 0; i < built.rows; ++i) rows.push_back(r + i);
+    r += built.rows;
+  }
+  rows_checked = static_cast<int>(rows.size());
+  largest_violation = 0;
+  for (Index row : rows)
+    largest_violation = std::max(largest_violation, std::abs(set.violations()[row]));
+  const double delta = 1e-7;
+  double worst = 0;
+  for (BaseMechanicalState* state : set.states()) {
+    const ConstraintJacobian h = set.jacobian(state);
+    const int dim = state->derivDim();
+    for (Index dof = 0; dof < static_cast<Index>(h.cols()); ++dof) {
+      const Index node = dof / dim, c3 = dof % dim;
+      if (c3 >= 3) continue;  // rotations: no entries, see the header
+      bool touched = false;
+      for (Index row : rows) touched = touched || h.coeff(row, dof) != 0;
+      if (!touched) continue;
+      auto position = [&]() -> double& {
+        return state == &needle ? needle.x()[node].center[c3] : tissue.x()[node][c3];
+      };
+      Eigen::VectorXd d[2];
+      for (int side = 0; side < 2; ++side) {
+        const double saved = position();
+        position() = saved + (side ? delta : -delta);
+        ConstraintSet perturbed;
+        c.buildConstraints(perturbed);
+        d[side] = perturbed.violations();
+        position() = saved;
+      }
+      for (Index row : rows)
+        worst =
+            std::max(worst, std::abs((d[1][row] - d[0][row]) / (2 * delta) - h.coeff(row, dof)));
+    }
+  }
+  ConstraintSet restore;
+  c.buildConstraints(restore);
+  return worst;
+}
+
+TEST_F(NeedleInsertionTest, JacobiansMatchFiniteDifferences) {
+  // H holds the row directions fixed: it is exact where the needle point and the tissue point
+  // coincide, and misses dir'·(X − P), at most 2 |X − P| / (element length) per unit of
+  // displacement (|X − P| ≤ √3 max |d| over the point's rows), elsewhere.
+  auto bound = [](double violation) { return 4 * violation / kSegment + 1e-7; };
+  auto s = scene({}, kY, kZ);
+  auto& c = insertion(*s);
+  int k = 0, rows = 0;
+  double d = 0;
+  for (; k < 60; ++k) {
+    drive(*s, k);
+    if (c.contactForce() > 0.05) break;
+  }
+  ASSERT_FALSE(c.punctured());
+  const double puncture = jacobianError(c, needle(*s), tissue(*s), RowKind::kPuncture, rows, d);
+  EXPECT_EQ(rows, 1);
+  EXPECT_LT(puncture, 1e-7) << "exact: the projection on the triangle's plane, normal fixed";
+  for (; k < 200 && c.shaftPoints().size() < 3; ++k) drive(*s, k);
+  ASSERT_GE(c.shaftPoints().size(), 3u);
+  const double tip = jacobianError(c, needle(*s), tissue(*s), RowKind::kTip, rows, d);
+  EXPECT_GE(rows, 1);
+  EXPECT_LT(tip, bound(d));
+  const double tip_d = d;
+  const double shaft = jacobianError(c, needle(*s), tissue(*s), RowKind::kShaft, rows, d);
+  EXPECT_GE(rows, 9);
+  EXPECT_LT(shaft, bound(d));
+  std::printf("FD errors: puncture %.2g, tip %.2g (|d| %.2g m), shaft %.2g (|d| %.2g m)\n",
+              puncture, tip, tip_d, shaft, d);
+}
+
+TEST_F(NeedleInsertionTest, ResetAndRerunAreBitIdentical) {
+  auto s = scene({}, kY, kZ);
+  auto run = [&] {
+    for (int k = 0; k < 50; ++k) drive(*s, k);
+  };
+  run();
+  ASSERT_TRUE(insertion(*s).punctured());
+  ASSERT_FALSE(insertion(*s).shaftPoints().empty());
+  const auto needle_x = needle(*s).x();
+  const auto tissue_x = tissue(*s).x();
+  const Vec3 force = insertion(*s).needleForce();
+  const std::size_t points = insertion(*s).shaftPoints().size();
+  s->reset();
+  EXPECT_FALSE(insertion(*s).punctured());
+  EXPECT_TRUE(insertion(*s).shaftPoints().empty());
+  run();
+  for (std::size_t i = 0; i < needle_x.size(); ++i) EXPECT_EQ(needle(*s).x()[i], needle_x[i]);
+  for (std::size_t i = 0; i < tissue_x.size(); ++i) EXPECT_EQ(tissue(*s).x()[i], tissue_x[i]);
+  EXPECT_EQ(insertion(*s).needleForce(), force);
+  EXPECT_EQ(insertion(*s).shaftPoints().size(), points);
+}
+
+}  // namespace
+}  // namespace haystack
