@@ -33,7 +33,12 @@ class TopologyContainer;
 ///   two lateral bilateral rows (dir ⊥ a) and an axial row dir = −a with
 ///   ThresholdResolution(cuttingForce, positive only): the tissue resists the advance up to the
 ///   cutting force and does not hold the needle back on retraction. After a step in which the tip
-///   moved ahead of P, P is moved to the tip (the cut extends).
+///   moved ahead of P, P is moved to the tip (the cut extends). While the newest shaft point is
+///   less than pointSpacing/2 behind the tip, the tip keeps its axial row only: that point holds
+///   it laterally, and two nearly identical lateral blocks stall Gauss-Seidel.
+///   Note: in a P1 tetrahedron the lateral field along a straight line is affine, so more than two
+///   points per tetrahedron (or several on one edge) give redundant lateral rows; choose
+///   pointSpacing of the order of the mesh size.
 /// - shaft: each tissue point created along the path (every pointSpacing of advance, at the tip)
 ///   is tied to the needle point of coordinate σ it faced at the end of the last step: two lateral
 ///   bilateral rows and an axial row ThresholdResolution(frictionForce, both directions),
