@@ -85,6 +85,12 @@ void NeedleInsertionConstraint::init() {
   if (!topology_)
     for (Node* n = tissue_->node(); n && !topology_; n = n->parent())
       if (auto* t = n->get<TopologyContainer>()) topology_.set(t);
+}
+
+void NeedleInsertionConstraint::bwdInit() {
+  // After every init(): the states and the tissue's topology (filled by its loader) may sit in
+  // child nodes, initialised after this one.
+  if (!needle_ || !tissue_) return;
   if (!topology_ || topology_->tetrahedra().empty()) {
     error("the tissue " + tissue_->path() + " has no tetrahedra" +
           (topology_ ? " (topology " + topology_->path() + ")" : std::string()) +
@@ -92,11 +98,6 @@ void NeedleInsertionConstraint::init() {
     needle_ = nullptr;
     return;
   }
-}
-
-void NeedleInsertionConstraint::bwdInit() {
-  // After every init(): the states may sit in child nodes, initialised after this one.
-  if (!needle_ || !tissue_) return;
   for (const auto& t : topology_->tetrahedra())
     for (Index v : t)
       if (v >= tissue_->size()) {
