@@ -144,6 +144,37 @@ TEST_F(NeedleInsertionTest, InsideTheTipCutsAtTheCuttingForceAndGoesStraight) {
               c.axialForce(), 1e3 * tip(*s).x(), 1e3 * deviation);
 }
 
+TEST_F(NeedleInsertionTest, RetractionRemovesPointsAndOnlyFrictionHoldsTheNeedle) {
+  auto s = scene({.puncture = 0.2, .cutting = 0.1, .friction = 0.02, .spacing = 0.004}, kY, kZ);
+  auto& c = insertion(*s);
+  int k = 0;
+  for (; k < 60 && !c.punctured(); ++k) drive(*s, k);
+  ASSERT_TRUE(c.punctured());
+  for (int i = 0; i < 70; ++i, ++k) drive(*s, k);
+  const std::size_t inserted = c.shaftPoints().size();
+  ASSERT_GE(inserted, 3u);
+  // Pull back at the same speed: the base goes back step by step.
+  Rigid3State& n = needle(*s);
+  double base = n.x()[0].center.x();
+  std::size_t fewest = inserted;
+  for (int i = 0; i < 40; ++i) {
+    base -= kStep;
+    n.x()[0].center.x() = base;
+    s->step();
+    fewest = std::min(fewest, c.shaftPoints().size());
+    if (i > 5) {
+      // Friction now pulls the needle in (negative resistance); the tip does not cut.
+      EXPECT_LT(c.axialForce(), 0.0) << "retraction step " << i;
+      EXPECT_NEAR(c.cuttingResistance(), 0.0, 1e-12) << "retraction step " << i;
+    }
+  }
+  EXPECT_LT(fewest, inserted) << "points ahead of the retracting tip are removed";
+  for (const auto& point : c.shaftPoints()) {
+    const Vec3 p = c.position(point.tissue);
+    EXPECT_LT(p.x(), tip(*s).x() + 1e-6) << "no point is left ahead of the tip";
+  }
+}
+
 TEST_F(NeedleInsertionTest, FrictionGrowsWithTheShaftPoints) {
   auto s = scene({.puncture = 0.2, .cutting = 0.1, .friction = 0.02, .spacing = 0.004}, kY, kZ);
   auto& c = insertion(*s);
