@@ -129,6 +129,7 @@ void NeedleInsertionConstraint::bwdInit() {
 
 void NeedleInsertionConstraint::reset() {
   punctured_ = false;
+  tip_outside_ = false;
   contact_force_ = 0;
   tip_point_ = {};
   entry_ = {};
@@ -299,8 +300,9 @@ void NeedleInsertionConstraint::buildConstraints(ConstraintSet& set) {
       shaft_.empty() ||
       elementAxis(n - 2).dot(needle_->x()[n - 1].center - position(shaft_.back().tissue)) >=
           0.5 * *point_spacing_;
-  addPointRows(set, base, RowKind::kTip, 0, {n - 2, 1.0}, tip_point_, *cutting_force_, true,
-               tip_lateral, tip_lambda_);
+  if (!tip_outside_)
+    addPointRows(set, base, RowKind::kTip, 0, {n - 2, 1.0}, tip_point_, *cutting_force_, true,
+                 tip_lateral, tip_lambda_);
   for (Index i = 0; i < shaft_.size(); ++i)
     addPointRows(set, base, RowKind::kShaft, i, needlePointAt(shaft_[i].sigma), shaft_[i].tissue,
                  *friction_force_, false, true, shaft_[i].lambda);
@@ -348,8 +350,17 @@ void NeedleInsertionConstraint::advance() {
   const Vec3 tip = needle_->x()[tip_node].center;
   const Vec3 axis = elementAxis(tip_node - 1);
   const double spacing = *point_spacing_;
-  // The cut extends: the tip went ahead of the point where it last cut.
-  if (axis.dot(tip - position(tip_point_)) > 0) tip_point_ = locate(tip, tip_point_.tetrahedron);
+  // The cut extends: the tip went ahead of the point where it last cut, unless it has come out
+  // of the tissue through its far side (then it is free until it is pulled back in).
+  if (tip_outside_ || axis.dot(tip - position(tip_point_)) > 0) {
+    const TissuePoint at_tip = locate(tip, tip_point_.tetrahedron);
+    tip_outside_ = *std::min_element(at_tip.weights.begin(), at_tip.weights.end()) < -1e-9;
+    if (tip_outside_) {
+      tip_lambda_.setZero();
+    } else {
+      tip_point_ = at_tip;
+    }
+  }
   // Shaft points: re-projected on the shaft; those ahead of the tip (retraction) removed.
   const double length = arc_.back();
   std::erase_if(shaft_, [&](const ShaftPoint& p) {
@@ -358,7 +369,7 @@ void NeedleInsertionConstraint::advance() {
   for (auto& p : shaft_) p.sigma = std::min(project(position(p.tissue)), length);
   // A new point each time the tip has advanced pointSpacing past the newest one (or the entry).
   const Vec3 newest = shaft_.empty() ? position(entry_) : position(shaft_.back().tissue);
-  if (axis.dot(tip - newest) >= spacing) {
+  if (!tip_outside_ && axis.dot(tip - newest) >= spacing) {
     ShaftPoint p;
     p.tissue = locate(tip, tip_point_.tetrahedron);
     p.sigma = length;

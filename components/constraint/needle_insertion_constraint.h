@@ -53,7 +53,11 @@ class TopologyContainer;
 /// created and re-anchored), and misses a term of order |X − P| / element length otherwise. The
 /// rotation DoFs of the frames get no entries (the frame origins carry the shaft).
 ///
-/// State (cleared by reset()): punctured flag, tip point, shaft points, warm starts.
+/// - exit: when the tip, advancing, is in no tetrahedron any more, it has come out through the
+///   far side (of an abdominal wall, say): it loses its rows and no shaft points are created
+///   until it is back inside; the shaft points keep holding the needle.
+///
+/// State (cleared by reset()): punctured flag, tip point, exit flag, shaft points, warm starts.
 class NeedleInsertionConstraint : public BaseConstraint {
  public:
   /// A material point of the tissue: its tetrahedron and barycentric weights (sum 1).
@@ -79,6 +83,9 @@ class NeedleInsertionConstraint : public BaseConstraint {
 
   /// Whether the tip has punctured the surface.
   bool punctured() const { return punctured_; }
+  /// Whether the tip, after puncturing, has come out through the tissue's far side (it is then
+  /// free: no tip rows, no new shaft points, until it is pulled back in).
+  bool tipOutside() const { return tip_outside_; }
   /// The last force of the puncture contact (N, ≥ 0), 0 once punctured.
   double contactForce() const { return contact_force_; }
   /// The last axial force of the tip row (cutting resistance, N, in [0, cuttingForce]).
@@ -145,6 +152,7 @@ class NeedleInsertionConstraint : public BaseConstraint {
 
   // State.
   bool punctured_ = false;
+  bool tip_outside_ = false;
   double contact_force_ = 0;  // N; also the warm start of the puncture row
   TissuePoint tip_point_;
   TissuePoint entry_;  // where the tip entered (the first point of the path)

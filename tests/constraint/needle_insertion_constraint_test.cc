@@ -175,6 +175,32 @@ TEST_F(NeedleInsertionTest, RetractionRemovesPointsAndOnlyFrictionHoldsTheNeedle
   }
 }
 
+TEST_F(NeedleInsertionTest, TheTipComesOutThroughTheFarSideAndGoesFree) {
+  // Through the whole 2 cm block and 4 mm beyond, as through an abdominal wall.
+  auto s = scene({.puncture = 0.2, .cutting = 0.1, .friction = 0.02, .spacing = 0.004}, kY, kZ);
+  auto& c = insertion(*s);
+  int k = 0;
+  for (; k < 300 && tip(*s).x() < 0.024; ++k) drive(*s, k);
+  ASSERT_GT(tip(*s).x(), 0.024) << "the needle went through";
+  EXPECT_TRUE(c.punctured());
+  EXPECT_TRUE(c.tipOutside());
+  for (const auto& rows : c.lastRows()) EXPECT_NE(rows.kind, RowKind::kTip) << "the tip is free";
+  EXPECT_NEAR(c.cuttingResistance(), 0.0, 1e-12);
+  ASSERT_FALSE(c.shaftPoints().empty());
+  for (const auto& point : c.shaftPoints())
+    EXPECT_LT(c.position(point.tissue).x(), 0.02 + 1e-9) << "every shaft point is in the block";
+  // What holds the needle back now is the friction of its shaft points only.
+  EXPECT_LE(c.axialForce(), 0.02 * static_cast<double>(c.shaftPoints().size()) + 1e-6);
+  // Pulled back in, the tip is inside again.
+  Rigid3State& n = needle(*s);
+  for (int i = 0; i < 40; ++i) {
+    n.x()[0].center.x() -= kStep;
+    s->step();
+  }
+  EXPECT_LT(tip(*s).x(), 0.02);
+  EXPECT_FALSE(c.tipOutside());
+}
+
 TEST_F(NeedleInsertionTest, FrictionGrowsWithTheShaftPoints) {
   auto s = scene({.puncture = 0.2, .cutting = 0.1, .friction = 0.02, .spacing = 0.004}, kY, kZ);
   auto& c = insertion(*s);
