@@ -16,6 +16,7 @@ add_executable(haystack
   haystack/list_command.cc
   haystack/mesh_command.cc
   haystack/bench_command.cc
+  haystack/bench_insertion.cc
 )
 haystack_target_defaults(haystack)
 target_include_directories(haystack SYSTEM PRIVATE ${CLI11_INCLUDE_DIR})

@@ -13,6 +13,7 @@
 #include "components/register_components.h"
 #include "framework/base_mechanical_state.h"
 #include "framework/scene_loader.h"
+#include "tools/haystack/bench_insertion.h"
 #include "tools/haystack/commands.h"
 
 namespace haystack::tools {
@@ -153,8 +154,11 @@ struct BenchCommand : Command {
   std::string mesh_dir = HAYSTACK_SOURCE_DIR "/scenes/meshes";
   std::vector<int> sizes{2000, 5000, 10000, 20000, 50000, 100000};
   bool table = true;
+  CLI::App* insertion_app = nullptr;
+  InsertionBenchOptions insertion{HAYSTACK_SOURCE_DIR "/scenes/insertion/needle_wall_liver.scn"};
 
   int run() override {
+    if (insertion_app && insertion_app->parsed()) return benchInsertion(insertion);
     std::printf(
         "haystack bench fem: %d implicit steps of 0.01 s after one warm-up step\n"
         "  PCG stops at |r|/|b| <= 1e-3; 'vs LDL' is the largest node distance from the\n"
@@ -324,6 +328,17 @@ std::unique_ptr<Command> addBenchCommand(CLI::App& app) {
   fem->add_option("--sizes", command->sizes, "tetrahedron counts of the scaling table")
       ->delimiter(',');
   fem->add_flag("!--no-table", command->table, "skip the scaling table");
+  auto* insertion = sub->add_subcommand(
+      "insertion", "One needle insertion through the wall into the liver, timed by phase");
+  command->insertion_app = insertion;
+  insertion->add_option("--scene", command->insertion.scene, "the insertion scene")
+      ->capture_default_str();
+  insertion->add_option("--max-steps", command->insertion.max_steps, "stop after this many steps")
+      ->capture_default_str()
+      ->check(CLI::PositiveNumber);
+  insertion->add_option("--trace", command->insertion.trace_every,
+                        "print the tip and the constraints every N steps");
+  insertion->add_flag("!--no-half-step", command->insertion.convergence, "skip the rerun at dt/2");
   return command;
 }
 
