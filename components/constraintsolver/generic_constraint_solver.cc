@@ -26,7 +26,10 @@ GenericConstraintSolver::GenericConstraintSolver()
                   "start from the constraints' forces of the last step instead of zero"),
       allow_unconverged_(this, "allowUnconverged", true, "",
                          "accept the forces after maxIterations sweeps (with a warning once); "
-                         "false: the step fails with an error") {
+                         "false: the step fails with an error"),
+      regularization_(this, "regularizationTerm", 0.0, "m/N",
+                      "added to the diagonal of the compliance W (nearly redundant rows)",
+                      check::nonNegativeNumber) {
   addFieldAlias(&max_iterations_, "maxIt");
 }
 
@@ -35,8 +38,15 @@ bool GenericConstraintSolver::solveConstraints(const Eigen::MatrixXd& w, const C
   if (!*warm_start_) lambda.setZero(set.numRows());
   const double tolerance =
       *tolerance_ * (*scale_tolerance_ ? static_cast<double>(set.numRows()) : 1.0);
-  last_ = solveProjectedGaussSeidel(ConstraintProblemView(w, set.violations(), set.blocks()),
-                                    lambda, *max_iterations_, tolerance, *sor_);
+  const Eigen::MatrixXd* compliance = &w;
+  if (*regularization_ > 0) {
+    regularized_ = w;
+    regularized_.diagonal().array() += *regularization_;
+    compliance = &regularized_;
+  }
+  last_ =
+      solveProjectedGaussSeidel(ConstraintProblemView(*compliance, set.violations(), set.blocks()),
+                                lambda, *max_iterations_, tolerance, *sor_);
   if (!last_.converged) {
     if (!*allow_unconverged_) {
       error("Gauss-Seidel did not converge in " + std::to_string(*max_iterations_) +

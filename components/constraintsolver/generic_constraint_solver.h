@@ -12,7 +12,10 @@ namespace haystack::components {
 /// renamed BlockGaussSeidelConstraintSolver in recent SOFA): warm-started from the constraints'
 /// own guesses (their forces of the last step), it sweeps at most maxIterations times and stops
 /// when the summed change of the violations over a sweep falls under tolerance (m; multiplied by
-/// the number of rows when scaleTolerance is set, as SOFA does).
+/// the number of rows when scaleTolerance is set, as SOFA does). A regularizationTerm ε adds ε to
+/// W's diagonal (a small compliance in series with every row): nearly redundant rows, such as two
+/// points of a needle path in one tetrahedron, then converge in a few sweeps instead of stalling,
+/// at the price of a violation of at most ε λ per row.
 class GenericConstraintSolver : public BaseConstraintSolver {
  public:
   GenericConstraintSolver();
@@ -32,6 +35,8 @@ class GenericConstraintSolver : public BaseConstraintSolver {
   Data<bool> scale_tolerance_;
   Data<bool> warm_start_;
   Data<bool> allow_unconverged_;
+  Data<double> regularization_;
+  Eigen::MatrixXd regularized_;  // W + εI, when ε > 0
   GaussSeidelResult last_;
   long unconverged_steps_ = 0;
 };
