@@ -22,10 +22,13 @@ void UncoupledConstraintCorrection::init() {
   }
   const std::size_t per_node = state_->derivDim() == 6 ? 7 : 1;
   const std::size_t n = compliance_->size();
-  if (n != 0 && n != per_node && n != per_node * state_->size())
+  if (n != 0 && n != per_node && n != per_node * state_->size()) {
     error(compliance_, "expected " + std::to_string(per_node) + " or " +
                            std::to_string(per_node * state_->size()) + " values (" +
                            std::to_string(per_node) + " per node), got " + std::to_string(n));
+    return;
+  }
+  compliance_matrix_ = complianceMatrix();
 }
 
 Eigen::MatrixXd UncoupledConstraintCorrection::nodeCompliance(Index n) const {
@@ -67,8 +70,7 @@ Eigen::SparseMatrix<double> UncoupledConstraintCorrection::complianceMatrix() co
 
 void UncoupledConstraintCorrection::addCompliance(const ConstraintJacobian& h, Eigen::MatrixXd& w) {
   if (!state_) return;
-  const Eigen::SparseMatrix<double> c = complianceMatrix();
-  const Eigen::SparseMatrix<double> hc = h * c;
+  const Eigen::SparseMatrix<double> hc = h * compliance_matrix_;
   w += Eigen::MatrixXd(hc * h.transpose());
 }
 
@@ -76,7 +78,7 @@ void UncoupledConstraintCorrection::applyCorrection(const ConstraintJacobian& h,
                                                     const Eigen::VectorXd& lambda,
                                                     Eigen::VectorXd& row_motion) {
   if (!state_) return;
-  const Eigen::VectorXd dx = complianceMatrix() * (h.transpose() * lambda);
+  const Eigen::VectorXd dx = compliance_matrix_ * (h.transpose() * lambda);
   const double dt = node()->dt();
   state_->addToPosition(dx, 1.0);
   if (dt > 0) state_->deriv(DerivVec::kVelocity) += dx / dt;

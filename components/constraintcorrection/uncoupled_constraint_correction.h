@@ -33,6 +33,7 @@ class UncoupledConstraintCorrection : public BaseConstraintCorrection {
   Data<std::vector<double>> compliance_;
   Data<double> default_compliance_;
   Link<BaseMechanicalState> state_;
+  Eigen::SparseMatrix<double> compliance_matrix_;  // C, built at init (m/N, rad/(N m))
 };
 
 }  // namespace haystack::components

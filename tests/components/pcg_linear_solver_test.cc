@@ -16,19 +16,9 @@ namespace {
 class PcgLinearSolverTest : public testing::DiagnosticsTest {
  protected:
   std::unique_ptr<Scene> sagging(const std::string& solvers) {
-    testing::BoxMesh mesh(12, 3, 3, 0.12, 0.03, 0.03);
-    std::ostringstream clamped;
-    for (int j = 0; j <= 3; ++j)
-      for (int k = 0; k <= 3; ++k) clamped << mesh.node(0, j, k) << ' ';
-    std::ostringstream xml;
-    xml << "<Node name=\"root\" dt=\"0.02\" gravity=\"0 -9.81 0\"><Node name=\"body\">"
-        << "<EulerImplicitSolver rayleighMass=\"1\" rayleighStiffness=\"0.01\"/>" << solvers
-        << "<MeshTopology position=\"" << mesh.positionsText() << "\" tetrahedra=\""
-        << mesh.tetrahedraText() << "\"/><MechanicalObject name=\"dofs\"/>"
-        << "<MeshMatrixMass massDensity=\"1000\"/><FixedConstraint indices=\"" << clamped.str()
-        << "\"/><TetrahedronFEMForceField youngModulus=\"30000\" poissonRatio=\"0.45\"/>"
-        << "</Node></Node>";
-    return loadText(xml.str(), "sag.scn");
+    return loadText(
+        testing::saggingBeamScene(testing::BoxMesh(12, 3, 3, 0.12, 0.03, 0.03), solvers),
+        "sag.scn");
   }
 };
 

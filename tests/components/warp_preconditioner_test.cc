@@ -21,19 +21,10 @@ class WarpPreconditionerTest : public testing::DiagnosticsTest {
  protected:
   /// A beam clamped at x = 0 under gravity, with the given solvers and FEM method.
   std::unique_ptr<Scene> beam(const std::string& solvers, const std::string& method = "large") {
-    BoxMesh mesh(12, 3, 3, 0.12, 0.03, 0.03);
-    std::ostringstream clamped;
-    for (int j = 0; j <= 3; ++j)
-      for (int k = 0; k <= 3; ++k) clamped << mesh.node(0, j, k) << ' ';
-    std::ostringstream xml;
-    xml << "<Node name=\"root\" dt=\"0.02\" gravity=\"0 -9.81 0\"><Node name=\"body\">"
-        << "<EulerImplicitSolver rayleighMass=\"1\" rayleighStiffness=\"0.01\"/>" << solvers
-        << "<MeshTopology position=\"" << mesh.positionsText() << "\" tetrahedra=\""
-        << mesh.tetrahedraText() << "\"/><MechanicalObject name=\"dofs\"/>"
-        << "<MeshMatrixMass massDensity=\"1000\" lumping=\"1\"/><FixedConstraint indices=\""
-        << clamped.str() << "\"/><TetrahedronFEMForceField name=\"fem\" method=\"" << method
-        << "\" youngModulus=\"30000\" poissonRatio=\"0.45\"/></Node></Node>";
-    return loadText(xml.str(), "beam.scn");
+    return loadText(
+        testing::saggingBeamScene(BoxMesh(12, 3, 3, 0.12, 0.03, 0.03), solvers, "lumping=\"1\"",
+                                  "name=\"fem\" method=\"" + method + "\""),
+        "beam.scn");
   }
   static Vec3State& dofs(Scene& s) {
     return *dynamic_cast<Vec3State*>(s.root().findComponent("/body/dofs"));

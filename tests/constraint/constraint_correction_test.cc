@@ -20,19 +20,9 @@ using testing::BoxMesh;
 class ConstraintComplianceTest : public testing::DiagnosticsTest {
  protected:
   std::unique_ptr<Scene> beam(const std::string& solvers) {
-    BoxMesh mesh(8, 2, 2, 0.16, 0.04, 0.04);
-    std::ostringstream clamped;
-    for (int j = 0; j <= 2; ++j)
-      for (int k = 0; k <= 2; ++k) clamped << mesh.node(0, j, k) << ' ';
-    std::ostringstream xml;
-    xml << "<Node name=\"root\" dt=\"0.02\" gravity=\"0 -9.81 0\"><Node name=\"body\">"
-        << "<EulerImplicitSolver rayleighMass=\"1\" rayleighStiffness=\"0.01\"/>" << solvers
-        << "<MeshTopology position=\"" << mesh.positionsText() << "\" tetrahedra=\""
-        << mesh.tetrahedraText() << "\"/><MechanicalObject name=\"dofs\"/>"
-        << "<MeshMatrixMass massDensity=\"1000\" lumping=\"1\"/><FixedConstraint indices=\""
-        << clamped.str() << "\"/><TetrahedronFEMForceField youngModulus=\"30000\" "
-        << "poissonRatio=\"0.45\"/></Node></Node>";
-    return loadText(xml.str(), "beam.scn");
+    return loadText(
+        testing::saggingBeamScene(BoxMesh(8, 2, 2, 0.16, 0.04, 0.04), solvers, "lumping=\"1\""),
+        "beam.scn");
   }
   /// A few sparse rows on random free and fixed DoFs (fixed seed).
   static Eigen::SparseMatrix<double, Eigen::RowMajor> randomRows(int rows, int n) {

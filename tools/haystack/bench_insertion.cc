@@ -45,6 +45,7 @@ struct Run {
   std::map<std::string, TimingStats::Entry> phases;
   std::vector<std::pair<std::string, bool>> punctures;
   double target_motion = 0;  // m, of the target's centroid
+  double dt = 0;             // s
 };
 
 Vec3 centroid(const std::vector<Vec3>& points) {
@@ -63,6 +64,7 @@ Run insert(const std::string& path, double dt, int max_steps, int trace_every) {
       dynamic_cast<BaseMechanicalState*>(scene->root().findComponent("/Liver/Tumour/surface"));
   const Vec3 target_start = target ? centroid(target->points()) : Vec3::Zero();
   Run run;
+  run.dt = scene->root().dt();
   const auto start = Clock::now();
   auto* needle = dynamic_cast<BaseMechanicalState*>(scene->root().findComponent("/Needle/frames"));
   while (controller->status() == InsertionStatus::kInserting && run.steps < max_steps) {
@@ -105,7 +107,7 @@ int benchInsertion(const InsertionBenchOptions& options) {
       std::printf("    %-40s %9.3f ms/step  (%ld calls)\n", phase.c_str(),
                   entry.seconds * 1e3 / std::max(run.steps, 1), entry.calls);
     if (options.convergence) {
-      const double dt = loadScene(options.scene, components::defaultFactory())->root().dt();
+      const double dt = run.dt;
       const Run half = insert(options.scene, dt / 2, 2 * options.max_steps, 0);
       std::printf(
           "  at dt/2 = %g s: %d steps, %.2f s; tip at (%.2f, %.2f, %.2f) mm, %.3f mm from "
