@@ -14,14 +14,6 @@ namespace haystack::components {
 
 namespace {
 
-/// A unit vector perpendicular to the unit vector a, chosen the same way for the same a.
-Vec3 perpendicular(const Vec3& a) {
-  int least = 0;
-  for (int c = 1; c < 3; ++c)
-    if (std::abs(a[c]) < std::abs(a[least])) least = c;
-  return a.cross(Vec3::Unit(least)).normalized();
-}
-
 /// Barycentric weights of p in the tetrahedron (x0, x1, x2, x3); false if it is flat.
 bool barycentric(const std::array<Vec3, 4>& x, const Vec3& p, std::array<double, 4>& w) {
   Mat3 m;
@@ -56,7 +48,11 @@ NeedleInsertionConstraint::NeedleInsertionConstraint()
                       check::nonNegativeNumber),
       point_spacing_(this, "pointSpacing", 0.005, "m",
                      "advance of the tip between two shaft points created along the path, > 0",
-                     check::positiveNumber) {}
+                     check::positiveNumber),
+      tip_friction_(this, "tipFriction", 1.0, "",
+                    "Coulomb coefficient between the tip and the surface before the puncture, "
+                    ">= 0 (0: the tip slides freely on the surface)",
+                    check::nonNegativeNumber) {}
 
 void NeedleInsertionConstraint::init() {
   needle_ = nullptr;
@@ -124,13 +120,24 @@ void NeedleInsertionConstraint::bwdInit() {
     }
     arc_[i] = arc_[i - 1] + length;
   }
+  // The coordinate axis most nearly perpendicular to the needle at rest: the lateral directions
+  // are built from it, continuously as the needle bends (a choice per axis, as "the least
+  // component of the current axis", flips where two components are equal, and the lateral
+  // forces kept for the warm start and the friction state would then be in another basis).
+  const Vec3 rest_axis = (x0.back().center - x0[x0.size() - 2].center).normalized();
+  int least = 0;
+  for (int c = 1; c < 3; ++c)
+    if (std::abs(rest_axis[c]) < std::abs(rest_axis[least])) least = c;
+  lateral_reference_ = Vec3::Unit(least);
   reset();
 }
 
 void NeedleInsertionConstraint::reset() {
   punctured_ = false;
   tip_outside_ = false;
-  contact_force_ = 0;
+  anchored_ = false;
+  contact_point_ = {};
+  contact_lambda_.setZero();
   tip_point_ = {};
   entry_ = {};
   tip_lambda_.setZero();
@@ -141,8 +148,7 @@ void NeedleInsertionConstraint::reset() {
 
 std::vector<NeedleInsertionConstraint::BuiltRows> NeedleInsertionConstraint::lastRows() const {
   std::vector<BuiltRows> rows;
-  for (const auto& b : built_)
-    rows.push_back({b.kind, b.kind == RowKind::kPuncture ? 1u : static_cast<Index>(3 - b.first)});
+  for (const auto& b : built_) rows.push_back({b.kind, static_cast<Index>(3 - b.first)});
   return rows;
 }
 
@@ -169,6 +175,10 @@ NeedleInsertionConstraint::NeedlePoint NeedleInsertionConstraint::needlePointAt(
 Vec3 NeedleInsertionConstraint::needlePosition(const NeedlePoint& p) const {
   const auto& x = needle_->x();
   return (1 - p.s) * x[p.element].center + p.s * x[p.element + 1].center;
+}
+
+Vec3 NeedleInsertionConstraint::lateralDirection(const Vec3& axis) const {
+  return axis.cross(lateral_reference_).normalized();
 }
 
 Vec3 NeedleInsertionConstraint::elementAxis(Index element) const {
@@ -219,7 +229,7 @@ void NeedleInsertionConstraint::addPointRows(ConstraintSet& set, Index base, Row
                                              const TissuePoint& tp, double axial_threshold,
                                              bool one_sided, bool lateral, const Vec3& warm) {
   const Vec3 axis = elementAxis(np.element);
-  const Vec3 e1 = perpendicular(axis), e2 = axis.cross(e1);
+  const Vec3 e1 = lateralDirection(axis), e2 = axis.cross(e1);
   const std::array<Vec3, 3> dir{e1, e2, -axis};
   const Vec3 gap = needlePosition(np) - position(tp);
   const int first = lateral ? 0 : 2;  // rows: lateral 1, lateral 2, axial
@@ -236,52 +246,62 @@ void NeedleInsertionConstraint::addPointRows(ConstraintSet& set, Index base, Row
     set.setViolation(i, dir[r].dot(gap));
     set.setInitialGuess(i, warm[r]);
   }
-  built_.push_back({kind, (lateral ? row : axial_row) - base, point, first, dir});
+  built_.push_back({kind, (lateral ? row : axial_row) - base, point, first, dir, {}});
 }
 
 void NeedleInsertionConstraint::addPunctureRow(ConstraintSet& set, Index base) {
   const auto& x = tissue_->x();
   const auto& nx = needle_->x();
+  const auto& triangles = topology_->boundaryTriangles();
   const Index tip_node = static_cast<Index>(nx.size() - 1);
   const Vec3 tip = nx[tip_node].center;
   const Vec3 axis = elementAxis(tip_node - 1);
-  // The boundary triangle that the tip axis meets nearest to the tip, facing the needle.
-  double best_t = std::numeric_limits<double>::infinity();
-  const Triangle* hit = nullptr;
-  Vec3 normal = Vec3::Zero();
-  for (const auto& tri : topology_->boundaryTriangles()) {
-    const Vec3 a = x[tri[0]], b = x[tri[1]], c = x[tri[2]];
-    const Vec3 n = (b - a).cross(c - a);
-    const double facing = n.dot(axis);
-    if (!(facing < 0)) continue;
-    const double t = n.dot(a - tip) / facing;
-    if (std::abs(t) >= best_t) continue;
-    const Vec3 q = tip + t * axis;
-    // Inside test with signed areas (tolerance: the axis through an edge or a vertex).
-    const double tol = -1e-9 * n.squaredNorm();
-    if ((b - a).cross(q - a).dot(n) < tol || (c - b).cross(q - b).dot(n) < tol ||
-        (a - c).cross(q - c).dot(n) < tol)
-      continue;
-    best_t = std::abs(t);
-    hit = &tri;
-    normal = n.normalized();
+  SurfacePoint contact = contact_point_;
+  if (!anchored_) {
+    // The boundary triangle that the tip axis meets nearest to the tip, facing the needle, and
+    // the point where it meets it.
+    double best_t = std::numeric_limits<double>::infinity();
+    bool found = false;
+    for (Index i = 0; i < triangles.size(); ++i) {
+      const auto& tri = triangles[i];
+      const Vec3 a = x[tri[0]], b = x[tri[1]], c = x[tri[2]];
+      const Vec3 n = (b - a).cross(c - a);
+      const double facing = n.dot(axis);
+      if (!(facing < 0)) continue;
+      const double t = n.dot(a - tip) / facing;
+      if (std::abs(t) >= best_t) continue;
+      const Vec3 q = tip + t * axis;
+      // Barycentric weights of q; inside up to a tolerance (the axis through an edge or a
+      // vertex).
+      const double area = n.squaredNorm();
+      const double wa = (c - b).cross(q - b).dot(n) / area;
+      const double wb = (a - c).cross(q - c).dot(n) / area;
+      const double wc = 1 - wa - wb;
+      if (wa < -1e-9 || wb < -1e-9 || wc < -1e-9) continue;
+      best_t = std::abs(t);
+      contact = {i, {wa, wb, wc}};
+      found = true;
+    }
+    if (!found) return;
   }
-  if (!hit) return;
-  const Vec3 a = x[(*hit)[0]], b = x[(*hit)[1]], c = x[(*hit)[2]];
-  const double d = normal.dot(tip - a);
-  // Weights of the orthogonal projection of the tip on the triangle's plane (possibly outside
-  // the triangle by the tolerance): with them and a fixed normal, H is the exact derivative.
-  const Vec3 q = tip - d * normal;
-  const double area = (b - a).cross(c - a).dot(normal);
-  const double wa = (c - b).cross(q - b).dot(normal) / area;
-  const double wb = (a - c).cross(q - c).dot(normal) / area;
-  const std::array<double, 3> w{wa, wb, 1 - wa - wb};
-  const Index row = set.addBlock(std::make_unique<UnilateralResolution>(*puncture_force_));
-  set.addVec3(row, needle_, tip_node, normal);
-  for (int k = 0; k < 3; ++k) set.addVec3(row, tissue_, (*hit)[k], -w[k] * normal);
-  set.setViolation(row, d);
-  set.setInitialGuess(row, std::min(contact_force_, *puncture_force_));
-  built_.push_back({RowKind::kPuncture, row - base, 0, 0, {normal, Vec3::Zero(), Vec3::Zero()}});
+  const auto& tri = triangles[contact.triangle];
+  Vec3 p = Vec3::Zero();
+  for (int k = 0; k < 3; ++k) p += contact.weights[k] * x[tri[k]];
+  const Vec3 e1 = lateralDirection(axis), e2 = axis.cross(e1);
+  const std::array<Vec3, 3> dir{-axis, e1, e2};
+  const Index row = set.addBlock(
+      std::make_unique<UnilateralWithFrictionResolution>(*tip_friction_, *puncture_force_));
+  const Vec3 warm(std::min(contact_lambda_[0], *puncture_force_), contact_lambda_[1],
+                  contact_lambda_[2]);
+  for (int r = 0; r < 3; ++r) {
+    set.addVec3(row + r, needle_, tip_node, dir[r]);
+    for (int k = 0; k < 3; ++k)
+      if (contact.weights[k] != 0)
+        set.addVec3(row + r, tissue_, tri[k], -contact.weights[k] * dir[r]);
+    set.setViolation(row + r, dir[r].dot(tip - p));
+    set.setInitialGuess(row + r, warm[r]);
+  }
+  built_.push_back({RowKind::kPuncture, row - base, 0, 0, dir, contact});
 }
 
 void NeedleInsertionConstraint::buildConstraints(ConstraintSet& set) {
@@ -313,16 +333,24 @@ void NeedleInsertionConstraint::storeLambda(Index /*first_row*/,
   if (!needle_ || !tissue_) return;
   needle_force_.setZero();
   bool puncture_now = false;
-  contact_force_ = 0;
+  bool contact_built = false;
   for (const auto& b : built_) {
     if (b.offset >= lambda.size()) continue;
     switch (b.kind) {
-      case RowKind::kPuncture:
-        contact_force_ = lambda[b.offset];
-        needle_force_ += contact_force_ * b.dir[0];
+      case RowKind::kPuncture: {
+        contact_built = true;
+        const Vec3 f = lambda.segment<3>(b.offset);
+        contact_lambda_ = f;
+        for (int r = 0; r < 3; ++r) needle_force_ += f[r] * b.dir[r];
         // Saturated at the puncture force (up to the solver's round-off): the surface gives way.
-        puncture_now = contact_force_ >= *puncture_force_ * (1 - 1e-9);
+        puncture_now = f[0] >= *puncture_force_ * (1 - 1e-9);
+        // The tip holds the material point while it presses and sticks; it lets go when it
+        // separates or slides (on the friction cone: searched again along the axis next step).
+        const bool sliding = f.tail<2>().norm() >= *tip_friction_ * f[0] * (1 - 1e-9);
+        anchored_ = !puncture_now && f[0] > 0 && !sliding;
+        contact_point_ = b.contact;
         break;
+      }
       case RowKind::kTip:
       case RowKind::kShaft: {
         Vec3 f = Vec3::Zero();
@@ -333,9 +361,14 @@ void NeedleInsertionConstraint::storeLambda(Index /*first_row*/,
       }
     }
   }
+  if (!contact_built && !punctured_) {
+    anchored_ = false;
+    contact_lambda_.setZero();
+  }
   if (puncture_now) {
     punctured_ = true;
-    contact_force_ = 0;
+    anchored_ = false;
+    contact_lambda_.setZero();
     const Index tip_node = static_cast<Index>(needle_->size() - 1);
     tip_point_ = locate(needle_->x()[tip_node].center, 0);
     entry_ = tip_point_;

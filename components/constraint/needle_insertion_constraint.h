@@ -25,10 +25,18 @@ class TopologyContainer;
 ///
 /// Rows (violation d in m, d = dir·(X − P), X the needle point, P the tissue point; λ in N,
 /// λ > 0 pushes the needle along dir and the tissue against it):
-/// - puncture (before the tip entered): one unilateral row, dir = n the outward normal of the
-///   boundary triangle that the tip axis meets (nearest along the axis, facing the needle), P the
-///   orthogonal projection of the tip on its plane; law UnilateralResolution(punctureForce). When
-///   the force found reaches punctureForce the surface is punctured.
+/// - puncture (before the tip entered): the tip against a point P of the tissue's boundary: a
+///   unilateral row along the tip axis, dir = −a (the tissue resists the advance), and two
+///   lateral rows (dir ⊥ a), with the law UnilateralWithFrictionResolution(tipFriction,
+///   punctureForce): a sharp tip engaged in the surface does not skid on it while the lateral
+///   force stays within tipFriction times the axial one. P is, until the tip touches, the point
+///   where the tip axis meets the boundary (the triangle nearest along the axis, facing the
+///   needle); from the first step with a contact force, the same material point of that triangle
+///   (barycentric), so the surface is dragged and indented as it would be by a real tip. It is
+///   released (and searched again along the axis) when the force falls to zero or the tip slides
+///   (the lateral force on the friction cone). When the axial force reaches punctureForce the
+///   surface is punctured. (A frictionless point contact, tipFriction = 0, slides into the
+///   funnel it pokes in a soft surface and never needs the puncture force.)
 /// - tip (inside): P the material point where the tip last cut, barycentric in its tetrahedron;
 ///   two lateral bilateral rows (dir ⊥ a) and an axial row dir = −a with
 ///   ThresholdResolution(cuttingForce, positive only): the tissue resists the advance up to the
@@ -86,8 +94,10 @@ class NeedleInsertionConstraint : public BaseConstraint {
   /// Whether the tip, after puncturing, has come out through the tissue's far side (it is then
   /// free: no tip rows, no new shaft points, until it is pulled back in).
   bool tipOutside() const { return tip_outside_; }
-  /// The last force of the puncture contact (N, ≥ 0), 0 once punctured.
-  double contactForce() const { return contact_force_; }
+  /// The last axial force of the puncture contact (N, in [0, punctureForce]), 0 once punctured.
+  double contactForce() const { return contact_lambda_[0]; }
+  /// Whether the tip, not yet through the surface, holds a material point of it (see above).
+  bool inContact() const { return anchored_; }
   /// The last axial force of the tip row (cutting resistance, N, in [0, cuttingForce]).
   double cuttingResistance() const { return tip_lambda_[2]; }
   /// The last net force of all rows on the needle, N, world frame.
@@ -101,8 +111,8 @@ class NeedleInsertionConstraint : public BaseConstraint {
   /// The position of a tissue point at the tissue's current positions, m, world frame.
   Vec3 position(const TissuePoint& p) const;
   /// The rows of the last build, in order, one entry per point: its kind and number of rows
-  /// (puncture: 1; tip and shaft: 2 lateral rows then the axial one; the tip: only the axial one
-  /// while the newest shaft point is less than pointSpacing/2 behind it).
+  /// (puncture: 3, axial then lateral; tip and shaft: 2 lateral rows then the axial one; the tip:
+  /// only the axial one while the newest shaft point is less than pointSpacing/2 behind it).
   struct BuiltRows {
     RowKind kind;
     Index rows;
@@ -114,18 +124,26 @@ class NeedleInsertionConstraint : public BaseConstraint {
     Index element = 0;  // between nodes element and element + 1
     double s = 0;       // in [0, 1]
   };
+  /// A material point of the boundary: a boundary triangle and barycentric weights (sum 1).
+  struct SurfacePoint {
+    Index triangle = 0;  // index in TopologyContainer::boundaryTriangles()
+    std::array<double, 3> weights{};
+  };
   /// A block of rows added by the last build.
   struct Built {
     RowKind kind;
     Index offset;             // first row, relative to this constraint's first row
     Index point;              // shaft point index (kShaft)
     int first;                // first direction used: 0, or 2 (the axial row only)
-    std::array<Vec3, 3> dir;  // row directions (1 used by kPuncture)
+    std::array<Vec3, 3> dir;  // row directions (kPuncture: axial, lateral, lateral)
+    SurfacePoint contact;     // kPuncture: the surface point the tip pushes
   };
 
   NeedlePoint needlePointAt(double sigma) const;
   Vec3 needlePosition(const NeedlePoint& p) const;
   Vec3 elementAxis(Index element) const;
+  /// A unit vector perpendicular to the unit vector `axis`, continuous in it (see bwdInit).
+  Vec3 lateralDirection(const Vec3& axis) const;
   /// The tetrahedron containing p (current positions), `hint` tried first; when p is in none,
   /// the one it is least outside of, with extrapolated weights.
   TissuePoint locate(const Vec3& p, Index hint) const;
@@ -146,14 +164,18 @@ class NeedleInsertionConstraint : public BaseConstraint {
   Data<double> cutting_force_;
   Data<double> friction_force_;
   Data<double> point_spacing_;
+  Data<double> tip_friction_;
   MechanicalState<Rigid3Types>* needle_ = nullptr;
   MechanicalState<Vec3Types>* tissue_ = nullptr;
   std::vector<double> arc_;  // rest arc length at each needle node, m (n)
+  Vec3 lateral_reference_ = Vec3::UnitY();
 
   // State.
   bool punctured_ = false;
   bool tip_outside_ = false;
-  double contact_force_ = 0;  // N; also the warm start of the puncture row
+  bool anchored_ = false;               // the tip holds contact_point_
+  SurfacePoint contact_point_;          // valid when anchored_
+  Vec3 contact_lambda_ = Vec3::Zero();  // last puncture-contact forces, N (axial, lateral × 2)
   TissuePoint tip_point_;
   TissuePoint entry_;  // where the tip entered (the first point of the path)
   Vec3 tip_lambda_ = Vec3::Zero();

@@ -91,16 +91,17 @@ void UnilateralResolution::project(Eigen::Ref<Eigen::VectorXd> f) const {
   f[0] = std::clamp(f[0], 0.0, max_force_);
 }
 
-UnilateralWithFrictionResolution::UnilateralWithFrictionResolution(double mu)
-    : ConstraintResolution(3), mu_(mu) {
+UnilateralWithFrictionResolution::UnilateralWithFrictionResolution(double mu, double max_force)
+    : ConstraintResolution(3), mu_(mu), max_force_(max_force) {
   HAYSTACK_ASSERT(mu >= 0, "a friction coefficient is ≥ 0");
+  HAYSTACK_ASSERT(max_force >= 0, "the maximal force of a unilateral contact is ≥ 0");
 }
 
 void UnilateralWithFrictionResolution::resolve(const Eigen::Ref<const Eigen::MatrixXd>& w_block,
                                                const Eigen::Ref<const Eigen::VectorXd>& d,
                                                Eigen::Ref<Eigen::VectorXd> f) {
   const double normal_before = f[0];
-  const double normal = clampedStep(w_block(0, 0), d[0], normal_before, 0.0, kInfinity);
+  const double normal = clampedStep(w_block(0, 0), d[0], normal_before, 0.0, max_force_);
   if (normal <= 0) {
     f.setZero();  // separated: no friction either
     return;
@@ -119,6 +120,7 @@ void UnilateralWithFrictionResolution::project(Eigen::Ref<Eigen::VectorXd> f) co
     f.setZero();
     return;
   }
+  f[0] = std::min(f[0], max_force_);
   const double radius = mu_ * f[0];
   const double tangent = f.segment<2>(1).norm();
   if (tangent > radius) f.segment<2>(1) *= radius / tangent;

@@ -43,12 +43,19 @@ class UnilateralResolution final : public ConstraintResolution {
 /// step 2 / (W_t1t1 + W_t2t2) instead and projects radially: the same solution at convergence,
 /// reached in more sweeps when W_tt is anisotropic. Projecting the exact 2x2 sticking force
 /// radially would be wrong: for an anisotropic W_tt the force would not oppose the slip.
+///
+/// With a maximal normal force λ_max (as UnilateralResolution's) the contact gives way along the
+/// normal at λ_n = λ_max, and the friction disc is then |λ_t| ≤ μ λ_max.
 class UnilateralWithFrictionResolution final : public ConstraintResolution {
  public:
-  /// mu: Coulomb friction coefficient μ, dimensionless, ≥ 0 (0: frictionless).
-  explicit UnilateralWithFrictionResolution(double mu);
+  /// mu: Coulomb friction coefficient μ, dimensionless, ≥ 0 (0: frictionless). max_force: λ_max
+  /// in N, ≥ 0; infinite (the default) for a contact that never gives way.
+  explicit UnilateralWithFrictionResolution(
+      double mu, double max_force = std::numeric_limits<double>::infinity());
   /// μ.
   double frictionCoefficient() const { return mu_; }
+  /// λ_max, in N.
+  double maxForce() const { return max_force_; }
 
   void resolve(const Eigen::Ref<const Eigen::MatrixXd>& w_block,
                const Eigen::Ref<const Eigen::VectorXd>& d, Eigen::Ref<Eigen::VectorXd> f) override;
@@ -56,6 +63,7 @@ class UnilateralWithFrictionResolution final : public ConstraintResolution {
 
  private:
   double mu_;
+  double max_force_;
 };
 
 /// A bilateral constraint, n rows: d = 0 with λ free. Local solve λ ← λ − W_jj⁻¹ d. A singular

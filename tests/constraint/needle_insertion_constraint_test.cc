@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <limits>
 #include <sstream>
 
 #include "components/constraint/needle_insertion_constraint.h"
@@ -238,10 +239,11 @@ double jacobianError(NeedleInsertionConstraint& c, Rigid3State& needle, Vec3Stat
   c.buildConstraints(set);
   std::vector<Index> rows;
   Index r = 0;
-  for (const auto& built : c.lastRows()) {
-    if (built.kind == kind)
-      for (Index i = 0; i < built.rows; ++i) rows.push_back(r + i);
-    r += built.rows;
+  const auto built = c.lastRows();
+  for (const auto& b : built) {
+    if (b.kind == kind)
+      for (Index i = 0; i < b.rows; ++i) rows.push_back(r + i);
+    r += b.rows;
   }
   rows_checked = static_cast<int>(rows.size());
   largest_violation = 0;
@@ -268,11 +270,20 @@ double jacobianError(NeedleInsertionConstraint& c, Rigid3State& needle, Vec3Stat
         ConstraintSet perturbed;
         c.buildConstraints(perturbed);
         d[side] = perturbed.violations();
+        const auto structure = c.lastRows();
+        bool same = structure.size() == built.size();
+        for (std::size_t i = 0; same && i < built.size(); ++i)
+          same = structure[i].kind == built[i].kind && structure[i].rows == built[i].rows;
+        if (!same) {
+          ADD_FAILURE() << "a perturbation of " << delta << " m changes the rows built";
+          return std::numeric_limits<double>::infinity();
+        }
         position() = saved;
       }
-      for (Index row : rows)
-        worst =
-            std::max(worst, std::abs((d[1][row] - d[0][row]) / (2 * delta) - h.coeff(row, dof)));
+      for (Index row : rows) {
+        const double e = std::abs((d[1][row] - d[0][row]) / (2 * delta) - h.coeff(row, dof));
+        worst = std::max(worst, e);
+      }
     }
   }
   ConstraintSet restore;
@@ -294,9 +305,10 @@ TEST_F(NeedleInsertionTest, JacobiansMatchFiniteDifferences) {
     if (c.contactForce() > 0.05) break;
   }
   ASSERT_FALSE(c.punctured());
+  ASSERT_TRUE(c.inContact()) << "pressing: the tip holds a material point of the surface";
   const double puncture = jacobianError(c, needle(*s), tissue(*s), RowKind::kPuncture, rows, d);
-  EXPECT_EQ(rows, 1);
-  EXPECT_LT(puncture, 1e-7) << "exact: the projection on the triangle's plane, normal fixed";
+  EXPECT_EQ(rows, 3);
+  EXPECT_LT(puncture, bound(d)) << "the tip and its surface point, directions fixed";
   for (; k < 200 && c.shaftPoints().size() < 3; ++k) drive(*s, k);
   ASSERT_GE(c.shaftPoints().size(), 3u);
   const double tip = jacobianError(c, needle(*s), tissue(*s), RowKind::kTip, rows, d);

@@ -457,6 +457,32 @@ TEST(ProjectedGaussSeidel, FrictionlessAndSeparatingContacts) {
   EXPECT_EQ(solve(apart), Eigen::Vector3d::Zero());
 }
 
+TEST(ProjectedGaussSeidel, FrictionalContactWithAMaximalForceGivesWay) {
+  // The frictional contact of FrictionSlidesOutsideTheCone, whose normal force would be 10 N,
+  // capped at 4 N: the normal saturates, the gap stays negative by 0.01 − 1e-3·4 = 6 mm, and the
+  // friction disc shrinks to μ·4 N = 1.2 N against the slip.
+  const Eigen::Matrix3d w = 1e-3 * Eigen::Vector3d(1, 2, 2).asDiagonal().toDenseMatrix();
+  Blocks blocks;
+  blocks.push_back(std::make_unique<UnilateralWithFrictionResolution>(0.3, 4.0));
+  const ConstraintProblem problem =
+      makeProblem(w, Eigen::Vector3d(-0.01, 0.03, -0.04), std::move(blocks));
+  const Eigen::VectorXd lambda = solve(problem);
+  EXPECT_LT((lambda - Eigen::Vector3d(4, -0.72, 0.96)).cwiseAbs().maxCoeff(), 1e-12);
+  const Eigen::VectorXd d = computeViolations(problem, lambda);
+  EXPECT_NEAR(d[0], -0.006, 1e-15);
+  // Under the cap it is the uncapped contact.
+  Blocks uncapped, capped;
+  uncapped.push_back(std::make_unique<UnilateralWithFrictionResolution>(0.3));
+  capped.push_back(std::make_unique<UnilateralWithFrictionResolution>(0.3, 10.5));
+  EXPECT_EQ(solve(makeProblem(w, Eigen::Vector3d(-0.01, 0.03, -0.04), std::move(uncapped))),
+            solve(makeProblem(w, Eigen::Vector3d(-0.01, 0.03, -0.04), std::move(capped))));
+  // Projection: the normal onto [0, 4] N, then the tangent onto the disc of that normal.
+  UnilateralWithFrictionResolution law(0.5, 4.0);
+  Eigen::VectorXd f = Eigen::Vector3d(6, 3, 4);
+  law.project(f);
+  EXPECT_LT((f - Eigen::Vector3d(4, 1.2, 1.6)).cwiseAbs().maxCoeff(), 1e-15);
+}
+
 TEST(ProjectedGaussSeidel, TwoFrictionalContactsOnOneBody) {
   // A rigid body (translational compliance c_t = 1e-3 m/N, rotational c_r = 2e-2 rad/(N m))
   // stands on two contacts at r = (±0.1, 0, −0.05) m from its centre, normal z, tangents x, y;
