@@ -7,6 +7,40 @@
 
 namespace haystack::components {
 
+bool engineInputPoints(const Component& engine, const Data<std::vector<Vec3>>& position,
+                       BaseMechanicalState* state, std::vector<Vec3>& points) {
+  if (position.isSet()) {
+    points = *position;
+    return true;
+  }
+  // The state's points at init: it must already be initialised, so it has to come before the
+  // engine in the node (SOFA scenes write it that way).
+  Node* node = engine.node();
+  if (!state && node) {
+    state = node->get<BaseMechanicalState>();
+    if (state) {
+      const auto& all = node->components();
+      const auto self = std::find_if(all.begin(), all.end(),
+                                     [&engine](const auto& c) { return c.get() == &engine; });
+      const auto other =
+          std::find_if(all.begin(), all.end(), [state](const auto& c) { return c.get() == state; });
+      if (other > self) {
+        engine.error(position, "no position given, and " + state->path() +
+                                   " comes after this engine: put the engine after it, or link "
+                                   "position=\"@" +
+                                   state->name() + ".position\"");
+        return false;
+      }
+    }
+  }
+  if (!state) {
+    engine.error(position, "no position given and no MechanicalObject in this node");
+    return false;
+  }
+  points = state->points();
+  return true;
+}
+
 RegionOfInterest::RegionOfInterest()
     : position_(this, "position", {}, "m",
                 "input points (n x 3), world frame; default: the points of this node's "
@@ -23,36 +57,8 @@ RegionOfInterest::RegionOfInterest()
 
 void RegionOfInterest::init() {
   if (!checkRegion()) return;
-  // The points: given, or the state's at init. The state must already be initialised, so it has
-  // to come before this engine in the node (SOFA scenes write it that way).
   std::vector<Vec3> points;
-  if (position_.isSet()) {
-    points = *position_;
-  } else {
-    BaseMechanicalState* state = mstate_.get();
-    if (!state && node()) {
-      state = node()->get<BaseMechanicalState>();
-      if (state) {
-        const auto& all = node()->components();
-        const auto self =
-            std::find_if(all.begin(), all.end(), [this](const auto& c) { return c.get() == this; });
-        const auto other = std::find_if(all.begin(), all.end(),
-                                        [state](const auto& c) { return c.get() == state; });
-        if (other > self) {
-          error(position_, "no position given, and " + state->path() +
-                               " comes after this engine: put the engine after it, or link "
-                               "position=\"@" +
-                               state->name() + ".position\"");
-          return;
-        }
-      }
-    }
-    if (!state) {
-      error(position_, "no position given and no MechanicalObject in this node");
-      return;
-    }
-    points = state->points();
-  }
+  if (!engineInputPoints(*this, position_, mstate_.get(), points)) return;
 
   std::vector<char> inside(points.size(), 0);
   std::vector<Index> selected;

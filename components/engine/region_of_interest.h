@@ -9,6 +9,12 @@
 
 namespace haystack::components {
 
+/// The points an engine works on: `position` when given, otherwise those of `state` or, when
+/// null, of the engine's node's MechanicalObject, which must come before the engine in the node.
+/// Reports with engine.error() and returns false when there are none.
+bool engineInputPoints(const Component& engine, const Data<std::vector<Vec3>>& position,
+                       BaseMechanicalState* state, std::vector<Vec3>& points);
+
 /// The common part of the region-of-interest engines (BoxROI, SphereROI): selects the points
 /// (and tetrahedra) that lie in a region, so that a FixedConstraint or a force field can link to
 /// `@roi.indices`. Computed at init(); reinit() recomputes after the region was edited from code

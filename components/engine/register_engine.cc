@@ -1,4 +1,5 @@
 #include "components/engine/box_roi.h"
+#include "components/engine/complementary_roi.h"
 #include "components/engine/sphere_roi.h"
 #include "components/register_components.h"
 
@@ -10,6 +11,9 @@ void registerEngineComponents(Factory& factory) {
   factory.add<BoxROI>("BoxROI", "Rigid3d");
   factory.add<SphereROI>("SphereROI", "Vec3d", "selects the points inside balls");
   factory.add<SphereROI>("SphereROI", "Rigid3d");
+  factory.add<ComplementaryROI>("ComplementaryROI", "Vec3d",
+                                "selects the points that are in none of the given index sets");
+  factory.add<ComplementaryROI>("ComplementaryROI", "Rigid3d");
 }
 
 }  // namespace haystack::components

@@ -25,6 +25,15 @@ struct Forces {
   double puncture = 0.2, cutting = 0.1, friction = 0.02, spacing = 0.004;
 };
 
+/// The block: turned about the z axis through the entry point (the face x = 0 then meets the
+/// needle obliquely), with a layer of another Young's modulus under that face.
+struct Block {
+  double tilt = 0;               // rad
+  double layer_depth = 0;        // m, tetrahedra whose centroid (before the turn) has x below it
+  double layer_modulus = 2e4;    // Pa (the rest of the block: 20 kPa)
+  double needle_modulus = 2e11;  // Pa
+};
+
 class NeedleInsertionTest : public testing::DiagnosticsTest {
  protected:
   // 2 cm cube, 4x4x4 cells (384 tetrahedra), its face x = 0.02 fixed.
@@ -37,8 +46,22 @@ class NeedleInsertionTest : public testing::DiagnosticsTest {
   // shaft points on one edge, whose lateral rows are then redundant).
   static constexpr double kY = 0.0113, kZ = 0.0087;
 
-  std::unique_ptr<Scene> scene(const Forces& f, double y = 0.01, double z = 0.01) {
-    std::ostringstream far, xml, frames, lines;
+  std::unique_ptr<Scene> scene(const Forces& f, double y = 0.01, double z = 0.01,
+                               const Block& block = {}) {
+    std::ostringstream far, xml, frames, lines, points, moduli;
+    points.precision(17);
+    const Eigen::Matrix3d turn = Eigen::AngleAxisd(block.tilt, Vec3::UnitZ()).toRotationMatrix();
+    const Vec3 entry(0, y, z);
+    for (const Vec3& p : mesh_.points) {
+      const Vec3 q = entry + turn * (p - entry);
+      points << q.x() << ' ' << q.y() << ' ' << q.z() << ' ';
+    }
+    for (const auto& t : mesh_.tetrahedra) {
+      const double x =
+          0.25 *
+          (mesh_.points[t[0]] + mesh_.points[t[1]] + mesh_.points[t[2]] + mesh_.points[t[3]]).x();
+      moduli << (x < block.layer_depth ? block.layer_modulus : 2e4) << ' ';
+    }
     for (int j = 0; j <= mesh_.ny; ++j)
       for (int k = 0; k <= mesh_.nz; ++k) far << mesh_.node(mesh_.nx, j, k) << ' ';
     frames.precision(17);
@@ -50,17 +73,18 @@ class NeedleInsertionTest : public testing::DiagnosticsTest {
            "maxIterations=\"2000\"/>"
         << "<Node name=\"tissue\"><EulerImplicitSolver rayleighMass=\"0.1\" "
            "rayleighStiffness=\"0\"/><SparseLDLSolver/>"
-        << "<MeshTopology name=\"topo\" position=\"" << mesh_.positionsText() << "\" tetrahedra=\""
+        << "<MeshTopology name=\"topo\" position=\"" << points.str() << "\" tetrahedra=\""
         << mesh_.tetrahedraText() << "\"/><MechanicalObject name=\"dofs\"/>"
         << "<MeshMatrixMass massDensity=\"1000\" lumping=\"1\"/><FixedConstraint indices=\""
-        << far.str() << "\"/><TetrahedronFEMForceField method=\"small\" youngModulus=\"20000\" "
-        << "poissonRatio=\"0.45\"/><LinearSolverConstraintCorrection/></Node>"
+        << far.str() << "\"/><TetrahedronFEMForceField method=\"small\" youngModulus=\""
+        << moduli.str() << "\" poissonRatio=\"0.45\"/><LinearSolverConstraintCorrection/></Node>"
         << "<Node name=\"needle\"><EulerImplicitSolver rayleighMass=\"1\"/><SparseLDLSolver/>"
         << "<MechanicalObject name=\"frames\" template=\"Rigid3d\" position=\"" << frames.str()
         << "\"/><MeshTopology lines=\"" << lines.str() << "\"/>"
         << "<UniformMass totalMass=\"0.0002\" vertexMass=\"1 1 2.016e-07 0 0 0 2.18e-06 0 0 0 "
            "2.18e-06\"/><FixedConstraint indices=\"0\"/>"
-        << "<BeamFEMForceField radius=\"0.000635\" youngModulus=\"2e11\" poissonRatio=\"0.3\"/>"
+        << "<BeamFEMForceField radius=\"0.000635\" youngModulus=\"" << block.needle_modulus
+        << "\" poissonRatio=\"0.3\"/>"
         << "<LinearSolverConstraintCorrection/></Node>"
         << "<NeedleInsertionConstraint name=\"insertion\" needle=\"@needle/frames\" "
            "tissue=\"@tissue/dofs\" punctureForce=\""
@@ -143,6 +167,42 @@ TEST_F(NeedleInsertionTest, InsideTheTipCutsAtTheCuttingForceAndGoesStraight) {
   EXPECT_LT(deviation, 1e-4);
   std::printf("cutting: axial force %.6f N, tip x %.2f mm, lateral deviation %.3g mm\n",
               c.axialForce(), 1e3 * tip(*s).x(), 1e3 * deviation);
+}
+
+TEST_F(NeedleInsertionTest, AnObliqueEntryThroughAStifferLayerBendsTheNeedle) {
+  // The same push along x, through a 5 mm layer ten times stiffer than the block (200 kPa under
+  // the entry face), the block straight or turned by 30 degrees about z. Entering obliquely,
+  // the stiff layer, held laterally where it was cut, is pushed along the needle's axis, which
+  // is not its normal: it gives way mostly along its normal and drags the shaft sideways (in the
+  // turn's plane, y), so the needle bends; entering square, it stays straight. The 2 cm needle
+  // stands for the free length of a long one: E = 2 GPa gives it a lateral tip stiffness of
+  // 3EI/L³ = 96 N/m, that of a 7 cm 18 G nitinol needle.
+  auto deviation = [&](double tilt, double layer = 2e5) {
+    auto s =
+        scene({.puncture = 0.2, .cutting = 0.1, .friction = 0.02, .spacing = 0.004}, kY, kZ,
+              {.tilt = tilt, .layer_depth = 0.005, .layer_modulus = layer, .needle_modulus = 2e9});
+    auto& c = insertion(*s);
+    int k = 0;
+    for (; k < 80 && !c.punctured(); ++k) drive(*s, k);
+    EXPECT_TRUE(c.punctured()) << "tilt " << tilt;
+    for (int i = 0; i < 40; ++i, ++k) drive(*s, k);
+    EXPECT_GE(c.shaftPoints().size(), 1u);
+    const Vec3 t = tip(*s);
+    return Eigen::Vector2d(t.y() - kY, t.z() - kZ);
+  };
+  // Measured: square 0.032 mm; oblique 0.185 mm (0.170 mm without the stiff layer; 0.277 mm at
+  // 45 degrees).
+  const Eigen::Vector2d square = deviation(0), oblique = deviation(M_PI / 6);
+  const Eigen::Vector2d uniform = deviation(M_PI / 6, 2e4);
+  std::printf(
+      "tip off the push line: square %.4f mm, oblique (30 deg) %.4f mm (y %.4f, z %.4f), "
+      "oblique without the layer %.4f mm\n",
+      1e3 * square.norm(), 1e3 * oblique.norm(), 1e3 * oblique.x(), 1e3 * oblique.y(),
+      1e3 * uniform.norm());
+  EXPECT_LT(square.norm(), 1e-4);
+  EXPECT_GT(oblique.norm(), 4 * square.norm());
+  EXPECT_GT(std::abs(oblique.x()), 20 * std::abs(oblique.y())) << "in the plane of the turn";
+  EXPECT_GT(oblique.norm(), uniform.norm()) << "the stiffer layer drags the shaft more";
 }
 
 TEST_F(NeedleInsertionTest, RetractionRemovesPointsAndOnlyFrictionHoldsTheNeedle) {

@@ -1,4 +1,4 @@
-// BoxROI and SphereROI: which points are selected (boundaries included), several regions, the
+// BoxROI, SphereROI and ComplementaryROI: which points are selected (boundaries included), several regions, the
 // tetrahedra inside, a FixedConstraint linked to the indices, an edit of the box applied by
 // Scene::reinit(), and the errors for bad regions.
 
@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "components/engine/box_roi.h"
+#include "components/engine/complementary_roi.h"
 #include "components/engine/sphere_roi.h"
 #include "components/projectiveconstraint/fixed_constraint.h"
 #include "tests/spring_scenes.h"
@@ -17,6 +18,7 @@ namespace haystack {
 namespace {
 
 using components::BoxROI;
+using components::ComplementaryROI;
 using components::FixedConstraint;
 using components::SphereROI;
 
@@ -178,6 +180,46 @@ TEST_F(RoiTest, BadRegionsAreErrors) {
 </Node>)"),
       "bad.scn:2: error: BoxROI 'roi': attribute 'position': no position given, and /dofs "
       "comes after this engine: put the engine after it, or link position=\"@dofs.position\"");
+}
+
+TEST_F(RoiTest, ComplementaryKeepsThePointsInNoSet) {
+  // Six points on a line; the sphere takes 0..2 (within 2.5 of the origin, boundary included at
+  // 2), a second set takes 4; the complement is 3 and 5, and fixes them.
+  auto scene = loadText(R"(<Node name="root">
+  <MechanicalObject name="dofs" position="0 0 0  1 0 0  2 0 0  3 0 0  4 0 0  5 0 0"/>
+  <SphereROI name="near" centers="0 0 0" radii="2"/>
+  <ComplementaryROI name="far" position="@dofs.position" nbSet="2" setS1="@near.indices"
+                    setS2="4"/>
+  <FixedConstraint name="fixed" indices="@far.indices"/>
+</Node>)");
+  EXPECT_EQ(find<SphereROI>(*scene, "near")->indices(), (std::vector<Index>{0, 1, 2}));
+  EXPECT_EQ(find<ComplementaryROI>(*scene, "far")->indices(), (std::vector<Index>{3, 5}));
+  EXPECT_EQ(scene->root().findComponent("far")->findField("pointsInROI")->print(), "3 0 0 5 0 0");
+  EXPECT_EQ(scene->root().findComponent("fixed")->findField("indices")->print(), "3 5");
+  // No set: every point; the node's state when no position is given.
+  auto all = loadText(R"(<Node name="root">
+  <MechanicalObject name="dofs" position="0 0 0  1 0 0  2 0 0"/>
+  <ComplementaryROI name="far"/>
+</Node>)");
+  EXPECT_EQ(find<ComplementaryROI>(*all, "far")->indices(), (std::vector<Index>{0, 1, 2}));
+}
+
+TEST_F(RoiTest, ComplementaryRejectsBadSets) {
+  EXPECT_EQ(errors(R"(<Node name="root">
+  <ComplementaryROI name="far" position="0 0 0  1 0 0" nbSet="1" setS1="0 2"/>
+</Node>)"),
+            "bad.scn:2: error: ComplementaryROI 'far': attribute 'setS1': index 2, but there are "
+            "2 points");
+  EXPECT_EQ(errors(R"(<Node name="root">
+  <ComplementaryROI name="far" position="0 0 0  1 0 0" setS1="0"/>
+</Node>)"),
+            "bad.scn:2: error: ComplementaryROI 'far': attribute 'setS1': given, but nbSet is 0: "
+            "set nbSet to at least 1");
+  EXPECT_EQ(errors(R"(<Node name="root">
+  <ComplementaryROI name="far" position="0 0 0" nbSet="9"/>
+</Node>)"),
+            "bad.scn:2: error: ComplementaryROI 'far': attribute 'nbSet': at most 8 sets (setS1 "
+            ".. setS8), got 9");
 }
 
 }  // namespace
