@@ -1,5 +1,7 @@
 #include "components/constraintsolver/generic_constraint_solver.h"
 
+#include <algorithm>
+
 #include "framework/node.h"
 
 namespace haystack::components {
@@ -54,6 +56,7 @@ bool GenericConstraintSolver::solveConstraints(const Eigen::MatrixXd& w, const C
             std::to_string(tolerance) + " m)");
       return false;
     }
+    largest_unconverged_error_ = std::max(largest_unconverged_error_, last_.residual);
     if (unconverged_steps_++ == 0)
       warning("Gauss-Seidel stopped unconverged after " + std::to_string(*max_iterations_) +
               " sweeps (error " + std::to_string(last_.residual) +

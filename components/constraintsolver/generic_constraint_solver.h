@@ -22,11 +22,16 @@ class GenericConstraintSolver : public BaseConstraintSolver {
   void reset() override {
     last_ = {};
     unconverged_steps_ = 0;
+    largest_unconverged_error_ = 0;
   }
   bool solveConstraints(const Eigen::MatrixXd& w, const ConstraintSet& set,
                         Eigen::VectorXd& lambda) override;
   std::string lastSolveSummary() const override;
   const GaussSeidelResult& lastResult() const { return last_; }
+  /// Steps since init or reset whose sweeps stopped at maxIterations, unconverged.
+  long unconvergedSteps() const { return unconverged_steps_; }
+  /// The largest final error of those steps (m; 0 when there were none).
+  double largestUnconvergedError() const { return largest_unconverged_error_; }
 
  private:
   Data<int> max_iterations_;
@@ -39,6 +44,7 @@ class GenericConstraintSolver : public BaseConstraintSolver {
   Eigen::MatrixXd regularized_;  // W + εI, when ε > 0
   GaussSeidelResult last_;
   long unconverged_steps_ = 0;
+  double largest_unconverged_error_ = 0;  // m
 };
 
 }  // namespace haystack::components

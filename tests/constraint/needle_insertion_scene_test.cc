@@ -1,6 +1,7 @@
 // The shipped example scene: an 18 G needle pushed by the controller into a soft block. The
 // axial force against depth shows the puncture peak, the drop, then growth from cutting and
-// friction; the needle stays straight in a straight insertion.
+// friction; the needle stays straight in a straight insertion. The two-tissue scene: through the
+// abdominal wall, then the liver, to the tumour.
 
 #include <gtest/gtest.h>
 
@@ -63,6 +64,61 @@ TEST_F(NeedleInsertionSceneTest, ForceAgainstDepthShowsPunctureCuttingAndFrictio
   std::printf("  tip %.2f mm off the axis\n", lateral * 1e3);
   EXPECT_LT(lateral, 2.5e-3);
   EXPECT_GT(tip.x(), 0.02) << "2.8 cm of travel past the surface, minus the tissue's give";
+}
+
+TEST_F(NeedleInsertionSceneTest, ThroughTheWallAndTheLiverToTheTumour) {
+  auto scene = loadScene(std::string(HAYSTACK_SCENES_DIR) + "/insertion/needle_wall_liver.scn",
+                         components::defaultFactory());
+  // Gauss-Seidel stops unconverged on a few steps (about 15 of 210, errors up to 4e-6 m: the
+  // lateral rows of neighbouring points nearly repeat each other): reported once.
+  expectDiagnostic("Gauss-Seidel stopped unconverged");
+  auto* wall =
+      dynamic_cast<NeedleInsertionConstraint*>(scene->root().findComponent("wallInsertion"));
+  auto* liver =
+      dynamic_cast<NeedleInsertionConstraint*>(scene->root().findComponent("liverInsertion"));
+  auto& controller = *scene->root().get<NeedleInsertionController>(Search::kDown);
+  auto* frames = dynamic_cast<Rigid3State*>(scene->root().findComponent("/Needle/frames"));
+  auto* tumour = dynamic_cast<Vec3State*>(scene->root().findComponent("/Liver/Tumour/surface"));
+  ASSERT_TRUE(wall && liver && frames && tumour);
+  auto centre = [&] {
+    Vec3 c = Vec3::Zero();
+    for (const Vec3& p : tumour->x()) c += p;
+    return Vec3(c / static_cast<double>(tumour->size()));
+  };
+  const Vec3 centre0 = centre();
+  double wall_peak = 0, liver_peak = 0, wall_depth = -1, liver_depth = -1;
+  int steps = 0;
+  for (; steps < 300 && controller.status() == InsertionStatus::kInserting; ++steps) {
+    scene->step();
+    if (!wall->punctured()) wall_peak = std::max(wall_peak, wall->contactForce());
+    if (!liver->punctured()) liver_peak = std::max(liver_peak, liver->contactForce());
+    if (wall->punctured() && wall_depth < 0) wall_depth = controller.depth();
+    if (liver->punctured() && liver_depth < 0) liver_depth = controller.depth();
+  }
+  const Vec3 tip = frames->x().back().center;
+  std::printf(
+      "  %d steps; wall punctured at %.1f mm of travel (peak %.3f N), liver at %.1f mm "
+      "(peak %.3f N); tip (%.2f, %.2f, %.2f) mm; tumour moved %.2f mm\n",
+      steps, 1e3 * wall_depth, wall_peak, 1e3 * liver_depth, liver_peak, 1e3 * tip.x(),
+      1e3 * tip.y(), 1e3 * tip.z(), 1e3 * (centre() - centre0).norm());
+  // The wall first, at its puncture force, and the tip came out of it; then the liver.
+  ASSERT_TRUE(wall->punctured());
+  EXPECT_GT(wall_peak, 0.5) << "the last contact force before the puncture (0.6 N)";
+  EXPECT_LE(wall_peak, 0.6);
+  EXPECT_TRUE(wall->tipOutside());
+  EXPECT_GE(wall->shaftPoints().size(), 3u);
+  ASSERT_TRUE(liver->punctured());
+  EXPECT_GT(liver_peak, 0.12) << "the last contact force before the puncture (0.15 N)";
+  EXPECT_LE(liver_peak, 0.15);
+  EXPECT_GT(liver_depth, wall_depth + 0.01) << "the 1 cm gap between the organs";
+  EXPECT_GE(liver->shaftPoints().size(), 3u);
+  // Ended by going through the tumour, before the maximal depth.
+  EXPECT_EQ(controller.status(), InsertionStatus::kLeftTarget);
+  EXPECT_TRUE(controller.enteredTarget());
+  EXPECT_LT(controller.depth(), 0.1);
+  // The needle went in nearly straight (entry at (2.1, 1.7) mm), and the liver was pushed.
+  EXPECT_LT(std::hypot(tip.x() - 0.0021, tip.y() - 0.0017), 2e-3);
+  EXPECT_GT((centre() - centre0).norm(), 5e-4);
 }
 
 }  // namespace

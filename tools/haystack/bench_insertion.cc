@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "components/constraint/needle_insertion_constraint.h"
+#include "components/constraintsolver/generic_constraint_solver.h"
 #include "components/controller/needle_insertion_controller.h"
 #include "components/register_components.h"
 #include "framework/base_mechanical_state.h"
@@ -21,6 +22,7 @@ namespace haystack::tools {
 namespace {
 
 using Clock = std::chrono::steady_clock;
+using components::GenericConstraintSolver;
 using components::InsertionStatus;
 using components::NeedleInsertionConstraint;
 using components::NeedleInsertionController;
@@ -46,6 +48,10 @@ struct Run {
   std::vector<std::pair<std::string, bool>> punctures;
   double target_motion = 0;  // m, of the target's centroid
   double dt = 0;             // s
+  long sweeps = 0;           // Gauss-Seidel sweeps, all steps
+  int most_sweeps = 0;
+  long unconverged = 0;    // steps stopped at maxIterations
+  double worst_error = 0;  // m, the largest error of those
 };
 
 Vec3 centroid(const std::vector<Vec3>& points) {
@@ -67,9 +73,14 @@ Run insert(const std::string& path, double dt, int max_steps, int trace_every) {
   run.dt = scene->root().dt();
   const auto start = Clock::now();
   auto* needle = dynamic_cast<BaseMechanicalState*>(scene->root().findComponent("/Needle/frames"));
+  auto* gauss_seidel = scene->root().get<GenericConstraintSolver>(Search::kDown);
   while (controller->status() == InsertionStatus::kInserting && run.steps < max_steps) {
     scene->step();
     ++run.steps;
+    if (gauss_seidel) {
+      run.sweeps += gauss_seidel->lastResult().iterations;
+      run.most_sweeps = std::max(run.most_sweeps, gauss_seidel->lastResult().iterations);
+    }
     if (trace_every > 0 && run.steps % trace_every == 0 && needle) {
       const Vec3 tip = needle->points().back();
       std::printf("    step %4d  depth %6.2f mm  tip (%6.2f, %6.2f, %7.2f) mm", run.steps,
@@ -87,6 +98,10 @@ Run insert(const std::string& path, double dt, int max_steps, int trace_every) {
   if (needle) run.tip = needle->points().back();
   for (auto* c : constraints) run.punctures.emplace_back(c->name(), c->punctured());
   if (target) run.target_motion = (centroid(target->points()) - target_start).norm();
+  if (gauss_seidel) {
+    run.unconverged = gauss_seidel->unconvergedSteps();
+    run.worst_error = gauss_seidel->largestUnconvergedError();
+  }
   return run;
 }
 
@@ -102,6 +117,11 @@ int benchInsertion(const InsertionBenchOptions& options) {
       std::printf("  %-24s %s\n", name.c_str(), punctured ? "punctured" : "not punctured");
     std::printf("  tip at (%.2f, %.2f, %.2f) mm; the target's centre moved %.2f mm\n",
                 1e3 * run.tip.x(), 1e3 * run.tip.y(), 1e3 * run.tip.z(), 1e3 * run.target_motion);
+    std::printf(
+        "  Gauss-Seidel: %.1f sweeps per step (at most %d); %ld step(s) stopped unconverged "
+        "(largest error %.3g m)\n",
+        static_cast<double>(run.sweeps) / std::max(run.steps, 1), run.most_sweeps, run.unconverged,
+        run.worst_error);
     std::printf("  time per step by phase:\n");
     for (const auto& [phase, entry] : run.phases)
       std::printf("    %-40s %9.3f ms/step  (%ld calls)\n", phase.c_str(),
