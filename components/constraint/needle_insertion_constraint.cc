@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <optional>
 
 #include <Eigen/Dense>
 
@@ -186,14 +187,24 @@ Vec3 NeedleInsertionConstraint::elementAxis(Index element) const {
   return (x[element + 1].center - x[element].center).normalized();
 }
 
-NeedleInsertionConstraint::TissuePoint NeedleInsertionConstraint::locate(const Vec3& p,
-                                                                         Index hint) const {
+NeedleInsertionConstraint::TissuePoint NeedleInsertionConstraint::locate(const Vec3& p, Index hint,
+                                                                         bool boxed) const {
   const auto& tets = topology_->tetrahedra();
   const auto& x = tissue_->x();
   TissuePoint best;
+  best.weights.fill(-std::numeric_limits<double>::infinity());
   double best_min = -std::numeric_limits<double>::infinity();
   auto tryTet = [&](Index t) {
     const auto& tet = tets[t];
+    if (boxed) {
+      // Only a tetrahedron whose bounding box holds p can hold it (1 nm of slack: a weight of
+      // -1e-9 is a distance of about 1e-11 m in millimetre elements): a cheap rejection.
+      for (int c = 0; c < 3; ++c) {
+        const double lo = std::min({x[tet[0]][c], x[tet[1]][c], x[tet[2]][c], x[tet[3]][c]});
+        const double hi = std::max({x[tet[0]][c], x[tet[1]][c], x[tet[2]][c], x[tet[3]][c]});
+        if (p[c] < lo - 1e-9 || p[c] > hi + 1e-9) return false;
+      }
+    }
     std::array<double, 4> w;
     if (!barycentric({x[tet[0]], x[tet[1]], x[tet[2]], x[tet[3]]}, p, w)) return false;
     const double least = *std::min_element(w.begin(), w.end());
@@ -207,6 +218,19 @@ NeedleInsertionConstraint::TissuePoint NeedleInsertionConstraint::locate(const V
   for (Index t = 0; t < tets.size(); ++t)
     if (tryTet(t)) return best;
   return best;
+}
+
+std::optional<NeedleInsertionConstraint::TissuePoint> NeedleInsertionConstraint::containing(
+    const Vec3& p, Index hint) const {
+  TissuePoint found = locate(p, hint, true);
+  if (*std::min_element(found.weights.begin(), found.weights.end()) < -1e-9) return std::nullopt;
+  return found;
+}
+
+NeedleInsertionConstraint::TissuePoint NeedleInsertionConstraint::nearest(const Vec3& p,
+                                                                          Index hint) const {
+  if (auto inside = containing(p, hint)) return *inside;
+  return locate(p, hint, false);
 }
 
 double NeedleInsertionConstraint::project(const Vec3& p) const {
@@ -370,7 +394,7 @@ void NeedleInsertionConstraint::storeLambda(Index /*first_row*/,
     anchored_ = false;
     contact_lambda_.setZero();
     const Index tip_node = static_cast<Index>(needle_->size() - 1);
-    tip_point_ = locate(needle_->x()[tip_node].center, 0);
+    tip_point_ = nearest(needle_->x()[tip_node].center, 0);
     entry_ = tip_point_;
     tip_lambda_.setZero();
     return;
@@ -386,12 +410,12 @@ void NeedleInsertionConstraint::advance() {
   // The cut extends: the tip went ahead of the point where it last cut, unless it has come out
   // of the tissue through its far side (then it is free until it is pulled back in).
   if (tip_outside_ || axis.dot(tip - position(tip_point_)) > 0) {
-    const TissuePoint at_tip = locate(tip, tip_point_.tetrahedron);
-    tip_outside_ = *std::min_element(at_tip.weights.begin(), at_tip.weights.end()) < -1e-9;
+    const auto at_tip = containing(tip, tip_point_.tetrahedron);
+    tip_outside_ = !at_tip;
     if (tip_outside_) {
       tip_lambda_.setZero();
     } else {
-      tip_point_ = at_tip;
+      tip_point_ = *at_tip;
     }
   }
   // Shaft points: re-projected on the shaft; those ahead of the tip (retraction) removed.
@@ -404,7 +428,7 @@ void NeedleInsertionConstraint::advance() {
   const Vec3 newest = shaft_.empty() ? position(entry_) : position(shaft_.back().tissue);
   if (!tip_outside_ && axis.dot(tip - newest) >= spacing) {
     ShaftPoint p;
-    p.tissue = locate(tip, tip_point_.tetrahedron);
+    p.tissue = nearest(tip, tip_point_.tetrahedron);
     p.sigma = length;
     shaft_.push_back(p);
   }

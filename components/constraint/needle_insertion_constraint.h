@@ -1,6 +1,7 @@
 #pragma once
 
 #include <array>
+#include <optional>
 #include <vector>
 
 #include "framework/base_constraint.h"
@@ -144,9 +145,14 @@ class NeedleInsertionConstraint : public BaseConstraint {
   Vec3 elementAxis(Index element) const;
   /// A unit vector perpendicular to the unit vector `axis`, continuous in it (see bwdInit).
   Vec3 lateralDirection(const Vec3& axis) const;
-  /// The tetrahedron containing p (current positions), `hint` tried first; when p is in none,
-  /// the one it is least outside of, with extrapolated weights.
-  TissuePoint locate(const Vec3& p, Index hint) const;
+  /// The tetrahedron containing p (current positions; weights ≥ −1e-9), `hint` tried first.
+  std::optional<TissuePoint> containing(const Vec3& p, Index hint) const;
+  /// The tetrahedron containing p or, when p is in none, the one it is least outside of, with
+  /// extrapolated weights.
+  TissuePoint nearest(const Vec3& p, Index hint) const;
+  /// The first tetrahedron found holding p, `hint` tried first, else the one p is least outside
+  /// of among those tried; `boxed`: try only those whose bounding box holds p.
+  TissuePoint locate(const Vec3& p, Index hint, bool boxed) const;
   /// Closest point of the shaft to p, as a needle coordinate (m).
   double project(const Vec3& p) const;
   void addPointRows(ConstraintSet& set, Index base, RowKind kind, Index point,
