@@ -35,6 +35,9 @@ void Component::error(const std::string& message) const { report(Severity::kErro
 void Component::error(const BaseData& field, const std::string& message) const {
   report(Severity::kError, "attribute '" + field.name() + "': " + message);
 }
+void Component::error(const BaseLink& link, const std::string& message) const {
+  report(Severity::kError, "attribute '" + link.name() + "': " + message);
+}
 void Component::warning(const std::string& message) const { report(Severity::kWarning, message); }
 void Component::info(const std::string& message) const { report(Severity::kInfo, message); }
 

@@ -57,6 +57,7 @@ class Component : public DataOwner {
   /// Reports a problem with this component (or one of its fields) at its source line.
   void error(const std::string& message) const;
   void error(const BaseData& field, const std::string& message) const;
+  void error(const BaseLink& link, const std::string& message) const;
   void warning(const std::string& message) const;
   void info(const std::string& message) const;
   /// Number of errors reported through this component since it was created.

@@ -1,5 +1,7 @@
 #include "framework/scene.h"
 
+#include <sstream>
+
 #include "framework/base_animation_loop.h"
 #include "framework/data.h"
 #include "framework/link.h"
@@ -59,6 +61,46 @@ Scene::Scene(std::shared_ptr<ResourceCache> resources, std::string scene_file) {
 
 Scene::~Scene() = default;
 
+void Scene::resolveLink(DataOwner& owner, Node& context, const Component* self, BaseLink& link,
+                        const std::string& text) {
+  if (text.size() < 2 || text[0] != '@') {
+    reportAt(diagnostics_, owner,
+             "attribute '" + link.name() + "': expected a link such as \"@../dofs\", got \"" +
+                 text + "\"");
+    return;
+  }
+  Component* target = context.findComponent(text.substr(1), self);
+  if (!target) {
+    // SOFA lets a link name a node ("@../", "@/Liver"): it means the node's first component
+    // of the kind the link wants (its mechanical state, for a mapping's input).
+    std::string node_path = text.substr(1);
+    if (node_path.empty()) node_path = ".";
+    if (Node* target_node = context.findNode(node_path)) {
+      bool found = false;
+      for (const auto& c : target_node->components())
+        if (link.setTarget(c.get())) {
+          found = true;
+          break;
+        }
+      if (!found)
+        reportAt(diagnostics_, owner,
+                 "attribute '" + link.name() + "': node " + target_node->path() + " (from \"" +
+                     text + "\") has no " + link.expected());
+      return;
+    }
+    reportAt(diagnostics_, owner,
+             "attribute '" + link.name() + "': no component \"" + text.substr(1) +
+                 "\" for link \"" + text + "\"" +
+                 didYouMean(text.substr(1), reachableNames(context)));
+    return;
+  }
+  if (!link.setTarget(target)) {
+    reportAt(diagnostics_, owner,
+             "attribute '" + link.name() + "': \"" + text + "\" is " + target->describe() +
+                 ", expected a " + link.expected());
+  }
+}
+
 void Scene::resolveLinks() {
   std::vector<DataOwner*> owners;
   root_->forEachNode([&](Node& n) {
@@ -102,46 +144,22 @@ void Scene::resolveLinks() {
       }
       data->setParent(parent, text);
     }
-    // Component links: "@path"
+    // Component links: "@path", or for a MultiLink "@path1 @path2 ..."
     for (BaseLink* link : owner->links()) {
       if (!link->isSet()) continue;
-      const std::string& text = link->pathText();
-      if (text.size() < 2 || text[0] != '@') {
+      link->clearTargets();
+      std::vector<std::string> paths;
+      std::istringstream words(link->pathText());
+      for (std::string word; words >> word;) paths.push_back(word);
+      if (paths.size() > 1 && !link->isMultiple()) {
         reportAt(diagnostics_, *owner,
-                 "attribute '" + link->name() + "': expected a link such as \"@../dofs\", got \"" +
-                     text + "\"");
+                 "attribute '" + link->name() + "': takes one link, got " +
+                     std::to_string(paths.size()) + " (\"" + link->pathText() + "\")");
         continue;
       }
-      Component* target = context->findComponent(text.substr(1), self);
-      if (!target) {
-        // SOFA lets a link name a node ("@../", "@/Liver"): it means the node's first component
-        // of the kind the link wants (its mechanical state, for a mapping's input).
-        std::string node_path = text.substr(1);
-        if (node_path.empty()) node_path = ".";
-        if (Node* target_node = context->findNode(node_path)) {
-          bool found = false;
-          for (const auto& c : target_node->components())
-            if (link->setTarget(c.get())) {
-              found = true;
-              break;
-            }
-          if (!found)
-            reportAt(diagnostics_, *owner,
-                     "attribute '" + link->name() + "': node " + target_node->path() + " (from \"" +
-                         text + "\") has no " + link->expected());
-          continue;
-        }
-        reportAt(diagnostics_, *owner,
-                 "attribute '" + link->name() + "': no component \"" + text.substr(1) +
-                     "\" for link \"" + text + "\"" +
-                     didYouMean(text.substr(1), reachableNames(*context)));
-        continue;
-      }
-      if (!link->setTarget(target)) {
-        reportAt(diagnostics_, *owner,
-                 "attribute '" + link->name() + "': \"" + text + "\" is " + target->describe() +
-                     ", expected a " + link->expected());
-      }
+      // One path, or none (blank text): resolved as written, so that it is reported.
+      if (paths.size() <= 1) paths = {link->pathText()};
+      for (const std::string& text : paths) resolveLink(*owner, *context, self, *link, text);
     }
     // SOFA's src="@loader": every field not given takes the loader's field of the same name.
     if (!owner->sourceLink().empty()) {

@@ -5,6 +5,7 @@
 
 #include "framework/diagnostics.h"
 #include "framework/error.h"
+#include "framework/link.h"
 #include "framework/node.h"
 #include "framework/resource_cache.h"
 
@@ -55,6 +56,9 @@ class Scene {
 
  private:
   void resolveLinks();
+  /// Points `link` (of `owner`, in node `context`) at the component `text` ("@path") names.
+  void resolveLink(DataOwner& owner, Node& context, const Component* self, BaseLink& link,
+                   const std::string& text);
   void pullAndValidate(DataOwner& owner);
   void throwIfErrors(int errors_before);
 

@@ -53,7 +53,8 @@ struct DescribeCommand : Command {
     if (!component->links().empty()) {
       std::cout << "\nLinks (name: what it points to)\n";
       for (const BaseLink* link : component->links())
-        std::cout << "  " << std::left << std::setw(22) << link->name() << link->expected() << ": "
+        std::cout << "  " << std::left << std::setw(22) << link->name() << link->expected()
+                  << (link->isMultiple() ? " (one or more, space-separated)" : "") << ": "
                   << link->help() << "\n";
     }
     return 0;
