@@ -4,11 +4,12 @@ find_path(GMSH_INCLUDE_DIR gmsh.h REQUIRED)
 find_library(GMSH_LIBRARY gmsh REQUIRED)
 add_library(haystack_mesh STATIC
   mesh/mesh_generator.cc
+  mesh/rib_mesh.cc
   mesh/tet_mesh.cc
 )
 haystack_target_defaults(haystack_mesh)
 target_include_directories(haystack_mesh SYSTEM PRIVATE ${GMSH_INCLUDE_DIR})
-target_link_libraries(haystack_mesh PRIVATE ${GMSH_LIBRARY})
+target_link_libraries(haystack_mesh PRIVATE ${GMSH_LIBRARY} Eigen3::Eigen)
 
 add_executable(haystack
   haystack/main.cc

@@ -3,7 +3,9 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <future>
+#include <numbers>
 #include <string>
 #include <vector>
 
@@ -65,6 +67,39 @@ TEST_F(MeshCommandTest, SlabIsACurvedShellWithItsSkinApexAtTheOrigin) {
   expectGood("slab", 2000, Vec3(-0.15, -0.0936, -0.0505), Vec3(0.15, 0.0936, 0.0), 0.002);
 }
 
+// The ribs: closed outward tubes inside the slab's thickness on its +y side; the defaults give
+// the shipped scenes/meshes/ribs.msh byte for byte.
+TEST_F(MeshCommandTest, RibsAreClosedTubesInsideTheWallAndTheShippedFileIsTheDefault) {
+  const auto result =
+      runCommand(testing::haystackBinary() + " mesh ribs --out " + dir_ + "/ribs.msh");
+  ASSERT_EQ(result.exit_code, 0) << result.output;
+  EXPECT_NE(result.output.find("triangles    2784, closed"), std::string::npos) << result.output;
+  EXPECT_EQ(testing::readFile(dir_ + "/ribs.msh"),
+            testing::readFile(std::string(HAYSTACK_SCENES_DIR) + "/meshes/ribs.msh"));
+  auto scene = loadText(testing::surfaceScene("ribs.msh"), dir_ + "/scene.scn");
+  const auto& t = topologyOf(*scene);
+  EXPECT_EQ(t.triangles().size(), 3u * (2 * 16 * 28 + 2 * 16)) << "3 ribs, 16 around, 29 sections";
+  EXPECT_EQ(testing::openEdges(t.triangles()), 0u);
+  // Three tubes of radius 5 mm and 28 cm, of 16-sided section (area 8 r² sin(π/8)).
+  const double section = 8 * 0.005 * 0.005 * std::sin(std::numbers::pi / 8);
+  EXPECT_NEAR(testing::enclosedVolume(t.positions(), t.triangles()), 3 * section * 0.28,
+              0.01 * 3 * section * 0.28);
+  // Inside the wall: between its inner (13.5 cm) and outer (16 cm) radii from its axis
+  // (y, z) = (0, -16 cm), within its ±0.625 rad arc, on the +y side, and 3 cm clear of the
+  // scene's entry point (2.1, 1.7) mm near x = 0.
+  for (const Vec3& p : t.positions()) {
+    const double r = std::hypot(p.y(), p.z() + 0.16), angle = std::atan2(p.y(), p.z() + 0.16);
+    EXPECT_GT(r, 0.135);
+    EXPECT_LT(r, 0.16);
+    EXPECT_LT(std::abs(angle), 0.625);
+    EXPECT_GT(p.y(), 0.0);
+    EXPECT_LE(std::abs(p.x()), 0.15);
+    if (std::abs(p.x()) < 0.02) {
+      EXPECT_GT(p.y() - 0.0017, 0.03);
+    }
+  }
+}
+
 TEST_F(MeshCommandTest, SameRequestGivesTheSameFile) {
   ASSERT_EQ(mesh("organ --elements 500", "a").exit_code, 0);
   ASSERT_EQ(mesh("organ --elements 500", "b").exit_code, 0);
@@ -78,9 +113,9 @@ TEST_F(MeshCommandTest, BadArgumentsFailWithAClearMessage) {
     std::string message;
   };
   const Case cases[] = {
-      {"mesh", "haystack mesh: error: expected a shape: box, organ or slab"},
+      {"mesh", "haystack mesh: error: expected a shape: box, organ, slab or ribs"},
       {"mesh sphere --elements 10 --out x.msh",
-       "haystack mesh: error: expected a shape: box, organ or slab, got \"sphere\""},
+       "haystack mesh: error: expected a shape: box, organ, slab or ribs, got \"sphere\""},
       {"mesh organ --elements 10 --out x.msh --smooth", "unexpected argument \"--smooth\""},
       {"mesh box --elements 100 --out x.msh", "--size is required"},
       {"mesh box --size 0.1,0.1 --elements 100 --out x.msh", "--size"},
@@ -88,6 +123,12 @@ TEST_F(MeshCommandTest, BadArgumentsFailWithAClearMessage) {
       {"mesh organ --elements 0 --out x.msh", "--elements must be a count in [1, 50000000], got 0"},
       {"mesh organ --elements many --out x.msh", "--elements"},
       {"mesh slab --elements 100", "--out is required"},
+      {"mesh ribs", "--out is required"},
+      {"mesh ribs --out x.msh --radius 0.02",
+       "haystack mesh ribs: error: --radius must be in (0, 0.0125) m, to stay inside the "
+       "wall's thickness"},
+      {"mesh ribs --out x.msh --count 5", "the ribs leave the wall through its side"},
+      {"mesh ribs --out x.msh --spacing 0.005", "--spacing must exceed the ribs' diameter"},
   };
   // In parallel: each run loads Gmsh's libraries (~0.4 s).
   std::vector<std::future<testing::CommandResult>> runs;

@@ -1,6 +1,7 @@
 // `haystack mesh`: tetrahedral meshes for scenes (box, liver-like organ, abdominal-wall slab),
-// written as Gmsh MSH 2.2 ASCII in metres.
+// and the ribs' surface (triangles), written as Gmsh MSH 2.2 ASCII in metres.
 
+#include <algorithm>
 #include <cstdio>
 #include <filesystem>
 #include <iostream>
@@ -10,6 +11,7 @@
 
 #include "tools/haystack/commands.h"
 #include "tools/mesh/mesh_generator.h"
+#include "tools/mesh/rib_mesh.h"
 #include "tools/mesh/tet_mesh.h"
 
 namespace haystack::tools {
@@ -20,7 +22,10 @@ struct MeshCommand : Command {
   CLI::App* box = nullptr;
   CLI::App* organ = nullptr;
   CLI::App* slab = nullptr;
-  std::vector<double> size;  // m, box only
+  CLI::App* ribs = nullptr;
+  mesh::RibRequest rib_request;
+  double rib_length = 2 * mesh::RibRequest{}.half_length;  // m
+  std::vector<double> size;                                // m, box only
   long long elements = 0;
   std::string out_file;
   std::string surface_file;
@@ -29,8 +34,8 @@ struct MeshCommand : Command {
     mesh::MeshRequest request;
     std::string shape_name;
     const std::vector<std::string> extra = app->remaining(true);
-    if (!box->parsed() && !organ->parsed() && !slab->parsed()) {
-      std::cerr << "haystack mesh: error: expected a shape: box, organ or slab";
+    if (!box->parsed() && !organ->parsed() && !slab->parsed() && !ribs->parsed()) {
+      std::cerr << "haystack mesh: error: expected a shape: box, organ, slab or ribs";
       if (!extra.empty()) std::cerr << ", got \"" << extra.front() << "\"";
       std::cerr << "\nRun `haystack mesh --help` for more information.\n";
       return 2;
@@ -39,6 +44,7 @@ struct MeshCommand : Command {
       std::cerr << "haystack mesh: error: unexpected argument \"" << extra.front() << "\"\n";
       return 2;
     }
+    if (ribs->parsed()) return runRibs();
     if (box->parsed()) {
       request.shape = mesh::Shape::kBox;
       shape_name = "box";
@@ -124,6 +130,58 @@ struct MeshCommand : Command {
     return 0;
   }
 
+  /// `haystack mesh ribs`: a closed triangulated surface, no tetrahedra.
+  int runRibs() {
+    rib_request.half_length = rib_length / 2;
+    mesh::SurfaceMesh ribs_mesh;
+    try {
+      ribs_mesh = mesh::generateRibs(rib_request);
+    } catch (const mesh::RibError& e) {
+      return usage("ribs", e.what());
+    }
+    const std::size_t open_edges = mesh::openEdgeCount(ribs_mesh.triangles);
+    mesh::Point lo = ribs_mesh.points.front(), hi = lo;
+    for (const auto& p : ribs_mesh.points)
+      for (int k = 0; k < 3; ++k) lo[k] = std::min(lo[k], p[k]), hi[k] = std::max(hi[k], p[k]);
+    // Enclosed volume by the divergence theorem: positive when the normals point outwards.
+    double volume = 0;
+    for (const auto& t : ribs_mesh.triangles) {
+      const auto &a = ribs_mesh.points[t[0]], &b = ribs_mesh.points[t[1]],
+                 &c = ribs_mesh.points[t[2]];
+      volume += (a[0] * (b[1] * c[2] - b[2] * c[1]) - a[1] * (b[0] * c[2] - b[2] * c[0]) +
+                 a[2] * (b[0] * c[1] - b[1] * c[0])) /
+                6;
+    }
+    std::printf("haystack mesh ribs: %s\n", out_file.c_str());
+    std::printf("  ribs         %d, %.1f mm thick, %.1f mm apart, %.1f cm long\n",
+                rib_request.count, rib_request.radius * 2e3, rib_request.spacing * 1e3,
+                rib_length * 1e2);
+    std::printf("  nodes        %zu\n", ribs_mesh.points.size());
+    std::printf("  triangles    %zu, %s\n", ribs_mesh.triangles.size(),
+                open_edges == 0 ? "closed" : (std::to_string(open_edges) + " open edges").c_str());
+    std::printf("  extent       x %.2f to %.2f, y %.2f to %.2f, z %.2f to %.2f cm\n", lo[0] * 1e2,
+                hi[0] * 1e2, lo[1] * 1e2, hi[1] * 1e2, lo[2] * 1e2, hi[2] * 1e2);
+    std::printf("  volume       %.4g cm^3 (outward normals: > 0)\n", volume * 1e6);
+    if (open_edges > 0 || !(volume > 0)) {
+      std::cerr << "haystack mesh ribs: error: the surface is not closed and outward; no file "
+                   "written\n";
+      return 1;
+    }
+    const auto folder = std::filesystem::path(out_file).parent_path();
+    if (!folder.empty() && !std::filesystem::is_directory(folder)) {
+      std::cerr << "haystack mesh ribs: error: --out: cannot write \"" << out_file
+                << "\": no folder \"" << folder.string() << "\"\n";
+      return 1;
+    }
+    std::string error;
+    if (!mesh::writeSurfaceMsh(out_file, mesh::TetMesh{ribs_mesh.points, {}}, ribs_mesh.triangles,
+                               error)) {
+      std::cerr << "haystack mesh ribs: error: --out: " << error << "\n";
+      return 1;
+    }
+    return 0;
+  }
+
   static int usage(const std::string& shape, const std::string& message) {
     std::cerr << "haystack mesh " << shape << ": error: " << message << "\n";
     return 2;
@@ -161,6 +219,28 @@ std::unique_ptr<Command> addMeshCommand(CLI::App& app) {
                             "a liver-like organ, about 20 x 15 x 10 cm, centred at the origin");
   command->slab = addShape(*sub, *command, "slab",
                            "an abdominal-wall-like curved slab, 30 x 20 cm, 2.5 cm thick");
+  // Ribs: a surface, not a tetrahedral mesh (no --elements, no --surface).
+  auto& r = command->rib_request;
+  auto* ribs = sub->add_subcommand(
+      "ribs",
+      "ribs inside the slab's +y side: closed tubes along x, curving down at their ends "
+      "(triangles, for a NeedleInsertionController's obstacles)");
+  command->ribs = ribs;
+  ribs->add_option("--out,-o", command->out_file, "surface to write (Gmsh MSH 2.2 ASCII, m)")
+      ->required();
+  ribs->add_option("--count", r.count, "number of ribs")->capture_default_str();
+  ribs->add_option("--radius", r.radius, "radius of a rib's section, m")->capture_default_str();
+  ribs->add_option("--spacing", r.spacing, "between neighbouring ribs along the wall's arc, m")
+      ->capture_default_str();
+  ribs->add_option("--first-y", r.first_y, "y of the lowest rib's middle, m")
+      ->capture_default_str();
+  ribs->add_option("--length", command->rib_length, "length along x, centred on x = 0, m")
+      ->capture_default_str();
+  ribs->add_option("--droop", r.droop, "how far the ribs' ends are below their middle, m")
+      ->capture_default_str();
+  ribs->add_option("--around", r.around, "vertices around a section")->capture_default_str();
+  ribs->add_option("--step", r.step, "distance between sections along a rib, m")
+      ->capture_default_str();
   return command;
 }
 
