@@ -1,11 +1,26 @@
 #include "components/controller/needle_insertion_controller.h"
 
 #include <cmath>
+#include <cstdio>
 
 #include "framework/node.h"
 #include "framework/state_access.h"
 
 namespace haystack::components {
+
+const char* insertionStatusName(InsertionStatus status) {
+  switch (status) {
+    case InsertionStatus::kInserting:
+      return "inserting";
+    case InsertionStatus::kMaximalDepth:
+      return "maximal depth";
+    case InsertionStatus::kLeftTarget:
+      return "left target";
+    case InsertionStatus::kHitObstacle:
+      return "hit obstacle";
+  }
+  return "?";
+}
 
 NeedleInsertionController::NeedleInsertionController()
     : needle_(this, "needle", "MechanicalObject<Rigid3d>",
@@ -19,7 +34,15 @@ NeedleInsertionController::NeedleInsertionController()
       target_(this, "target", "MechanicalObject<Vec3d>",
               "points of a closed target surface (optional): stop once the tip has gone through"),
       target_topology_(this, "targetTopology", "topology",
-                       "the target's triangles (default: the topology in the target's node)") {}
+                       "the target's triangles (default: the topology in the target's node)"),
+      obstacles_(this, "obstacles", "MechanicalObject<Vec3d>",
+                 "surfaces the needle must not meet (ribs, bones; optional), each with its "
+                 "triangles in its node: the insertion ends as 'hit obstacle' when the shaft "
+                 "touches one"),
+      obstacle_margin_(this, "obstacleMargin", 0.0, "m",
+                       "the shaft meets an obstacle when its axis comes this close (e.g. the "
+                       "needle's radius; 0: when the axis crosses or touches the surface)",
+                       check::nonNegativeNumber) {}
 
 void NeedleInsertionController::init() {
   if (!findState<Rigid3Types>(*this, needle_)) return;
@@ -66,12 +89,34 @@ void NeedleInsertionController::bwdInit() {
             return;
           }
   }
+  // The obstacles' surfaces, each from the topology in its node.
+  obstacle_grids_.clear();
+  for (MechanicalState<Vec3Types>* state : obstacles_) {
+    const auto* topology = state->node()->get<BaseTopology>();
+    if (!topology || topology->triangles().empty()) {
+      error(obstacles_, state->path() +
+                            " has no triangles: an obstacle needs its surface in its node (a "
+                            "MeshTopology or TriangleSetTopologyContainer with triangles)");
+      continue;
+    }
+    bool valid = true;
+    for (const auto& t : topology->triangles())
+      for (Index v : t)
+        if (valid && v >= state->size()) {
+          error(obstacles_, "the triangles of " + topology->path() + " refer to point " +
+                                std::to_string(v) + " of " + std::to_string(state->size()) +
+                                " in " + state->path());
+          valid = false;
+        }
+    if (valid) obstacle_grids_.push_back({state, topology, {}, {}});
+  }
 }
 
 void NeedleInsertionController::reset() {
   depth_ = 0;
   entered_ = false;
   status_ = InsertionStatus::kInserting;
+  hit_.reset();
 }
 
 void NeedleInsertionController::onBeginStep(double /*time*/, double dt) {
@@ -82,6 +127,20 @@ void NeedleInsertionController::onBeginStep(double /*time*/, double dt) {
 
 void NeedleInsertionController::onEndStep(double /*time*/, double /*dt*/) {
   if (!needle_ || status_ != InsertionStatus::kInserting) return;
+  if (!obstacle_grids_.empty()) {
+    if (auto hit = findObstacleHit()) {
+      hit_ = std::move(hit);
+      status_ = InsertionStatus::kHitObstacle;
+      char where[160];
+      std::snprintf(where, sizeof where,
+                    " (triangle %u) at (%.2f, %.2f, %.2f) mm, %.1f mm behind the tip, at a depth "
+                    "of %.1f mm",
+                    unsigned(hit_->triangle), hit_->point.x() * 1e3, hit_->point.y() * 1e3,
+                    hit_->point.z() * 1e3, hit_->from_tip * 1e3, depth_ * 1e3);
+      info("hit obstacle " + hit_->path + where);
+      return;
+    }
+  }
   if (target_ && target_topology_) {
     const bool inside = tipInsideTarget();
     if (inside) entered_ = true;
@@ -95,6 +154,43 @@ void NeedleInsertionController::onEndStep(double /*time*/, double /*dt*/) {
     status_ = InsertionStatus::kMaximalDepth;
     info("maximal depth reached (" + std::to_string(depth_ * 1e3) + " mm)");
   }
+}
+
+std::optional<ObstacleHit> NeedleInsertionController::findObstacleHit() {
+  const auto& frames = needle_->x();
+  const double margin = *obstacle_margin_;
+  const double reach = margin + kTouchTolerance;
+  // Arc length along the axis from the tip (the last frame) back to each frame.
+  std::vector<double> from_tip(frames.size(), 0.0);
+  for (std::size_t i = frames.size() - 1; i-- > 0;)
+    from_tip[i] = from_tip[i + 1] + (frames[i + 1].center - frames[i].center).norm();
+  std::optional<ObstacleHit> best;
+  for (std::size_t k = 0; k < obstacle_grids_.size(); ++k) {
+    Obstacle& obstacle = obstacle_grids_[k];
+    const auto& points = obstacle.state->x();
+    if (obstacle.grid.empty() || obstacle.grid_points != points) {
+      obstacle.grid.build(points, obstacle.topology->triangles());
+      obstacle.grid_points = points;
+    }
+    const auto& triangles = obstacle.topology->triangles();
+    for (std::size_t i = 0; i + 1 < frames.size(); ++i) {
+      const Vec3& p = frames[i].center;
+      const Vec3& q = frames[i + 1].center;
+      obstacle.grid.candidates(p.cwiseMin(q).array() - reach, p.cwiseMax(q).array() + reach,
+                               candidates_);
+      for (Index t : candidates_) {
+        const auto& tri = triangles[t];
+        const SegmentTriangleContact c =
+            closestSegmentTriangle(p, q, points[tri[0]], points[tri[1]], points[tri[2]]);
+        if (c.distance > reach) continue;
+        const double s = from_tip[i + 1] + (1 - c.segment_parameter) * (q - p).norm();
+        if (best && s >= best->from_tip) continue;
+        best = ObstacleHit{Index(k),      obstacle.state->path(), t, Index(i),
+                           c.on_triangle, c.on_segment,           s, depth_};
+      }
+    }
+  }
+  return best;
 }
 
 bool NeedleInsertionController::tipInsideTarget() const {

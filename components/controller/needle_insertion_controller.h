@@ -1,7 +1,10 @@
 #pragma once
 
+#include <optional>
 #include <string>
+#include <vector>
 
+#include "components/controller/obstacle_geometry.h"
 #include "framework/base_mechanical_state.h"
 #include "framework/base_topology.h"
 #include "framework/component.h"
@@ -15,6 +18,23 @@ enum class InsertionStatus {
   kInserting,
   kMaximalDepth,  // the base travelled maxDepth
   kLeftTarget,    // the tip entered the target and came out of it
+  kHitObstacle,   // the shaft met an obstacle (a rib): the trajectory is infeasible
+};
+
+/// The status in words: "inserting", "maximal depth", "left target", "hit obstacle".
+const char* insertionStatusName(InsertionStatus status);
+
+/// Where the needle met an obstacle (world frame, m).
+struct ObstacleHit {
+  Index obstacle = 0;         // its position in the `obstacles` list
+  std::string path;           // its mechanical state, e.g. "/Ribs/surface"
+  Index triangle = 0;         // the triangle met, in the obstacle's topology
+  Index segment = 0;          // the shaft segment met: from frame `segment` to frame `segment + 1`
+  Vec3 point = Vec3::Zero();  // on the obstacle's surface: where the axis crosses it, or
+                              // with a margin, its point nearest to the axis
+  Vec3 shaft_point = Vec3::Zero();  // on the needle's axis (the same point when it crosses)
+  double from_tip = 0;              // m, along the shaft from the tip back to shaft_point
+  double depth = 0;                 // m, how far the base had been pushed
 };
 
 /// Drives a needle's base along a straight line at a constant speed (the paper: 4 cm/s), as a
@@ -23,6 +43,18 @@ enum class InsertionStatus {
 /// depth = speed·t. It stops at `maxDepth`, or, with a `target` (a closed triangulated surface
 /// whose points follow the tissue, e.g. a tumour mapped on the liver), when the needle tip (the
 /// last frame), having entered the target, leaves it.
+///
+/// Obstacles (DESIGN.md §3: ribs, bones; geometry only, no mechanics):
+/// `obstacles="@../Ribs/surface @../Spine/surface"` lists Vec3d mechanical objects whose node
+/// holds their triangles (a MeshTopology or TriangleSetTopologyContainer, found as the target's
+/// is). After every step, each segment of the needle's axis (the polyline through its frames'
+/// origins, base to tip) is tested against the obstacles' triangles; when one crosses or
+/// touches a triangle (or comes within `obstacleMargin` of it, e.g. the needle's radius), the
+/// insertion ends as kHitObstacle, the base is no longer pushed, and obstacleHit() says which
+/// obstacle, where and at what depth. Obstacles are static unless mapped (their points are
+/// read every step; a uniform grid over their triangles is rebuilt only when the points move),
+/// so a few thousand triangles cost microseconds a step. The obstacle test comes before the
+/// target's and the depth's: a path that touches a rib is infeasible whatever else happened.
 class NeedleInsertionController : public Component {
  public:
   NeedleInsertionController();
@@ -37,9 +69,23 @@ class NeedleInsertionController : public Component {
   double depth() const { return depth_; }
   /// Whether the tip has been inside the target.
   bool enteredTarget() const { return entered_; }
+  /// Where the shaft met an obstacle, once the status is kHitObstacle; else empty.
+  const std::optional<ObstacleHit>& obstacleHit() const { return hit_; }
+  /// The obstacles' states, in the order of the `obstacles` attribute.
+  const MultiLink<MechanicalState<Vec3Types>>& obstacles() const { return obstacles_; }
 
  private:
+  /// One obstacle, as bwdInit() found it, with its search grid.
+  struct Obstacle {
+    MechanicalState<Vec3Types>* state = nullptr;
+    const BaseTopology* topology = nullptr;
+    std::vector<Vec3> grid_points;  // the positions the grid was built from
+    TriangleGrid grid;
+  };
+
   bool tipInsideTarget() const;
+  /// The shaft's contact with the obstacles nearest its tip, if any.
+  std::optional<ObstacleHit> findObstacleHit();
 
   Link<MechanicalState<Rigid3Types>> needle_;
   Data<Index> index_;
@@ -48,11 +94,16 @@ class NeedleInsertionController : public Component {
   Data<double> max_depth_;
   Link<MechanicalState<Vec3Types>> target_;
   Link<BaseTopology> target_topology_;
+  MultiLink<MechanicalState<Vec3Types>> obstacles_;
+  Data<double> obstacle_margin_;
+  std::vector<Obstacle> obstacle_grids_;  // derived from the obstacles in bwdInit()
+  std::vector<Index> candidates_;         // scratch: triangles near one segment
   Vec3 start_ = Vec3::Zero();
   Vec3 axis_ = Vec3::UnitX();
   double depth_ = 0;  // m
   bool entered_ = false;
   InsertionStatus status_ = InsertionStatus::kInserting;
+  std::optional<ObstacleHit> hit_;
 };
 
 }  // namespace haystack::components

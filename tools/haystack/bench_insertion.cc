@@ -5,6 +5,7 @@
 #include <cmath>
 #include <cstdio>
 #include <map>
+#include <optional>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -33,6 +34,8 @@ const char* statusName(InsertionStatus s) {
       return "maximal depth";
     case InsertionStatus::kLeftTarget:
       return "went through the target";
+    case InsertionStatus::kHitObstacle:
+      return "hit an obstacle";
   }
   return "?";
 }
@@ -42,6 +45,7 @@ struct Run {
   int steps = 0;
   Vec3 tip = Vec3::Zero();
   InsertionStatus status = InsertionStatus::kInserting;
+  std::optional<components::ObstacleHit> hit;
   std::map<std::string, TimingStats::Entry> phases;
   std::vector<std::pair<std::string, bool>> punctures;
   double target_motion = 0;  // m, of the target's centroid
@@ -83,6 +87,7 @@ Run insert(const std::string& path, double dt, int max_steps, int trace_every) {
   }
   run.seconds = std::chrono::duration<double>(Clock::now() - start).count();
   run.status = controller->status();
+  run.hit = controller->obstacleHit();
   run.phases = scene->timing().entries();
   if (needle) run.tip = needle->points().back();
   for (auto* c : constraints) run.punctures.emplace_back(c->name(), c->punctured());
@@ -98,6 +103,10 @@ int benchInsertion(const InsertionBenchOptions& options) {
     const Run run = insert(options.scene, 0, options.max_steps, options.trace_every);
     std::printf("  %d steps, %.2f s wall time, %.1f ms per step; ended: %s\n", run.steps,
                 run.seconds, 1e3 * run.seconds / std::max(run.steps, 1), statusName(run.status));
+    if (run.hit)
+      std::printf("  obstacle %s met at (%.2f, %.2f, %.2f) mm, %.1f mm behind the tip\n",
+                  run.hit->path.c_str(), 1e3 * run.hit->point.x(), 1e3 * run.hit->point.y(),
+                  1e3 * run.hit->point.z(), 1e3 * run.hit->from_tip);
     for (const auto& [name, punctured] : run.punctures)
       std::printf("  %-24s %s\n", name.c_str(), punctured ? "punctured" : "not punctured");
     std::printf("  tip at (%.2f, %.2f, %.2f) mm; the target's centre moved %.2f mm\n",
