@@ -69,7 +69,7 @@ TEST_F(NeedleInsertionSceneTest, ForceAgainstDepthShowsPunctureCuttingAndFrictio
 TEST_F(NeedleInsertionSceneTest, ThroughTheWallAndTheLiverToTheTumour) {
   auto scene = loadScene(std::string(HAYSTACK_SCENES_DIR) + "/insertion/needle_wall_liver.scn",
                          components::defaultFactory());
-  // Gauss-Seidel stops unconverged on a few steps (about 15 of 210, errors up to 4e-6 m: the
+  // Gauss-Seidel stops unconverged in some solves (about 50 of 450, errors up to 1e-5 m: the
   // lateral rows of neighbouring points nearly repeat each other): reported once.
   expectDiagnostic("Gauss-Seidel stopped unconverged");
   auto* wall =
