@@ -7,6 +7,7 @@
 
 #include <cmath>
 #include <cstdio>
+#include <vector>
 
 #include "components/constraint/needle_insertion_constraint.h"
 #include "components/controller/needle_insertion_controller.h"
@@ -88,7 +89,16 @@ TEST_F(NeedleInsertionSceneTest, ThroughTheWallAndTheLiverToTheTumour) {
   const Vec3 centre0 = centre();
   double wall_peak = 0, liver_peak = 0, wall_depth = -1, liver_depth = -1;
   int steps = 0;
+  constexpr int kCompared = 120;  // past the wall, in contact with the liver
+  std::vector<Rigid3> needle_at;
+  std::vector<Vec3> liver_at;
+  auto* liver_dofs = dynamic_cast<Vec3State*>(scene->root().findComponent("/Liver/dofs"));
+  ASSERT_NE(liver_dofs, nullptr);
   for (; steps < 300 && controller.status() == InsertionStatus::kInserting; ++steps) {
+    if (steps == kCompared) {
+      needle_at = frames->x();
+      liver_at = liver_dofs->x();
+    }
     scene->step();
     if (!wall->punctured()) wall_peak = std::max(wall_peak, wall->contactForce());
     if (!liver->punctured()) liver_peak = std::max(liver_peak, liver->contactForce());
@@ -119,6 +129,17 @@ TEST_F(NeedleInsertionSceneTest, ThroughTheWallAndTheLiverToTheTumour) {
   // The needle went in nearly straight (entry at (2.1, 1.7) mm), and the liver was pushed.
   EXPECT_LT(std::hypot(tip.x() - 0.0021, tip.y() - 0.0017), 2e-3);
   EXPECT_GT((centre() - centre0).norm(), 5e-4);
+  // Reset and rerun: the same trajectory, bit for bit.
+  scene->reset();
+  EXPECT_FALSE(wall->punctured());
+  EXPECT_EQ(controller.status(), InsertionStatus::kInserting);
+  for (int k = 0; k < kCompared; ++k) scene->step();
+  ASSERT_EQ(needle_at.size(), frames->size());
+  for (std::size_t i = 0; i < needle_at.size(); ++i) {
+    EXPECT_EQ(frames->x()[i].center, needle_at[i].center) << "frame " << i;
+    EXPECT_EQ(frames->x()[i].orientation.coeffs(), needle_at[i].orientation.coeffs());
+  }
+  EXPECT_TRUE(liver_dofs->x() == liver_at) << "the liver's positions after the rerun";
 }
 
 }  // namespace
