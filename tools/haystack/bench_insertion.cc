@@ -29,17 +29,8 @@ using components::NeedleInsertionConstraint;
 using components::NeedleInsertionController;
 
 const char* statusName(InsertionStatus s) {
-  switch (s) {
-    case InsertionStatus::kInserting:
-      return "still inserting (step limit)";
-    case InsertionStatus::kMaximalDepth:
-      return "maximal depth";
-    case InsertionStatus::kLeftTarget:
-      return "went through the target";
-    case InsertionStatus::kHitObstacle:
-      return "hit an obstacle";
-  }
-  return "?";
+  return s == InsertionStatus::kInserting ? "still inserting (step limit)"
+                                          : components::insertionStatusName(s);
 }
 
 struct Run {
