@@ -8,8 +8,6 @@
 #include <iomanip>
 #include <sstream>
 
-#include "framework/node.h"
-
 namespace haystack::components {
 
 namespace {
@@ -94,47 +92,9 @@ std::string xmlEscape(const std::string& text) {
 }  // namespace
 
 VTUExporter::VTUExporter()
-    : filename_(this, "filename", "", "",
-                "path prefix of the files written: <prefix>_<step>.vtu and <prefix>.pvd"),
-      every_(this, "exportEveryNumberOfSteps", 1, "1", "steps between two files",
-             check::positiveInteger),
-      edges_(this, "edges", true, "", "write the topology's edges"),
-      triangles_(this, "triangles", true, "", "write the topology's triangles"),
-      tetras_(this, "tetras", true, "", "write the topology's tetrahedra"),
-      export_at_begin_(this, "exportAtBegin", true, "", "write the initial state too"),
+    : MeshExporter("path prefix of the files written: <prefix>_<step>.vtu and <prefix>.pvd"),
       binary_(this, "binary", false, "",
-              "inline base64 binary DataArrays (smaller) instead of ascii"),
-      mstate_(this, "mstate", "MechanicalObject", "the state (default: the node's)"),
-      topology_(this, "topology", "topology container", "the cells (default: the node's)") {}
-
-void VTUExporter::init() {
-  if (!mstate_) mstate_.set(node()->get<BaseMechanicalState>());
-  if (!mstate_) {
-    error("no MechanicalObject in this node to export");
-    return;
-  }
-  if (!topology_) topology_.set(node()->get<BaseTopology>());
-  if (filename_->empty()) error(filename_, "expected a path prefix");
-  reset();
-}
-
-void VTUExporter::reset() {
-  steps_ = 0;
-  written_ = 0;
-  series_.clear();
-}
-
-void VTUExporter::onBeginStep(double time, double) {
-  if (steps_ == 0 && written_ == 0 && series_.empty() && *export_at_begin_ && mstate_ &&
-      !filename_->empty())
-    write(0, time);
-}
-
-void VTUExporter::onEndStep(double time, double) {
-  if (!mstate_ || filename_->empty()) return;
-  ++steps_;
-  if (steps_ % *every_ == 0) write(++written_, time);
-}
+              "inline base64 binary DataArrays (smaller) instead of ascii") {}
 
 std::string VTUExporter::write(int index, double time) {
   char suffix[32];
@@ -151,26 +111,7 @@ std::string VTUExporter::write(int index, double time) {
   coordinates.reserve(3 * points.size());
   for (const auto& p : points) coordinates.insert(coordinates.end(), {p.x(), p.y(), p.z()});
 
-  std::vector<std::int64_t> connectivity, offsets;
-  std::vector<std::uint8_t> types;
-  auto addCells = [&](const auto& cells, std::uint8_t type) {
-    for (const auto& cell : cells) {
-      for (const auto v : cell) connectivity.push_back(static_cast<std::int64_t>(v));
-      offsets.push_back(static_cast<std::int64_t>(connectivity.size()));
-      types.push_back(type);
-    }
-  };
-  if (topology_ && *edges_) addCells(topology_->edges(), 3);          // VTK_LINE
-  if (topology_ && *triangles_) addCells(topology_->triangles(), 5);  // VTK_TRIANGLE
-  if (topology_ && *tetras_) addCells(topology_->tetrahedra(), 10);   // VTK_TETRA
-  if (types.empty()) {
-    // Points only: one VTK_VERTEX per point, so ParaView shows them.
-    for (std::size_t i = 0; i < points.size(); ++i) {
-      connectivity.push_back(static_cast<std::int64_t>(i));
-      offsets.push_back(static_cast<std::int64_t>(i + 1));
-      types.push_back(1);
-    }
-  }
+  const Cells c = cells(points.size());
 
   out << std::setprecision(17);
   out << "<?xml version=\"1.0\"?>\n<!-- " << xmlEscape(mstate_->path()) << " t=" << time
@@ -178,7 +119,7 @@ std::string VTUExporter::write(int index, double time) {
       << "<VTKFile type=\"UnstructuredGrid\" version=\"1.0\" byte_order=\"LittleEndian\" "
          "header_type=\"UInt64\">\n"
       << "  <UnstructuredGrid>\n"
-      << "    <Piece NumberOfPoints=\"" << points.size() << "\" NumberOfCells=\"" << types.size()
+      << "    <Piece NumberOfPoints=\"" << points.size() << "\" NumberOfCells=\"" << c.types.size()
       << "\">\n";
   if (mstate_->derivDim() == 3) {
     const auto v = mstate_->deriv(DerivVec::kVelocity);
@@ -190,9 +131,9 @@ std::string VTUExporter::write(int index, double time) {
   out << "      <Points>\n";
   writeArray(out, "Float64", "Points", 3, coordinates, binary);
   out << "      </Points>\n      <Cells>\n";
-  writeArray(out, "Int64", "connectivity", 1, connectivity, binary);
-  writeArray(out, "Int64", "offsets", 1, offsets, binary);
-  writeArray(out, "UInt8", "types", 1, types, binary);
+  writeArray(out, "Int64", "connectivity", 1, c.connectivity, binary);
+  writeArray(out, "Int64", "offsets", 1, c.offsets, binary);
+  writeArray(out, "UInt8", "types", 1, c.types, binary);
   out << "      </Cells>\n    </Piece>\n  </UnstructuredGrid>\n</VTKFile>\n";
   out.close();
   if (!out) {

@@ -4,11 +4,7 @@
 #include <utility>
 #include <vector>
 
-#include "framework/base_mechanical_state.h"
-#include "framework/base_topology.h"
-#include "framework/component.h"
-#include "framework/data.h"
-#include "framework/link.h"
+#include "components/io/mesh_exporter.h"
 
 namespace haystack::components {
 
@@ -20,31 +16,20 @@ namespace haystack::components {
 /// Point data: velocity (m/s) for Vec3d states. DataArrays are ascii with 17 digits (exact for
 /// doubles), or with `binary` inline base64, uncompressed, little-endian, UInt64 headers.
 /// Coordinates as held by the state (SI: m).
-class VTUExporter : public Component {
+class VTUExporter : public MeshExporter {
  public:
   VTUExporter();
-  void init() override;
-  void reset() override;
-  void onBeginStep(double time, double dt) override;
-  void onEndStep(double time, double dt) override;
   /// Writes the current state as file number `index` at `time` (s), and rewrites the .pvd;
   /// returns the .vtu path written, "" on failure.
-  std::string write(int index, double time);
+  std::string write(int index, double time) override;
+
+ protected:
+  void clearWritten() override { series_.clear(); }
 
  private:
   bool writePvd();
 
-  Data<std::string> filename_;
-  Data<int> every_;
-  Data<bool> edges_;
-  Data<bool> triangles_;
-  Data<bool> tetras_;
-  Data<bool> export_at_begin_;
   Data<bool> binary_;
-  Link<BaseMechanicalState> mstate_;
-  Link<BaseTopology> topology_;
-  int steps_ = 0;
-  int written_ = 0;
   std::vector<std::pair<double, std::string>> series_;  // (time in s, .vtu file name)
 };
 
