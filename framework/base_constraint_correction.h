@@ -20,6 +20,13 @@ class BaseConstraintCorrection : public Component {
   /// is exact; an approximate one, e.g. from a preconditioner, makes them differ).
   virtual void applyCorrection(const ConstraintJacobian& h, const Eigen::VectorXd& lambda,
                                Eigen::VectorXd& row_motion) = 0;
+  /// Called before a refinement pass (the rows did not move by W λ): a correction whose
+  /// compliance in addCompliance() was approximate and that now knows a better one (it solved
+  /// for its rows in applyCorrection()) replaces its part of W, so that the next corrections move
+  /// the rows by exactly W Δλ, and returns true. The default keeps W.
+  virtual bool improveCompliance(const ConstraintJacobian& /*h*/, Eigen::MatrixXd& /*w*/) {
+    return false;
+  }
 };
 
 }  // namespace haystack

@@ -91,7 +91,8 @@ void FreeMotionAnimationLoop::step(Node& root, double dt) {
       }
       // The rows moved by `moved`; W predicted W λ. While they differ (an approximate W),
       // solve again from the current λ for the violations as they are, d = base + W λ with
-      // base = actual − W λ, and move by the change of λ.
+      // base = actual − W λ (W improved by the corrections that can), and move by the change
+      // of λ.
       const Eigen::VectorXd free_violations = set_.violations();
       Eigen::VectorXd actual = free_violations + moved;
       Eigen::VectorXd mismatch = moved - w_ * lambda_;
@@ -99,6 +100,8 @@ void FreeMotionAnimationLoop::step(Node& root, double dt) {
              mismatch.lpNorm<Eigen::Infinity>() > *refinement_tolerance_) {
         ScopedTiming s(timing, "constraints: refinement");
         ++last_refinements_;
+        // Corrections that solved for their rows now give W as the rows actually move.
+        for (auto& [correction, h] : responders) correction->improveCompliance(h, w_);
         set_.replaceViolations(actual - w_ * lambda_);
         Eigen::VectorXd next = lambda_;
         if (!constraint_solver_->solveConstraints(w_, set_, next)) break;

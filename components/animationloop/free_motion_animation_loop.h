@@ -22,8 +22,9 @@ namespace haystack::components {
 /// (3) the constraint solver finds the forces λ;
 /// (4) each constrained object moves by its response to Hᵀ λ, and the constraints are told λ.
 /// When W is approximate (from a preconditioner), the rows do not move exactly by W λ; then up to
-/// `refinements` passes solve again for the remaining violation with the same W and move the
-/// objects by the response to the change of λ, until the rows' motion agrees with W λ to
+/// `refinements` passes solve again for the remaining violation, with W as improved by the
+/// corrections that can (BaseConstraintCorrection::improveCompliance), and move the objects by
+/// the response to the change of λ, until the rows' motion agrees with W λ to
 /// `refinementTolerance`.
 class FreeMotionAnimationLoop : public BaseAnimationLoop {
  public:

@@ -7,7 +7,11 @@
 namespace haystack::components {
 
 LinearSolverConstraintCorrection::LinearSolverConstraintCorrection()
-    : state_(this, "mstate", "MechanicalObject", "the constrained state (default: the node's)"),
+    : solver_rows_(this, "solverRows", 4, "1",
+                   "with an iterative solver: up to this many rows, solve once per row with it "
+                   "when the rows carry a force, so W and the motion agree (0: never)",
+                   check::nonNegativeInteger),
+      state_(this, "mstate", "MechanicalObject", "the constrained state (default: the node's)"),
       ode_solver_(this, "ODESolver", "ODE solver",
                   "the implicit solver integrating it (default: the first found up the tree)"),
       linear_solver_(this, "linearSolver", "linear solver",
@@ -51,47 +55,89 @@ Eigen::SparseMatrix<double, Eigen::RowMajor> LinearSolverConstraintCorrection::s
   return out;
 }
 
+BaseLinearSolver* LinearSolverConstraintCorrection::linearSolver() const {
+  if (!ode_solver_) return nullptr;
+  return linear_solver_ ? linear_solver_.get() : ode_solver_->linearSolver();
+}
+
+void LinearSolverConstraintCorrection::reset() {
+  rows_.clear();
+  hs_.resize(0, 0);
+  added_.resize(0, 0);
+  columns_.resize(0, 0);
+  approximate_ = has_columns_ = replaced_ = false;
+}
+
 void LinearSolverConstraintCorrection::addCompliance(const ConstraintJacobian& h,
                                                      Eigen::MatrixXd& w) {
+  reset();
   if (!ode_solver_ || !ode_solver_->system() || !state_) return;
   if (ode_solver_->system()->offset(state_.get()) < 0) {
     error("the state is not a DoF state of " + ode_solver_->describe() +
           " (constraints on mapped states are not supported yet)");
     return;
   }
-  BaseLinearSolver* solver = linear_solver_ ? linear_solver_.get() : ode_solver_->linearSolver();
+  BaseLinearSolver* solver = linearSolver();
   if (!solver) return;
-  solver = solver->complianceSolver();
-  std::vector<int> rows;
-  const auto hs = systemRows(h, rows);
-  if (rows.empty()) return;
+  BaseLinearSolver* compliance = solver->complianceSolver();
+  hs_ = systemRows(h, rows_);
+  if (rows_.empty()) return;
   const double factor = ode_solver_->velocityFactor() * ode_solver_->positionFactor();
-  Eigen::MatrixXd local =
-      Eigen::MatrixXd::Zero(static_cast<long>(rows.size()), static_cast<long>(rows.size()));
+  const auto m = static_cast<long>(rows_.size());
+  added_ = Eigen::MatrixXd::Zero(m, m);
   ScopedTiming t(node()->timing(), "constraint correction: W");
-  if (!solver->addJMInvJt(hs, factor, local)) return;
-  for (std::size_t a = 0; a < rows.size(); ++a)
-    for (std::size_t b = 0; b < rows.size(); ++b)
-      w(rows[a], rows[b]) += local(static_cast<long>(a), static_cast<long>(b));
+  if (!compliance->addJMInvJt(hs_, factor, added_)) {
+    rows_.clear();
+    return;
+  }
+  approximate_ = compliance != solver;
+  for (std::size_t a = 0; a < rows_.size(); ++a)
+    for (std::size_t b = 0; b < rows_.size(); ++b)
+      w(rows_[a], rows_[b]) += added_(static_cast<long>(a), static_cast<long>(b));
 }
 
 void LinearSolverConstraintCorrection::applyCorrection(const ConstraintJacobian& h,
                                                        const Eigen::VectorXd& lambda,
                                                        Eigen::VectorXd& row_motion) {
   if (!ode_solver_ || !ode_solver_->system() || !state_) return;
-  BaseLinearSolver* solver = linear_solver_ ? linear_solver_.get() : ode_solver_->linearSolver();
+  BaseLinearSolver* solver = linearSolver();
   if (!solver) return;
   std::vector<int> rows;
   const auto hs = systemRows(h, rows);
   if (rows.empty()) return;
-  ScopedTiming t(node()->timing(), "constraint correction: motion");
   Eigen::VectorXd compact(static_cast<long>(rows.size()));
   for (std::size_t a = 0; a < rows.size(); ++a) compact[static_cast<long>(a)] = lambda[rows[a]];
+  // No force on this object's rows (a contact not touching yet): it does not move.
+  if (compact.isZero(0)) return;
+  ScopedTiming t(node()->timing(), "constraint correction: motion");
   MechanicalSystem& system = *ode_solver_->system();
-  Eigen::VectorXd force = hs.transpose() * compact;
-  system.project(force);
+  // The rows of addCompliance() (same step): U can be kept for the refinement passes.
+  const bool same_rows = rows == rows_ && hs.nonZeros() == hs_.nonZeros() && (hs - hs_).norm() == 0;
+  if (same_rows && approximate_ && !has_columns_ &&
+      static_cast<long>(rows.size()) <= *solver_rows_) {
+    ScopedTiming s(node()->timing(), "constraint correction: solve per row");
+    columns_.resize(system.numDofs(), static_cast<long>(rows.size()));
+    Eigen::VectorXd force, u;
+    has_columns_ = true;
+    for (long a = 0; a < hs.rows(); ++a) {
+      force = hs.row(a).transpose();
+      system.project(force);
+      if (!solver->solve(force, u)) {
+        has_columns_ = false;
+        break;
+      }
+      system.project(u);
+      columns_.col(a) = u;
+    }
+  }
   Eigen::VectorXd dv;
-  if (!solver->solve(force, dv)) return;
+  if (same_rows && has_columns_) {
+    dv = columns_ * compact;
+  } else {
+    Eigen::VectorXd force = hs.transpose() * compact;
+    system.project(force);
+    if (!solver->solve(force, dv)) return;
+  }
   dv *= ode_solver_->velocityFactor();
   system.project(dv);
   Eigen::VectorXd v;
@@ -101,6 +147,23 @@ void LinearSolverConstraintCorrection::applyCorrection(const ConstraintJacobian&
   system.addToPositions(dv, ode_solver_->positionFactor());
   const Eigen::VectorXd moved = hs * (ode_solver_->positionFactor() * dv);
   for (std::size_t a = 0; a < rows.size(); ++a) row_motion[rows[a]] += moved[static_cast<long>(a)];
+}
+
+bool LinearSolverConstraintCorrection::improveCompliance(const ConstraintJacobian& /*h*/,
+                                                         Eigen::MatrixXd& w) {
+  if (!has_columns_ || replaced_) return false;
+  // W's block becomes h² H U: what the rows move by for a force on them. Not symmetrised: U is
+  // as accurate as the solver's tolerance, and the motion must agree with W exactly.
+  const double factor = ode_solver_->velocityFactor() * ode_solver_->positionFactor();
+  const Eigen::MatrixXd better = factor * (hs_ * columns_);
+  for (std::size_t a = 0; a < rows_.size(); ++a)
+    for (std::size_t b = 0; b < rows_.size(); ++b) {
+      const auto ia = static_cast<long>(a), ib = static_cast<long>(b);
+      w(rows_[a], rows_[b]) += better(ia, ib) - added_(ia, ib);
+    }
+  added_ = better;
+  replaced_ = true;
+  return true;
 }
 
 }  // namespace haystack::components

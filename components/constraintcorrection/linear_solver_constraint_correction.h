@@ -7,6 +7,7 @@
 #include "framework/base_constraint_correction.h"
 #include "framework/base_linear_solver.h"
 #include "framework/base_ode_solver.h"
+#include "framework/data.h"
 #include "framework/link.h"
 
 namespace haystack::components {
@@ -15,10 +16,17 @@ namespace haystack::components {
 /// solver (SOFA's LinearSolverConstraintCorrection): with A the last step's system matrix,
 /// W += h² H A⁻¹ Hᵀ, built by the solver's back-substitutions for the constrained rows only
 /// (a direct solver's sparse triangular solves; A⁻¹ is never formed), and the correction
-/// Δv = h A⁻¹ Hᵀ λ, Δx = h Δv. With an iterative solver, W comes from its preconditioner's
-/// factorisation (cheap, approximate) and the correction from the solver itself (accurate), so
-/// the motion is right and the constraints hold to the accuracy of W; the animation loop's
-/// refinement passes then remove what is left.
+/// Δv = h A⁻¹ Hᵀ λ, Δx = h Δv. An object with no force on its rows does not move (nothing is
+/// solved).
+///
+/// With an iterative solver, W comes from its preconditioner's factorisation (cheap,
+/// approximate) and the correction from the solver itself (accurate), so the rows do not move
+/// by exactly W λ. Then, when the object has at most `solverRows` rows, the correction solves
+/// A U = Hᵀ with the solver once per row (m solves) instead of once for Hᵀ λ: the motion is
+/// h² U λ as accurate as before, and improveCompliance() replaces the object's part of W by
+/// h² H U, which is what the rows then move by, so one refinement pass of the animation loop
+/// makes the rows agree with W λ (each later correction is h² U Δλ, no solve). With more rows,
+/// the animation loop's refinement passes (one accurate solve each) remove what they can.
 class LinearSolverConstraintCorrection : public BaseConstraintCorrection {
  public:
   LinearSolverConstraintCorrection();
@@ -27,15 +35,29 @@ class LinearSolverConstraintCorrection : public BaseConstraintCorrection {
   void addCompliance(const ConstraintJacobian& h, Eigen::MatrixXd& w) override;
   void applyCorrection(const ConstraintJacobian& h, const Eigen::VectorXd& lambda,
                        Eigen::VectorXd& row_motion) override;
+  bool improveCompliance(const ConstraintJacobian& h, Eigen::MatrixXd& w) override;
+  void reset() override;
 
  private:
+  BaseLinearSolver* linearSolver() const;
   /// H of the state embedded in the ODE system's DoFs, rows restricted to `rows`.
   Eigen::SparseMatrix<double, Eigen::RowMajor> systemRows(const ConstraintJacobian& h,
                                                           std::vector<int>& rows) const;
 
+  Data<int> solver_rows_;
   Link<BaseMechanicalState> state_;
   Link<BaseOdeSolver> ode_solver_;
   Link<BaseLinearSolver> linear_solver_;
+
+  // This step's rows (from addCompliance) and what was added to W for them.
+  std::vector<int> rows_;
+  Eigen::SparseMatrix<double, Eigen::RowMajor> hs_;  // (rows_ x system DoFs)
+  Eigen::MatrixXd added_;                            // (rows_ x rows_), m/N
+  bool approximate_ = false;  // added_ came from a factorisation other than the solver's
+  // U = A⁻¹ hsᵀ by the linear solver, (system DoFs x rows_), when computed this step.
+  Eigen::MatrixXd columns_;
+  bool has_columns_ = false;
+  bool replaced_ = false;  // added_ is h² hs U now
 };
 
 }  // namespace haystack::components

@@ -4,12 +4,14 @@
 
 #include <gtest/gtest.h>
 
+#include <cstdio>
 #include <sstream>
 
 #include "components/animationloop/free_motion_animation_loop.h"
 #include "components/constraint/bilateral_lagrangian_constraint.h"
 #include "components/constraintsolver/generic_constraint_solver.h"
 #include "framework/base_mechanical_state.h"
+#include "framework/scene_loader.h"
 #include "tests/fem_scenes.h"
 #include "tests/test_support.h"
 
@@ -31,7 +33,8 @@ class FreeMotionTest : public testing::DiagnosticsTest {
   }
   /// The beam, with its tip either fixed or held by a constraint to an anchor.
   std::unique_ptr<Scene> beam(bool constrained, const std::string& solvers,
-                              const std::string& method = "small") {
+                              const std::string& method = "small",
+                              const std::string& correction = "") {
     const Vec3 anchor = mesh_.points[tip()];
     std::ostringstream xml;
     xml << "<Node name=\"root\" dt=\"0.02\" gravity=\"0 -9.81 0\">";
@@ -46,7 +49,7 @@ class FreeMotionTest : public testing::DiagnosticsTest {
         << clamped() << (constrained ? "" : std::to_string(tip())) << "\"/>"
         << "<TetrahedronFEMForceField method=\"" << method
         << "\" youngModulus=\"30000\" poissonRatio=\"0.45\"/>";
-    if (constrained) xml << "<LinearSolverConstraintCorrection/>";
+    if (constrained) xml << "<LinearSolverConstraintCorrection " << correction << "/>";
     xml << "</Node>";
     if (constrained)
       xml << "<Node name=\"anchor\"><MechanicalObject name=\"point\" position=\"" << anchor.x()
@@ -88,17 +91,20 @@ TEST_F(FreeMotionTest, AHeldTipMovesAsAFixedOne) {
   EXPECT_LT(hold->forces()[0].y(), 0.0) << "object2 (the anchor) is pulled down, the beam up";
 }
 
+const char* kWarpedPcg =
+    "<PCGLinearSolver iterations=\"100\" tolerance=\"1e-10\" update_step=\"1000\" "
+    "preconditioner=\"@warp\"/><WarpPreconditioner name=\"warp\"/><SparseLDLSolver/>";
+
+components::FreeMotionAnimationLoop* animationLoop(Scene& s) {
+  return dynamic_cast<components::FreeMotionAnimationLoop*>(s.root().get<BaseAnimationLoop>());
+}
+
 TEST_F(FreeMotionTest, AWarpedFactorIsRefinedToTheDirectAnswer) {
   // W from the rotated factor of the first step, the motion from PCG: the rows do not move by
-  // exactly W λ, and the refinement passes close the gap.
-  const char* pcg =
-      "<PCGLinearSolver iterations=\"100\" tolerance=\"1e-10\" update_step=\"1000\" "
-      "preconditioner=\"@warp\"/><WarpPreconditioner name=\"warp\"/><SparseLDLSolver/>";
+  // exactly W λ, and the refinement passes close the gap (solverRows="0": no solve per row).
   auto direct = beam(true, "<SparseLDLSolver/>", "large");
-  auto iterative = beam(true, pcg, "large");
-  auto loop = [](Scene& s) {
-    return dynamic_cast<components::FreeMotionAnimationLoop*>(s.root().get<BaseAnimationLoop>());
-  };
+  auto iterative = beam(true, kWarpedPcg, "large", "solverRows=\"0\"");
+  auto loop = animationLoop;
   int refinements = 0;
   for (int step = 0; step < 20; ++step) {
     direct->step();
@@ -117,13 +123,61 @@ TEST_F(FreeMotionTest, AWarpedFactorIsRefinedToTheDirectAnswer) {
   EXPECT_LT(difference, 1e-3 * motion);
 }
 
+TEST_F(FreeMotionTest, SolvingPerRowGivesTheDirectAnswerInOnePass) {
+  // The 3 rows of the held tip, solved one by one with PCG: W becomes what the rows move by, so
+  // one refinement pass ends each step, and the answer is the direct one to PCG's tolerance.
+  auto direct = beam(true, "<SparseLDLSolver/>", "large");
+  auto iterative = beam(true, kWarpedPcg, "large");
+  auto refined = beam(true, kWarpedPcg, "large", "solverRows=\"0\"");
+  int passes = 0;
+  for (int step = 0; step < 20; ++step) {
+    direct->step();
+    iterative->step();
+    refined->step();
+    EXPECT_LE(animationLoop(*iterative)->lastRefinements(), 1) << "step " << step;
+    passes += animationLoop(*iterative)->lastRefinements();
+    EXPECT_LT((x(*iterative)[tip()] - mesh_.points[tip()]).norm(), 1e-9) << "step " << step;
+  }
+  EXPECT_GT(passes, 10) << "the stale factor's W was replaced";
+  double motion = 0, per_row = 0, by_refinement = 0;
+  for (std::size_t i = 0; i < x(*direct).size(); ++i) {
+    motion = std::max(motion, (x(*direct)[i] - mesh_.points[i]).norm());
+    per_row = std::max(per_row, (x(*direct)[i] - x(*iterative)[i]).norm());
+    by_refinement = std::max(by_refinement, (x(*direct)[i] - x(*refined)[i]).norm());
+  }
+  std::printf(
+      "  largest distance from the direct answer: %.3g m per row, %.3g m by refinement "
+      "passes (motion %.3g m)\n",
+      per_row, by_refinement, motion);
+  EXPECT_LT(per_row, 1e-9 * motion);
+  EXPECT_LT(per_row, by_refinement);
+}
+
+TEST_F(FreeMotionTest, ObjectsWithoutForceOnTheirRowsSolveNothing) {
+  // The needle starts 2 mm before the block: for the first steps the puncture row is there (W is
+  // built), its force is 0, and neither object is corrected.
+  auto scene = loadScene(std::string(HAYSTACK_SCENES_DIR) + "/examples/needle_insertion_block.scn",
+                         components::defaultFactory());
+  auto* tissue = dynamic_cast<Vec3State*>(scene->root().findComponent("/Tissue/dofs"));
+  ASSERT_NE(tissue, nullptr);
+  const std::vector<Vec3> rest = tissue->x();
+  scene->step(3);
+  const auto phases = scene->timing().entries();
+  ASSERT_TRUE(phases.count("constraint correction: W"));
+  EXPECT_EQ(phases.at("constraint correction: W").calls, 6) << "two objects, three steps";
+  EXPECT_FALSE(phases.count("constraint correction: motion"));
+  EXPECT_EQ(tissue->x(), rest) << "untouched and unloaded: exactly at rest";
+}
+
 TEST_F(FreeMotionTest, ResetAndRerunAreBitIdentical) {
-  auto held = beam(true, "<SparseLDLSolver/>", "large");
-  held->step(15);
-  const std::vector<Vec3> first = x(*held);
-  held->reset();
-  held->step(15);
-  for (std::size_t i = 0; i < first.size(); ++i) EXPECT_EQ(x(*held)[i], first[i]);
+  for (const char* solvers : {"<SparseLDLSolver/>", kWarpedPcg}) {
+    auto held = beam(true, solvers, "large");
+    held->step(15);
+    const std::vector<Vec3> first = x(*held);
+    held->reset();
+    held->step(15);
+    for (std::size_t i = 0; i < first.size(); ++i) EXPECT_EQ(x(*held)[i], first[i]) << solvers;
+  }
 }
 
 TEST_F(FreeMotionTest, RowsOnAnObjectWithoutACorrectionAreAnError) {
