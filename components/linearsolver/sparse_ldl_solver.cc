@@ -175,42 +175,38 @@ bool SparseLDLSolver::addJMInvJt(const Eigen::SparseMatrix<double, Eigen::RowMaj
   if (!ready_) return false;
   ScopedTiming t(node()->timing(), "sparse LDL: J A^-1 J^T");
   auto& c = cholmod_->common;
-  Eigen::SparseMatrix<double> jt = j.transpose();  // n x rows, column-major
-  jt.makeCompressed();
-  cholmod_sparse b{};
-  b.nrow = static_cast<size_t>(jt.rows());
-  b.ncol = static_cast<size_t>(jt.cols());
-  b.nzmax = static_cast<size_t>(jt.nonZeros());
-  b.p = jt.outerIndexPtr();
-  b.i = jt.innerIndexPtr();
-  b.x = jt.valuePtr();
-  b.stype = 0;
-  b.itype = CHOLMOD_INT;
-  b.xtype = CHOLMOD_REAL;
-  b.dtype = CHOLMOD_DOUBLE;
-  b.sorted = 1;
-  b.packed = 1;
-  cholmod_sparse* pb = cholmod_spsolve(CHOLMOD_P, cholmod_->factor, &b, &c);
-  cholmod_sparse* y = pb ? cholmod_spsolve(CHOLMOD_L, cholmod_->factor, pb, &c) : nullptr;
-  cholmod_sparse* z = y ? cholmod_spsolve(CHOLMOD_D, cholmod_->factor, y, &c) : nullptr;
+  // Dense right-hand sides: a few rows, and L⁻¹ P Jᵀ fills in anyway; CHOLMOD's supernodal
+  // solves then work on all the columns at once (BLAS level 3).
+  Eigen::MatrixXd jt = Eigen::MatrixXd(j.transpose());  // n x rows
+  auto dense = [](Eigen::MatrixXd& m) {
+    cholmod_dense d{};
+    d.nrow = static_cast<size_t>(m.rows());
+    d.ncol = static_cast<size_t>(m.cols());
+    d.nzmax = static_cast<size_t>(m.size());
+    d.d = static_cast<size_t>(m.rows());
+    d.x = m.data();
+    d.xtype = CHOLMOD_REAL;
+    d.dtype = CHOLMOD_DOUBLE;
+    return d;
+  };
+  cholmod_dense b = dense(jt);
+  cholmod_dense* pb = cholmod_solve(CHOLMOD_P, cholmod_->factor, &b, &c);
+  cholmod_dense* y = pb ? cholmod_solve(CHOLMOD_L, cholmod_->factor, pb, &c) : nullptr;
+  cholmod_dense* z = y ? cholmod_solve(CHOLMOD_D, cholmod_->factor, y, &c) : nullptr;
   const bool ok = z != nullptr;
   if (ok) {
-    auto view = [](cholmod_sparse* m) {
-      return Eigen::Map<const Eigen::SparseMatrix<double>>(
-          static_cast<int>(m->nrow), static_cast<int>(m->ncol),
-          static_cast<int>(static_cast<int*>(m->p)[m->ncol]), static_cast<int*>(m->p),
-          static_cast<int*>(m->i), static_cast<double*>(m->x));
+    auto view = [&](cholmod_dense* m) {
+      return Eigen::Map<const Eigen::MatrixXd>(static_cast<const double*>(m->x), jt.rows(),
+                                               jt.cols());
     };
-    const Eigen::SparseMatrix<double> yz =
-        Eigen::SparseMatrix<double>(view(y).transpose()) * view(z);
-    w += factor * Eigen::MatrixXd(yz);
+    w.noalias() += factor * (view(y).transpose() * view(z));
   } else {
     error("CHOLMOD could not solve for the constraint rows (status " + std::to_string(c.status) +
           ")");
   }
-  if (pb) cholmod_free_sparse(&pb, &c);
-  if (y) cholmod_free_sparse(&y, &c);
-  if (z) cholmod_free_sparse(&z, &c);
+  if (pb) cholmod_free_dense(&pb, &c);
+  if (y) cholmod_free_dense(&y, &c);
+  if (z) cholmod_free_dense(&z, &c);
   return ok;
 }
 

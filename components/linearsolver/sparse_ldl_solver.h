@@ -25,8 +25,8 @@ class SparseLDLSolver : public BaseLinearSolver {
   void reset() override;
   void setSystem(const LinearSystem& system) override;
   bool solve(const Eigen::VectorXd& b, Eigen::VectorXd& x) override;
-  /// With A = Pᵀ L D Lᵀ P: J A⁻¹ Jᵀ = Yᵀ D⁻¹ Y, Y = L⁻¹ P Jᵀ by sparse forward solves, which
-  /// touch only the part of L that the rows reach; A⁻¹ is never formed.
+  /// With A = Pᵀ L D Lᵀ P: J A⁻¹ Jᵀ = Yᵀ D⁻¹ Y, Y = L⁻¹ P Jᵀ by forward solves on all of J's
+  /// rows at once (dense, blocked); A⁻¹ is never formed.
   bool addJMInvJt(const Eigen::SparseMatrix<double, Eigen::RowMajor>& j, double factor,
                   Eigen::MatrixXd& w) override;
   std::string lastSolveSummary() const override;

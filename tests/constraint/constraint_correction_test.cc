@@ -1,5 +1,5 @@
-// Compliance in constraint space: the direct solver's sparse forward solves and the warped
-// factor give J A⁻¹ Jᵀ as one solve per row does; the corrections' W and motion agree.
+// Compliance in constraint space: the direct solver's forward solves on all rows at once and the
+// warped factor give J A⁻¹ Jᵀ as one solve per row does; the corrections' W and motion agree.
 
 #include <gtest/gtest.h>
 
@@ -38,7 +38,7 @@ class ConstraintComplianceTest : public testing::DiagnosticsTest {
   }
 };
 
-TEST_F(ConstraintComplianceTest, SparseForwardSolvesEqualOneSolvePerRow) {
+TEST_F(ConstraintComplianceTest, ForwardSolvesOnAllRowsEqualOneSolvePerRow) {
   for (const char* solvers :
        {"<SparseLDLSolver name=\"solver\"/>",
         "<PCGLinearSolver name=\"pcg\" update_step=\"1000\" preconditioner=\"@solver\"/>"
