@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <unordered_map>
+#include <utility>
 #include <vector>
 
 #include <Eigen/Sparse>
@@ -54,9 +55,61 @@ namespace haystack {
 /// A MatrixAccumulator that remembers the sparsity pattern of the previous assembly and writes
 /// straight into its values (a binary search per column of each 3x3 block), so that assembling
 /// the same structure again costs a fraction of building from triplets. An entry outside the
-/// pattern switches that assembly back to triplets and makes a new pattern.
+/// pattern switches that assembly back to triplets and makes a new pattern. The first pattern
+/// can also be made by a pass that only records where entries go (beginPattern(), the same
+/// adds, buildPattern()): far less memory than triplets of every value for a large mesh.
 class PatternCachedAccumulator : public MatrixAccumulator {
  public:
+  /// Whether a size x size pattern is kept.
+  bool hasPattern(Index size) const {
+    return has_pattern_ && matrix_.rows() == static_cast<Eigen::Index>(size);
+  }
+  /// Starts a pass that records the positions of the entries only (values are ignored).
+  void beginPattern(const std::unordered_map<const BaseMechanicalState*, Index>* offsets,
+                    Index size) {
+    offsets_ = offsets;
+    size_ = size;
+    recording_ = true;
+    blocks_.clear();
+    scalars_.clear();
+  }
+  /// Ends the recording pass: the pattern (values 0) that the next begin() writes into.
+  void buildPattern() {
+    recording_ = false;
+    auto sorted_unique = [](std::vector<std::pair<int, int>>& v) {  // (col, row)
+      std::sort(v.begin(), v.end());
+      v.erase(std::unique(v.begin(), v.end()), v.end());
+    };
+    sorted_unique(blocks_);
+    sorted_unique(scalars_);
+    const auto n = static_cast<std::size_t>(size_);
+    std::vector<std::vector<int>> columns(n);
+    for (const auto& [col, row] : blocks_)
+      for (int j = 0; j < 3; ++j)
+        for (int i = 0; i < 3; ++i) columns[static_cast<std::size_t>(col + j)].push_back(row + i);
+    for (const auto& [col, row] : scalars_) columns[static_cast<std::size_t>(col)].push_back(row);
+    std::size_t nnz = 0;
+    for (auto& c : columns) {
+      std::sort(c.begin(), c.end());
+      c.erase(std::unique(c.begin(), c.end()), c.end());
+      nnz += c.size();
+    }
+    matrix_.resize(size_, size_);
+    matrix_.makeCompressed();
+    matrix_.resizeNonZeros(static_cast<Eigen::Index>(nnz));
+    int* outer = matrix_.outerIndexPtr();
+    int* inner = matrix_.innerIndexPtr();
+    outer[0] = 0;
+    for (std::size_t c = 0; c < n; ++c) {
+      std::copy(columns[c].begin(), columns[c].end(), inner + outer[c]);
+      outer[c + 1] = outer[c] + static_cast<int>(columns[c].size());
+    }
+    std::fill(matrix_.valuePtr(), matrix_.valuePtr() + nnz, 0.0);
+    blocks_ = {};
+    scalars_ = {};
+    has_pattern_ = true;
+    ++pattern_builds_;
+  }
   /// Starts an assembly of a size x size matrix.
   void begin(const std::unordered_map<const BaseMechanicalState*, Index>* offsets, Index size) {
     offsets_ = offsets;
@@ -74,6 +127,10 @@ class PatternCachedAccumulator : public MatrixAccumulator {
     return it == offsets_->end() ? -1 : static_cast<long>(it->second);
   }
   void add(Index row, Index col, double value) override {
+    if (recording_) {
+      scalars_.emplace_back(static_cast<int>(col), static_cast<int>(row));
+      return;
+    }
     if (use_pattern_) {
       if (double* slot = find(row, col)) {
         *slot += value;
@@ -84,6 +141,10 @@ class PatternCachedAccumulator : public MatrixAccumulator {
     triplets_.emplace_back(row, col, value);
   }
   void add(Index row, Index col, const Mat3& block) override {
+    if (recording_) {
+      blocks_.emplace_back(static_cast<int>(col), static_cast<int>(row));
+      return;
+    }
     if (use_pattern_) {
       double* slots[9];
       bool found = true;
@@ -154,6 +215,8 @@ class PatternCachedAccumulator : public MatrixAccumulator {
   Index size_ = 0;
   bool has_pattern_ = false;
   bool use_pattern_ = false;
+  bool recording_ = false;
+  std::vector<std::pair<int, int>> blocks_, scalars_;  // recorded (col, row) of 3x3 blocks, entries
   int pattern_builds_ = 0;
 };
 

@@ -178,12 +178,21 @@ void MechanicalSystem::applyMBK(const Eigen::VectorXd& dx, Eigen::VectorXd& out,
 
 void MechanicalSystem::assembleMBK(double m, double b, double k,
                                    Eigen::SparseMatrix<double>& out) const {
-  // The structure repeats from step to step: write into the previous pattern.
+  // The structure repeats from step to step: write into the previous pattern, made the first
+  // time by a pass that records where the entries go.
+  auto contributions = [&] {
+    if (m != 0)
+      for (auto* mass : direct_masses_) mass->addToMatrix(direct_accumulator_, m);
+    if (b != 0 || k != 0)
+      for (auto* ff : direct_force_fields_) ff->addToMatrix(direct_accumulator_, k, b);
+  };
+  if (!direct_accumulator_.hasPattern(num_dofs_)) {
+    direct_accumulator_.beginPattern(&offsets_, num_dofs_);
+    contributions();
+    direct_accumulator_.buildPattern();
+  }
   direct_accumulator_.begin(&offsets_, num_dofs_);
-  if (m != 0)
-    for (auto* mass : direct_masses_) mass->addToMatrix(direct_accumulator_, m);
-  if (b != 0 || k != 0)
-    for (auto* ff : direct_force_fields_) ff->addToMatrix(direct_accumulator_, k, b);
+  contributions();
   out = direct_accumulator_.finish();
   const bool any_mapped =
       (m != 0 && !mapped_masses_.empty()) || ((b != 0 || k != 0) && !mapped_force_fields_.empty());

@@ -1,0 +1,61 @@
+// The pattern-caching accumulator gives the matrix that triplets give, whether its pattern comes
+// from a recording pass or from triplets, and reuses it.
+
+#include <gtest/gtest.h>
+
+#include <functional>
+#include <random>
+
+#include "framework/matrix_accumulator.h"
+
+namespace haystack {
+namespace {
+
+/// Overlapping 3x3 blocks at (6i, 6j) and (6i + 3, 6j) and a few scalars, fixed seed.
+void addSome(MatrixAccumulator& acc, int seed) {
+  std::mt19937 random(static_cast<unsigned>(seed));
+  std::uniform_real_distribution<double> value(-1, 1);
+  for (int e = 0; e < 40; ++e) {
+    const Index i = (e * 7) % 10, j = (e * 3) % 10;
+    Mat3 block;
+    for (int k = 0; k < 9; ++k) block(k / 3, k % 3) = value(random);
+    acc.add(6 * i + 3 * (e % 2), 6 * j, block);
+  }
+  for (Index d = 0; d < 60; d += 7) acc.add(d, d, value(random));
+}
+
+Eigen::MatrixXd byTriplets(int seed) {
+  TripletAccumulator triplets({});
+  addSome(triplets, seed);
+  Eigen::SparseMatrix<double> m;
+  triplets.build(m, 60);
+  return Eigen::MatrixXd(m);
+}
+
+TEST(PatternCachedAccumulatorTest, ARecordedPatternGivesTheTripletMatrix) {
+  const std::unordered_map<const BaseMechanicalState*, Index> offsets;
+  PatternCachedAccumulator acc;
+  EXPECT_FALSE(acc.hasPattern(60));
+  acc.beginPattern(&offsets, 60);
+  addSome(acc, 1);
+  acc.buildPattern();
+  EXPECT_TRUE(acc.hasPattern(60));
+  for (int seed : {1, 2}) {  // same positions, other values: written into the pattern
+    acc.begin(&offsets, 60);
+    addSome(acc, seed);
+    const Eigen::MatrixXd m(acc.finish());
+    EXPECT_LT((m - byTriplets(seed)).cwiseAbs().maxCoeff(), 1e-15) << "seed " << seed;
+  }
+  EXPECT_EQ(acc.patternBuilds(), 1);
+  // An entry outside the pattern: that assembly goes back to triplets and makes a new pattern.
+  acc.begin(&offsets, 60);
+  addSome(acc, 3);
+  acc.add(59, 0, 0.5);
+  Eigen::MatrixXd expected = byTriplets(3);
+  expected(59, 0) += 0.5;
+  EXPECT_LT((Eigen::MatrixXd(acc.finish()) - expected).cwiseAbs().maxCoeff(), 1e-15);
+  EXPECT_EQ(acc.patternBuilds(), 2);
+}
+
+}  // namespace
+}  // namespace haystack
