@@ -60,7 +60,7 @@ BaseLinearSolver* LinearSolverConstraintCorrection::linearSolver() const {
   return linear_solver_ ? linear_solver_.get() : ode_solver_->linearSolver();
 }
 
-void LinearSolverConstraintCorrection::reset() {
+void LinearSolverConstraintCorrection::clearStep() {
   rows_.clear();
   hs_.resize(0, 0);
   added_.resize(0, 0);
@@ -68,9 +68,32 @@ void LinearSolverConstraintCorrection::reset() {
   approximate_ = has_columns_ = replaced_ = false;
 }
 
+void LinearSolverConstraintCorrection::reset() {
+  clearStep();
+  forced_ = forced_last_step_ = false;
+}
+
+bool LinearSolverConstraintCorrection::solvePerRow(BaseLinearSolver& solver) {
+  ScopedTiming s(node()->timing(), "constraint correction: solve per row");
+  MechanicalSystem& system = *ode_solver_->system();
+  columns_.resize(system.numDofs(), hs_.rows());
+  Eigen::VectorXd force, u;
+  for (long a = 0; a < hs_.rows(); ++a) {
+    force = hs_.row(a).transpose();
+    system.project(force);
+    if (!solver.solve(force, u)) return false;
+    system.project(u);
+    columns_.col(a) = u;
+  }
+  has_columns_ = true;
+  return true;
+}
+
 void LinearSolverConstraintCorrection::addCompliance(const ConstraintJacobian& h,
                                                      Eigen::MatrixXd& w) {
-  reset();
+  clearStep();
+  forced_last_step_ = forced_;
+  forced_ = false;
   if (!ode_solver_ || !ode_solver_->system() || !state_) return;
   if (ode_solver_->system()->offset(state_.get()) < 0) {
     error("the state is not a DoF state of " + ode_solver_->describe() +
@@ -86,11 +109,15 @@ void LinearSolverConstraintCorrection::addCompliance(const ConstraintJacobian& h
   const auto m = static_cast<long>(rows_.size());
   added_ = Eigen::MatrixXd::Zero(m, m);
   ScopedTiming t(node()->timing(), "constraint correction: W");
-  if (!compliance->addJMInvJt(hs_, factor, added_)) {
+  approximate_ = compliance != solver;
+  if (approximate_ && forced_last_step_ && m <= *solver_rows_ && solvePerRow(*solver)) {
+    // Forces on these rows last step, likely again: W as the rows will move, straight away.
+    added_ = factor * (hs_ * columns_);
+    replaced_ = true;
+  } else if (!compliance->addJMInvJt(hs_, factor, added_)) {
     rows_.clear();
     return;
   }
-  approximate_ = compliance != solver;
   for (std::size_t a = 0; a < rows_.size(); ++a)
     for (std::size_t b = 0; b < rows_.size(); ++b)
       w(rows_[a], rows_[b]) += added_(static_cast<long>(a), static_cast<long>(b));
@@ -113,23 +140,9 @@ void LinearSolverConstraintCorrection::applyCorrection(const ConstraintJacobian&
   MechanicalSystem& system = *ode_solver_->system();
   // The rows of addCompliance() (same step): U can be kept for the refinement passes.
   const bool same_rows = rows == rows_ && hs.nonZeros() == hs_.nonZeros() && (hs - hs_).norm() == 0;
-  if (same_rows && approximate_ && !has_columns_ &&
-      static_cast<long>(rows.size()) <= *solver_rows_) {
-    ScopedTiming s(node()->timing(), "constraint correction: solve per row");
-    columns_.resize(system.numDofs(), static_cast<long>(rows.size()));
-    Eigen::VectorXd force, u;
-    has_columns_ = true;
-    for (long a = 0; a < hs.rows(); ++a) {
-      force = hs.row(a).transpose();
-      system.project(force);
-      if (!solver->solve(force, u)) {
-        has_columns_ = false;
-        break;
-      }
-      system.project(u);
-      columns_.col(a) = u;
-    }
-  }
+  forced_ = true;
+  if (same_rows && approximate_ && !has_columns_ && static_cast<long>(rows.size()) <= *solver_rows_)
+    solvePerRow(*solver);
   Eigen::VectorXd dv;
   if (same_rows && has_columns_) {
     dv = columns_ * compact;

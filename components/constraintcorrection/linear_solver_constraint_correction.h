@@ -25,8 +25,10 @@ namespace haystack::components {
 /// A U = Hᵀ with the solver once per row (m solves) instead of once for Hᵀ λ: the motion is
 /// h² U λ as accurate as before, and improveCompliance() replaces the object's part of W by
 /// h² H U, which is what the rows then move by, so one refinement pass of the animation loop
-/// makes the rows agree with W λ (each later correction is h² U Δλ, no solve). With more rows,
-/// the animation loop's refinement passes (one accurate solve each) remove what they can.
+/// makes the rows agree with W λ (each later correction is h² U Δλ, no solve). When the rows
+/// carried a force in the last step, U is computed in addCompliance() already and W is h² H U
+/// from the start: no refinement pass. With more rows, the animation loop's refinement passes
+/// (one accurate solve each) remove what they can.
 class LinearSolverConstraintCorrection : public BaseConstraintCorrection {
  public:
   LinearSolverConstraintCorrection();
@@ -40,6 +42,10 @@ class LinearSolverConstraintCorrection : public BaseConstraintCorrection {
 
  private:
   BaseLinearSolver* linearSolver() const;
+  /// columns_ = A⁻¹ hs_ᵀ, one solve per row with `solver`.
+  bool solvePerRow(BaseLinearSolver& solver);
+  /// Forgets the step's rows, W block and columns.
+  void clearStep();
   /// H of the state embedded in the ODE system's DoFs, rows restricted to `rows`.
   Eigen::SparseMatrix<double, Eigen::RowMajor> systemRows(const ConstraintJacobian& h,
                                                           std::vector<int>& rows) const;
@@ -58,6 +64,8 @@ class LinearSolverConstraintCorrection : public BaseConstraintCorrection {
   Eigen::MatrixXd columns_;
   bool has_columns_ = false;
   bool replaced_ = false;  // added_ is h² hs U now
+  bool forced_ = false;    // this step's rows carried a force
+  bool forced_last_step_ = false;
 };
 
 }  // namespace haystack::components

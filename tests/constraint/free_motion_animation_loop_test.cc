@@ -123,22 +123,27 @@ TEST_F(FreeMotionTest, AWarpedFactorIsRefinedToTheDirectAnswer) {
   EXPECT_LT(difference, 1e-3 * motion);
 }
 
-TEST_F(FreeMotionTest, SolvingPerRowGivesTheDirectAnswerInOnePass) {
-  // The 3 rows of the held tip, solved one by one with PCG: W becomes what the rows move by, so
-  // one refinement pass ends each step, and the answer is the direct one to PCG's tolerance.
+TEST_F(FreeMotionTest, SolvingPerRowGivesTheDirectAnswerWithoutRefinement) {
+  // The 3 rows of the held tip, solved one by one with PCG: W becomes what the rows move by.
+  // In the first step that happens after the correction (one refinement pass at most), then,
+  // the rows having carried a force, before the constraint solve: no pass at all. The answer is
+  // the direct one to PCG's tolerance.
   auto direct = beam(true, "<SparseLDLSolver/>", "large");
   auto iterative = beam(true, kWarpedPcg, "large");
   auto refined = beam(true, kWarpedPcg, "large", "solverRows=\"0\"");
-  int passes = 0;
+  int refined_passes = 0;
   for (int step = 0; step < 20; ++step) {
     direct->step();
     iterative->step();
     refined->step();
-    EXPECT_LE(animationLoop(*iterative)->lastRefinements(), 1) << "step " << step;
-    passes += animationLoop(*iterative)->lastRefinements();
+    EXPECT_LE(animationLoop(*iterative)->lastRefinements(), step == 0 ? 1 : 0) << "step " << step;
+    refined_passes += animationLoop(*refined)->lastRefinements();
     EXPECT_LT((x(*iterative)[tip()] - mesh_.points[tip()]).norm(), 1e-9) << "step " << step;
   }
-  EXPECT_GT(passes, 10) << "the stale factor's W was replaced";
+  EXPECT_GT(refined_passes, 10) << "the stale factor's W needs them";
+  const auto phases = iterative->timing().entries();
+  ASSERT_TRUE(phases.count("constraint correction: solve per row"));
+  EXPECT_EQ(phases.at("constraint correction: solve per row").calls, 20) << "once per step";
   double motion = 0, per_row = 0, by_refinement = 0;
   for (std::size_t i = 0; i < x(*direct).size(); ++i) {
     motion = std::max(motion, (x(*direct)[i] - mesh_.points[i]).norm());
