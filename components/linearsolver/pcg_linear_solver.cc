@@ -12,6 +12,10 @@ PCGLinearSolver::PCGLinearSolver()
                   check::positiveInteger),
       tolerance_(this, "tolerance", 1e-5, "1", "stop when |r|/|b| falls to this",
                  check::nonNegativeNumber),
+      absolute_tolerance_(this, "absoluteTolerance", 0.0, "units of b",
+                          "also stop when |r| falls to this (a right-hand side made of rounding "
+                          "errors, e.g. a body at rest, costs no iteration); 0: off",
+                          check::nonNegativeNumber),
       use_preconditioner_(this, "use_precond", true, "", "apply the preconditioner"),
       update_step_(this, "update_step", 1, "1",
                    "refresh the preconditioner every this many systems (time steps)",
@@ -91,7 +95,7 @@ bool PCGLinearSolver::solve(const Eigen::VectorXd& b, Eigen::VectorXd& x) {
   const double norm_b = b.norm();
   last_iterations_ = 0;
   last_ratio_ = 0;
-  if (norm_b == 0) {
+  if (norm_b == 0 || (!warm && norm_b <= *absolute_tolerance_)) {
     x.setZero(b.size());
     previous_ = x;
     return true;
@@ -100,7 +104,7 @@ bool PCGLinearSolver::solve(const Eigen::VectorXd& b, Eigen::VectorXd& x) {
     system_->multiply(x, q_);
     r_ = b - q_;
     last_ratio_ = r_.norm() / norm_b;
-    if (last_ratio_ <= *tolerance_) return true;
+    if (last_ratio_ <= *tolerance_ || r_.norm() <= *absolute_tolerance_) return true;
   } else {
     r_ = b;
   }
@@ -119,7 +123,7 @@ bool PCGLinearSolver::solve(const Eigen::VectorXd& b, Eigen::VectorXd& x) {
     r_ -= alpha * q_;
     last_iterations_ = it;
     last_ratio_ = r_.norm() / norm_b;
-    if (last_ratio_ <= *tolerance_) break;
+    if (last_ratio_ <= *tolerance_ || last_ratio_ * norm_b <= *absolute_tolerance_) break;
     if (!apply_preconditioner(r_, z_)) return false;
     const double rz_next = r_.dot(z_);
     p_ = z_ + (rz_next / rz) * p_;

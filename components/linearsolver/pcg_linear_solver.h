@@ -16,7 +16,8 @@ namespace haystack::components {
 /// needed more than `refresh_iterations` iterations (when set). Between refreshes the old
 /// factorisation of a slowly changing matrix (a corotational organ) stays an excellent
 /// preconditioner, so a few iterations reach the tolerance without paying a factorisation per step.
-/// Stops when |r|/|b| ≤ tolerance or after `iterations`; lastResidualRatio() says where it stopped.
+/// Stops when |r|/|b| ≤ tolerance, or |r| ≤ absoluteTolerance (when set), or after `iterations`;
+/// lastResidualRatio() says where it stopped.
 class PCGLinearSolver : public BaseLinearSolver {
  public:
   PCGLinearSolver();
@@ -37,6 +38,7 @@ class PCGLinearSolver : public BaseLinearSolver {
  private:
   Data<int> iterations_;
   Data<double> tolerance_;
+  Data<double> absolute_tolerance_;
   Data<bool> use_preconditioner_;
   Data<int> update_step_;
   Data<int> refresh_iterations_;

@@ -73,6 +73,27 @@ TEST_F(PcgLinearSolverTest, RefreshesAfterASolveThatTookTooManyIterations) {
   EXPECT_LT(expected_refreshes, 20) << "but not at every step";
 }
 
+TEST_F(PcgLinearSolverTest, ARightHandSideUnderTheAbsoluteToleranceCostsNoIteration) {
+  auto pcg = sagging(
+      "<PCGLinearSolver name=\"pcg\" iterations=\"100\" tolerance=\"1e-9\" "
+      "absoluteTolerance=\"1e-12\" update_step=\"1000\" preconditioner=\"@ldl\"/>"
+      "<SparseLDLSolver name=\"ldl\"/>");
+  auto* solver = dynamic_cast<components::PCGLinearSolver*>(pcg->root().findComponent("/body/pcg"));
+  ASSERT_NE(solver, nullptr);
+  pcg->step(3);  // the factor is of the first step's matrix: iterations are needed now
+  auto* dofs = dynamic_cast<Vec3State*>(pcg->root().findComponent("/body/dofs"));
+  const auto n = static_cast<long>(3 * dofs->size());
+  Eigen::VectorXd x;
+  const Eigen::VectorXd rounding = Eigen::VectorXd::Constant(n, 1e-17);  // |b| ≈ 2e-16
+  ASSERT_TRUE(solver->solve(rounding, x));
+  EXPECT_EQ(solver->lastIterations(), 0);
+  EXPECT_EQ(x, Eigen::VectorXd::Zero(n));
+  const Eigen::VectorXd load = Eigen::VectorXd::LinSpaced(n, -1e-3, 1e-3);
+  ASSERT_TRUE(solver->solve(load, x));
+  EXPECT_GE(solver->lastIterations(), 1);
+  EXPECT_LE(solver->lastResidualRatio(), 1e-9) << "a real load: the relative tolerance decides";
+}
+
 TEST_F(PcgLinearSolverTest, NeedsAPreconditionerOrSaysSo) {
   const std::string error = loadError(
       "<Node name=\"root\"><EulerImplicitSolver/>\n<PCGLinearSolver name=\"pcg\"/>"
