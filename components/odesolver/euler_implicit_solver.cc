@@ -39,9 +39,13 @@ void EulerImplicitSolver::solve(double h) {
     ScopedTiming t(timing, "ode: forces and right-hand side");
     system_.computeForce(f_);
     system_.gather(DerivVec::kVelocity, v_);
-    // b = h (f − rm M v + (h + rs) K v)
-    system_.applyMBK(v_, tmp_, -rm, 0.0, h + rs);
-    b_ = h * (f_ + tmp_);
+    // b = h (f − rm M v + (h + rs) K v); the products vanish for a body at rest.
+    if (v_.isZero(0)) {
+      b_ = h * f_;
+    } else {
+      system_.applyMBK(v_, tmp_, -rm, 0.0, h + rs);
+      b_ = h * (f_ + tmp_);
+    }
     system_.project(b_);
   }
   matrix_.setCoefficients(1.0 + h * rm, -h, -h * (h + rs));
