@@ -31,10 +31,11 @@ class FreeMotionTest : public testing::DiagnosticsTest {
       for (int k = 0; k <= 2; ++k) s << mesh_.node(0, j, k) << ' ';
     return s.str();
   }
-  /// The beam, with its tip either fixed or held by a constraint to an anchor.
+  /// The beam, with its tip either fixed or held by a constraint to an anchor (in a node
+  /// "holder", inactive at first with `hold_later`).
   std::unique_ptr<Scene> beam(bool constrained, const std::string& solvers,
                               const std::string& method = "small",
-                              const std::string& correction = "") {
+                              const std::string& correction = "", bool hold_later = false) {
     const Vec3 anchor = mesh_.points[tip()];
     std::ostringstream xml;
     xml << "<Node name=\"root\" dt=\"0.02\" gravity=\"0 -9.81 0\">";
@@ -55,9 +56,10 @@ class FreeMotionTest : public testing::DiagnosticsTest {
       xml << "<Node name=\"anchor\"><MechanicalObject name=\"point\" position=\"" << anchor.x()
           << ' ' << anchor.y() << ' ' << anchor.z()
           << "\"/><UncoupledConstraintCorrection compliance=\"0\"/></Node>"
-          << "<BilateralLagrangianConstraint name=\"hold\" object1=\"@body/dofs\" "
-             "object2=\"@anchor/point\" first_point=\""
-          << tip() << "\" second_point=\"0\"/>";
+          << "<Node name=\"holder\" activated=\"" << (hold_later ? 0 : 1) << "\">"
+          << "<BilateralLagrangianConstraint name=\"hold\" object1=\"@../body/dofs\" "
+             "object2=\"@../anchor/point\" first_point=\""
+          << tip() << "\" second_point=\"0\"/></Node>";
     xml << "</Node>";
     return loadText(xml.str(), "held.scn");
   }
@@ -86,8 +88,8 @@ TEST_F(FreeMotionTest, AHeldTipMovesAsAFixedOne) {
   EXPECT_LT(difference, 1e-9 * motion);
   EXPECT_LT((x(*held)[tip()] - mesh_.points[tip()]).norm(), 1e-12);
   // The force holding the tip carries part of the weight: upwards on the beam.
-  auto* hold =
-      dynamic_cast<components::BilateralLagrangianConstraint*>(held->root().findComponent("hold"));
+  auto* hold = dynamic_cast<components::BilateralLagrangianConstraint*>(
+      held->root().findComponent("holder/hold"));
   EXPECT_LT(hold->forces()[0].y(), 0.0) << "object2 (the anchor) is pulled down, the beam up";
 }
 
@@ -156,6 +158,21 @@ TEST_F(FreeMotionTest, SolvingPerRowGivesTheDirectAnswerWithoutRefinement) {
       per_row, by_refinement, motion);
   EXPECT_LT(per_row, 1e-9 * motion);
   EXPECT_LT(per_row, by_refinement);
+}
+
+TEST_F(FreeMotionTest, RowsThatStartCarryingAForceAreSolvedPerRowAfterTheCorrection) {
+  // The beam sags freely for 5 steps, then its tip is held: in that step the rows had no force
+  // before, W comes from the stale warped factor, the correction solves per row and W is
+  // replaced (improveCompliance) for one refinement pass that ends exact.
+  auto iterative = beam(true, kWarpedPcg, "large", "", true);
+  iterative->step(5);
+  static_cast<Data<bool>*>(iterative->root().findNode("holder")->findField("activated"))
+      ->setValue(true);
+  for (int step = 0; step < 5; ++step) {
+    iterative->step();
+    EXPECT_EQ(animationLoop(*iterative)->lastRefinements(), step == 0 ? 1 : 0) << "step " << step;
+    EXPECT_LT((x(*iterative)[tip()] - mesh_.points[tip()]).norm(), 1e-9) << "step " << step;
+  }
 }
 
 TEST_F(FreeMotionTest, ObjectsWithoutForceOnTheirRowsSolveNothing) {
