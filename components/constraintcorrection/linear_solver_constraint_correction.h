@@ -15,7 +15,8 @@ namespace haystack::components {
 /// The response of an implicitly integrated object to constraint forces, from its own linear
 /// solver (SOFA's LinearSolverConstraintCorrection): with A the last step's system matrix,
 /// W += h² H A⁻¹ Hᵀ, built by the solver's back-substitutions for the constrained rows only
-/// (a direct solver's sparse triangular solves; A⁻¹ is never formed), and the correction
+/// (a direct solver's triangular solves on all the rows at once; A⁻¹ is never formed), and the
+/// correction
 /// Δv = h A⁻¹ Hᵀ λ, Δx = h Δv. An object with no force on its rows does not move (nothing is
 /// solved).
 ///
@@ -27,8 +28,9 @@ namespace haystack::components {
 /// h² H U, which is what the rows then move by, so one refinement pass of the animation loop
 /// makes the rows agree with W λ (each later correction is h² U Δλ, no solve). When the rows
 /// carried a force in the last step, U is computed in addCompliance() already and W is h² H U
-/// from the start: no refinement pass. With more rows, the animation loop's refinement passes
-/// (one accurate solve each) remove what they can.
+/// from the start: no refinement pass. The cost is m accurate solves per step while the rows
+/// carry a force, against one plus one per refinement pass otherwise. With more rows, the
+/// animation loop's refinement passes (one accurate solve each) remove what they can.
 class LinearSolverConstraintCorrection : public BaseConstraintCorrection {
  public:
   LinearSolverConstraintCorrection();
