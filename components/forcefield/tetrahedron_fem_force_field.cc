@@ -130,9 +130,26 @@ void TetrahedronFEMForceField::init() {
     }
     const double e_t = young.size() == 1 ? young[0] : young[t];
     e.k0 = std::abs(volume) * b.transpose() * isotropicElasticity(e_t, *poisson_ratio_) * b;
+    e.gradients = g;
+    e.volume = std::abs(volume);
+    e.lambda = e_t * *poisson_ratio_ / ((1 + *poisson_ratio_) * (1 - 2 * *poisson_ratio_));
+    e.mu = e_t / (2 * (1 + *poisson_ratio_));
     elements_.push_back(e);
   }
   reset();
+}
+
+Vec12 TetrahedronFEMForceField::restStiffnessTimes(const Element& e, const Vec12& u) {
+  // Displacement gradient G = Σ u_i g_iᵀ, strain ε = (G + Gᵀ)/2, stress σ = λ tr(ε) I + 2μ ε,
+  // nodal forces V σ g_i: Bᵀ D B u written out (D in Voigt form with engineering shear strains).
+  Mat3 grad = Mat3::Zero();
+  for (int i = 0; i < 4; ++i) grad.noalias() += u.segment<3>(3 * i) * e.gradients[i].transpose();
+  const Mat3 strain = 0.5 * (grad + grad.transpose());
+  Mat3 stress = 2 * e.mu * strain;
+  stress.diagonal().array() += e.lambda * strain.trace();
+  Vec12 out;
+  for (int i = 0; i < 4; ++i) out.segment<3>(3 * i) = e.volume * (stress * e.gradients[i]);
+  return out;
 }
 
 void TetrahedronFEMForceField::reset() { rotations_.assign(elements_.size(), Mat3::Identity()); }
@@ -218,7 +235,8 @@ Vec12 TetrahedronFEMForceField::exactDForce(const Element& e, const std::array<V
     d.segment<3>(3 * i) = rotation.transpose() * x[i] - e.rest[i];
     dd.segment<3>(3 * i) = dq.transpose() * x[i] + rotation.transpose() * dx.segment<3>(3 * i);
   }
-  return -blockApply(dq, e.k0 * d) - blockApply(rotation, e.k0 * dd);
+  return -blockApply(dq, restStiffnessTimes(e, d)) -
+         blockApply(rotation, restStiffnessTimes(e, dd));
 }
 
 void TetrahedronFEMForceField::nodeRotations(std::vector<Mat3>& out) const {
@@ -262,7 +280,7 @@ void TetrahedronFEMForceField::addForce() {
     rotations_[t] = r;
     Vec12 d;
     for (int i = 0; i < 4; ++i) d.segment<3>(3 * i) = r.transpose() * x[i] - e.rest[i];
-    const Vec12 fe = -blockApply(r, e.k0 * d);
+    const Vec12 fe = -blockApply(r, restStiffnessTimes(e, d));
     for (int i = 0; i < 4; ++i) f[e.nodes[i]] += fe.segment<3>(3 * i);
   }
 }
@@ -272,13 +290,20 @@ void TetrahedronFEMForceField::addDForce(double kFactor, double /*bFactor*/) {
   const auto& dx = mstate_->vec(DerivVec::kDx);
   auto& df = mstate_->vec(DerivVec::kDf);
   const bool exact = *tangent_ == FemTangent::kExact && *method_ != FemMethod::kSmall;
+  const bool small = *method_ == FemMethod::kSmall;
   for (std::size_t t = 0; t < elements_.size(); ++t) {
     const Element& e = elements_[t];
     const Mat3& r = rotations_[t];
     Vec12 dxe;
     for (int i = 0; i < 4; ++i) dxe.segment<3>(3 * i) = dx[e.nodes[i]];
-    const Vec12 dfe = exact ? exactDForce(e, elementPositions(e), r, dxe)
-                            : Vec12(-blockApply(r, e.k0 * blockApply(r.transpose(), dxe)));
+    Vec12 dfe;
+    if (exact) {
+      dfe = exactDForce(e, elementPositions(e), r, dxe);
+    } else if (small) {
+      dfe = -restStiffnessTimes(e, dxe);  // R = I
+    } else {
+      dfe = -blockApply(r, restStiffnessTimes(e, blockApply(r.transpose(), dxe)));
+    }
     for (int i = 0; i < 4; ++i) df[e.nodes[i]] += kFactor * dfe.segment<3>(3 * i);
   }
 }
@@ -315,7 +340,7 @@ double TetrahedronFEMForceField::potentialEnergy() const {
     const Mat3 r = computeRotation(e, x);
     Vec12 d;
     for (int i = 0; i < 4; ++i) d.segment<3>(3 * i) = r.transpose() * x[i] - e.rest[i];
-    energy += 0.5 * d.dot(e.k0 * d);
+    energy += 0.5 * d.dot(restStiffnessTimes(e, d));
   }
   return energy;
 }

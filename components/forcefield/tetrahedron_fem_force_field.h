@@ -89,8 +89,16 @@ class TetrahedronFEMForceField : public BaseForceField, public BaseRotationFinde
     std::array<Vec3, 4> rest;          // X, m
     Mat3 rest_inverse;                 // [X1−X0, X2−X0, X3−X0]⁻¹, 1/m
     Mat3 rest_frame;                   // SOFA's edge frame of the rest shape (rows = axes)
-    Eigen::Matrix<double, 12, 12> k0;  // rest stiffness, N/m
+    Eigen::Matrix<double, 12, 12> k0;  // rest stiffness, N/m (assembly; restStiffness())
+    // K0 as the element loops apply it: K0 u = V Bᵀ D B u from the shape-function gradients
+    // (1/m), the rest volume (m³) and Lamé's coefficients (Pa); 15 numbers read instead of 144.
+    std::array<Vec3, 4> gradients;
+    double volume = 0, lambda = 0, mu = 0;
   };
+
+  /// K0 u (N) for nodal displacements u (m, rest frame): the same product as k0 * u.
+  static Eigen::Matrix<double, 12, 1> restStiffnessTimes(const Element& e,
+                                                         const Eigen::Matrix<double, 12, 1>& u);
 
   /// Rotation (rest to current) of an element at positions x.
   Mat3 computeRotation(const Element& e, const std::array<Vec3, 4>& x) const;
