@@ -15,6 +15,7 @@
 #include "framework/scene_loader.h"
 #include "tools/haystack/bench_insertion.h"
 #include "tools/haystack/commands.h"
+#include "tools/mesh/structured_box.h"
 
 namespace haystack::tools {
 
@@ -43,40 +44,16 @@ const SolverSetup kSolvers[] = {
      "<WarpPreconditioner name=\"warp\"/><SparseLDLSolver name=\"ldl\"/>"},
 };
 
-/// A structured box of nx x ny x nz cubes, 6 tetrahedra each, as MeshTopology attributes.
+/// A structured box of nx x ny x nz cubes of `size` m, 6 tetrahedra each, as MeshTopology
+/// attributes, its face x = 0 to be fixed.
 struct Box {
   std::string positions, tetrahedra, fixed;
   std::size_t count = 0;
 };
 
 Box makeBox(int nx, int ny, int nz, double size) {
-  Box box;
-  std::ostringstream p, t, f;
-  p.precision(10);
-  auto id = [&](int i, int j, int k) { return (i * (ny + 1) + j) * (nz + 1) + k; };
-  for (int i = 0; i <= nx; ++i)
-    for (int j = 0; j <= ny; ++j)
-      for (int k = 0; k <= nz; ++k) {
-        p << size * i << ' ' << size * j << ' ' << size * k << ' ';
-        if (i == 0) f << id(i, j, k) << ' ';
-      }
-  static const int kKuhn[6][4] = {{0, 1, 3, 7}, {0, 3, 2, 7}, {0, 2, 6, 7},
-                                  {0, 6, 4, 7}, {0, 4, 5, 7}, {0, 5, 1, 7}};
-  for (int i = 0; i < nx; ++i)
-    for (int j = 0; j < ny; ++j)
-      for (int k = 0; k < nz; ++k) {
-        int c[8];
-        for (int n = 0; n < 8; ++n) c[n] = id(i + (n >> 2 & 1), j + (n >> 1 & 1), k + (n & 1));
-        for (const auto& tet : kKuhn) {
-          // Orientation does not matter to the element (it uses |V|).
-          t << c[tet[0]] << ' ' << c[tet[1]] << ' ' << c[tet[2]] << ' ' << c[tet[3]] << ' ';
-          ++box.count;
-        }
-      }
-  box.positions = p.str();
-  box.tetrahedra = t.str();
-  box.fixed = f.str();
-  return box;
+  const BoxMesh mesh(nx, ny, nz, nx * size, ny * size, nz * size);
+  return {mesh.positionsText(), mesh.tetrahedraText(), mesh.faceText(0), mesh.tetrahedra.size()};
 }
 
 /// N: the force of the pressed case, chosen so the liver moves by about the 25 mm the paper
