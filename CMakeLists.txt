@@ -47,6 +47,10 @@ target_include_directories(haystack_cholmod SYSTEM INTERFACE ${CHOLMOD_INCLUDE_D
 target_link_libraries(haystack_cholmod INTERFACE ${CHOLMOD_LIBRARY} ${SUITESPARSE_CONFIG_LIBRARY})
 
 find_package(assimp REQUIRED)
+# urdfdom ships a CMake config (urdfdom::urdfdom_model); its parser reports through
+# console_bridge, whose output handler the URDF reader captures.
+find_package(urdfdom REQUIRED)
+find_package(console_bridge REQUIRED)
 find_package(CLI11 QUIET)
 find_path(CLI11_INCLUDE_DIR CLI/CLI.hpp REQUIRED)
 

@@ -5,4 +5,5 @@ add_library(haystack_components STATIC ${HAYSTACK_COMPONENT_SOURCES})
 haystack_target_defaults(haystack_components)
 target_link_libraries(haystack_components
   PUBLIC haystack_framework
-  PRIVATE haystack_cholmod assimp::assimp tinyxml2::tinyxml2 Threads::Threads)
+  PRIVATE haystack_cholmod assimp::assimp tinyxml2::tinyxml2 urdfdom::urdfdom_model
+          console_bridge::console_bridge Threads::Threads)
