@@ -243,6 +243,22 @@ TEST_F(URDFNeedleGuideTest, InstancesShareTheParsedChain) {
   EXPECT_EQ(guide(*a).model(), guide(*b).model());
 }
 
+// The shipped example: the guide's pose (30 degrees of heading, 15 from the vertical, the tip
+// 5 mm before the entry point), then 5 cm along that axis.
+TEST_F(URDFNeedleGuideTest, TheExampleSceneInsertsAlongTheGuidesAxis) {
+  auto scene = loadScene(std::string(HAYSTACK_SCENES_DIR) + "/examples/needle_guide.scn",
+                         components::defaultFactory());
+  const double azimuth = M_PI / 6, tilt = M_PI / 12;
+  const Vec3 v = insertionDirection(azimuth, tilt);
+  const Vec3 tip = Vec3(0.0021, 0.0017, 0) - 0.005 * v;
+  expectNeedle(*scene, tip, v);
+  const Vec3 start = frames(*scene).x()[0].center;
+  scene->step(130);
+  EXPECT_EQ(controller(*scene).status(), components::InsertionStatus::kMaximalDepth);
+  EXPECT_LT((frames(*scene).x()[0].center - (start + 0.05 * v)).norm(), 1e-12);
+  EXPECT_LT((frames(*scene).x().back().center - (tip + 0.05 * v)).norm(), 1e-6) << "straight";
+}
+
 // Errors in the scene's use of the guide, each with the component, the attribute and, for
 // what is in the URDF, its file and line.
 TEST_F(URDFNeedleGuideTest, BadJointSettingsAreErrors) {
