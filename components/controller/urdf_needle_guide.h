@@ -36,7 +36,8 @@ namespace haystack::components {
 /// Order: the guide comes before the MechanicalObject (which copies `position` at its own init
 /// and reinit, as it does a loader's); the NeedleInsertionController, after them, then takes its
 /// start (the base frame) and its direction (base to next frame) from the placed needle at its
-/// init, so after an edit and Scene::reinit() it pushes from the new start along the new axis.
+/// init, so after an edit and Scene::reinit() it pushes from the new start along the new axis
+/// (or give it direction="@guide.direction"; a direction written as numbers stays as written).
 ///
 /// The needle's axis is the cylinder's z axis (URDF cylinders lie along their z), pointing from
 /// the base to the tip: base = c − (L/2) z, tip = c + (L/2) z, c the cylinder's centre, both

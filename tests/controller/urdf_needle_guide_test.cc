@@ -370,6 +370,17 @@ TEST_F(URDFNeedleGuideTest, BadURDFFilesAreErrorsWithTheirLine) {
            at + floating + ":" + std::to_string(lineOf(urdf, "<joint name=\"azimuth\"")) +
                ": joint 'azimuth' is floating: the needle's chain may hold fixed, prismatic, "
                "revolute and continuous joints only");
+  const std::string mimic =
+      editedGuide("mimic", "<child link=\"entry_y_carriage\"/>",
+                  "<child link=\"entry_y_carriage\"/><mimic joint=\"entry_x\"/>");
+  expectIn(loadError(guidedScene("", false, mimic)),
+           at + mimic + ":" + std::to_string(lineOf(urdf, "<joint name=\"entry_y\"")) +
+               ": joint 'entry_y' mimics joint 'entry_x': mimic joints are not supported");
+  const std::string inverted =
+      editedGuide("inverted", "lower=\"-0.05\" upper=\"0.17\"", "lower=\"0.17\" upper=\"-0.05\"");
+  expectIn(loadError(guidedScene("", false, inverted)),
+           at + inverted + ":" + std::to_string(lineOf(urdf, "<joint name=\"depth\"")) +
+               ": joint 'depth' has its lower limit 0.17 above its upper limit -0.05");
   const std::string zero_axis =
       editedGuide("zero_axis", "<axis xyz=\"0 -1 0\"/>", "<axis xyz=\"0 0 0\"/>");
   expectIn(loadError(guidedScene("", false, zero_axis)),
