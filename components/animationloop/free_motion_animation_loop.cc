@@ -1,7 +1,12 @@
 #include "components/animationloop/free_motion_animation_loop.h"
 
+#include <functional>
+#include <set>
+
 #include "components/animationloop/default_animation_loop.h"
+#include "framework/base_ode_solver.h"
 #include "framework/node.h"
+#include "framework/parallel_tasks.h"
 #include "framework/timing.h"
 
 namespace haystack::components {
@@ -15,6 +20,20 @@ void collectActive(Node& node, std::vector<T*>& out) {
   for (const auto& child : node.children()) collectActive(*child, out);
 }
 
+/// The ODE solvers of the active nodes, in the order DefaultAnimationLoop::integrateActive runs
+/// them; empty when one sits below another's node (the outer one's solve covers the inner one's
+/// states: they cannot run side by side).
+std::vector<BaseOdeSolver*> independentOdeSolvers(Node& root) {
+  std::vector<BaseOdeSolver*> solvers;
+  collectActive(root, solvers);
+  std::set<const Node*> solver_nodes;
+  for (auto* solver : solvers) solver_nodes.insert(solver->node());
+  for (auto* solver : solvers)
+    for (const Node* n = solver->node()->parent(); n; n = n->parent())
+      if (solver_nodes.count(n)) return {};
+  return solvers;
+}
+
 }  // namespace
 
 FreeMotionAnimationLoop::FreeMotionAnimationLoop()
@@ -25,6 +44,10 @@ FreeMotionAnimationLoop::FreeMotionAnimationLoop()
                             "a refinement pass is made while a row's motion differs from W λ "
                             "by more than this",
                             check::nonNegativeNumber),
+      parallel_ode_solving_(
+          this, "parallelODESolving", false, "",
+          "solve each object's free motion, compliance and correction on a thread of its own "
+          "(the results are the same, bit for bit, as one after the other)"),
       constraint_solver_(this, "constraintSolver", "constraint solver",
                          "the solver of the constraint forces (default: the one in this node)") {}
 
@@ -38,9 +61,18 @@ void FreeMotionAnimationLoop::step(Node& root, double dt) {
   const double t = root.time();
   TimingStats& timing = root.timing();
   root.forEachComponent([&](Component& c) { c.onBeginStep(t, dt); });
+  const bool parallel = *parallel_ode_solving_;
   {
     ScopedTiming s(timing, "free motion");
-    DefaultAnimationLoop::integrateActive(root, dt);
+    const std::vector<BaseOdeSolver*> solvers =
+        parallel ? independentOdeSolvers(root) : std::vector<BaseOdeSolver*>{};
+    if (solvers.size() > 1) {
+      std::vector<std::function<void()>> tasks;
+      for (auto* solver : solvers) tasks.emplace_back([solver, dt] { solver->solve(dt); });
+      runTasks(tasks, true);
+    } else {
+      DefaultAnimationLoop::integrateActive(root, dt);
+    }
   }
   std::vector<BaseConstraint*> constraints;
   collectActive(root, constraints);
@@ -72,9 +104,39 @@ void FreeMotionAnimationLoop::step(Node& root, double dt) {
       }
       responders.emplace_back(found, set_.jacobian(state));
     }
+    // Each object adds its H A⁻¹ Hᵀ to W and its rows' motion to `moved`: side by side, each into
+    // a zero matrix or vector of its own, then summed in the objects' order (each entry gets
+    // the same additions in the same order as one after the other).
+    std::vector<Eigen::MatrixXd> w_parts(parallel ? responders.size() : 0);
+    std::vector<Eigen::VectorXd> moved_parts(w_parts.size());
+    auto correct = [&](const Eigen::VectorXd& forces, Eigen::VectorXd& moved) {
+      if (!parallel) {
+        for (auto& [correction, h] : responders) correction->applyCorrection(h, forces, moved);
+        return;
+      }
+      std::vector<std::function<void()>> tasks;
+      for (std::size_t k = 0; k < responders.size(); ++k)
+        tasks.emplace_back([&, k] {
+          moved_parts[k].setZero(rows);
+          responders[k].first->applyCorrection(responders[k].second, forces, moved_parts[k]);
+        });
+      runTasks(tasks, true);
+      for (const auto& part : moved_parts) moved += part;
+    };
     {
       ScopedTiming s(timing, "constraints: compliance W");
-      for (auto& [correction, h] : responders) correction->addCompliance(h, w_);
+      if (parallel) {
+        std::vector<std::function<void()>> tasks;
+        for (std::size_t k = 0; k < responders.size(); ++k)
+          tasks.emplace_back([&, k] {
+            w_parts[k].setZero(rows, rows);
+            responders[k].first->addCompliance(responders[k].second, w_parts[k]);
+          });
+        runTasks(tasks, true);
+        for (const auto& part : w_parts) w_ += part;
+      } else {
+        for (auto& [correction, h] : responders) correction->addCompliance(h, w_);
+      }
     }
     lambda_ = set_.initialGuess();
     bool solved = false;
@@ -87,7 +149,7 @@ void FreeMotionAnimationLoop::step(Node& root, double dt) {
       Eigen::VectorXd moved = Eigen::VectorXd::Zero(rows);
       {
         ScopedTiming s(timing, "constraints: correction");
-        for (auto& [correction, h] : responders) correction->applyCorrection(h, lambda_, moved);
+        correct(lambda_, moved);
       }
       // The rows moved by `moved`; W predicted W λ. While they differ (an approximate W),
       // solve again from the current λ for the violations as they are, d = base + W λ with
@@ -107,7 +169,7 @@ void FreeMotionAnimationLoop::step(Node& root, double dt) {
         if (!constraint_solver_->solveConstraints(w_, set_, next)) break;
         const Eigen::VectorXd change = next - lambda_;
         moved.setZero(rows);
-        for (auto& [correction, h] : responders) correction->applyCorrection(h, change, moved);
+        correct(change, moved);
         actual += moved;
         mismatch = moved - w_ * change;
         lambda_ = next;

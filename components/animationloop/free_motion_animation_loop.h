@@ -26,6 +26,9 @@ namespace haystack::components {
 /// corrections that can (BaseConstraintCorrection::improveCompliance), and move the objects by
 /// the response to the change of λ, until the rows' motion agrees with W λ to
 /// `refinementTolerance`.
+/// With `parallelODESolving` (SOFA's attribute), (1), the compliances of (2) and the motions of
+/// (4) run object by object on threads of their own (the wall and the liver side by side); each
+/// object's share is summed in the sequential order, so the result is the same to the bit.
 class FreeMotionAnimationLoop : public BaseAnimationLoop {
  public:
   FreeMotionAnimationLoop();
@@ -42,6 +45,7 @@ class FreeMotionAnimationLoop : public BaseAnimationLoop {
  private:
   Data<int> refinements_;
   Data<double> refinement_tolerance_;
+  Data<bool> parallel_ode_solving_;
   Link<BaseConstraintSolver> constraint_solver_;
   int last_refinements_ = 0;
   ConstraintSet set_;

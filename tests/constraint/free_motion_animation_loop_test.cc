@@ -202,6 +202,33 @@ TEST_F(FreeMotionTest, ResetAndRerunAreBitIdentical) {
   }
 }
 
+TEST_F(FreeMotionTest, ParallelObjectsGiveTheSequentialRunBitForBit) {
+  // The block insertion example (a needle and a tissue, each with its solver and correction),
+  // with and without parallelODESolving: the same positions, bit for bit, through the contact,
+  // the puncture and the cutting.
+  const std::string path =
+      std::string(HAYSTACK_SCENES_DIR) + "/examples/needle_insertion_block.scn";
+  auto sequential = loadScene(path, components::defaultFactory());
+  auto parallel = loadScene(path, components::defaultFactory());
+  auto* loop = parallel->root().get<components::FreeMotionAnimationLoop>();
+  ASSERT_NE(loop, nullptr);
+  static_cast<Data<bool>*>(loop->findField("parallelODESolving"))->setValue(true);
+  // Gauss-Seidel may stop unconverged on a few steps of this scene: reported once per scene.
+  expectDiagnostic("Gauss-Seidel stopped unconverged");
+  auto state = [](Scene& scene, const char* component) {
+    return dynamic_cast<BaseMechanicalState*>(scene.root().findComponent(component))->points();
+  };
+  for (int block = 0; block < 8; ++block) {
+    sequential->step(10);
+    parallel->step(10);
+    EXPECT_EQ(state(*parallel, "/Tissue/dofs"), state(*sequential, "/Tissue/dofs"))
+        << "after " << 10 * (block + 1) << " steps";
+    EXPECT_EQ(state(*parallel, "/Needle/frames"), state(*sequential, "/Needle/frames"));
+  }
+  const auto phases = parallel->timing().entries();
+  EXPECT_GT(phases.at("constraint correction: motion").calls, 0) << "the objects were corrected";
+}
+
 TEST_F(FreeMotionTest, RowsOnAnObjectWithoutACorrectionAreAnError) {
   auto scene = loadText(
       "<Node name=\"root\"><FreeMotionAnimationLoop/><GenericConstraintSolver/>"
