@@ -1,5 +1,7 @@
 #include "framework/component.h"
 
+#include <filesystem>
+
 #include "framework/node.h"
 
 namespace haystack {
@@ -40,5 +42,32 @@ void Component::error(const BaseLink& link, const std::string& message) const {
 }
 void Component::warning(const std::string& message) const { report(Severity::kWarning, message); }
 void Component::info(const std::string& message) const { report(Severity::kInfo, message); }
+
+std::string Component::findInputFile(const Data<std::string>& field,
+                                     const std::string& kind) const {
+  namespace fs = std::filesystem;
+  const std::string& given = *field;
+  const std::string path = node() ? node()->resolveFile(given) : given;
+  std::error_code ec;
+  const fs::file_status status = fs::status(path, ec);
+  if (!fs::exists(status)) {
+    std::string where;
+    if (fs::path(given).is_relative()) {
+      const std::string scene = node() ? node()->sceneFile() : std::string();
+      where = " (looked in ";
+      const fs::path folder = fs::path(scene).parent_path();
+      if (!scene.empty() && !folder.empty())
+        where += fs::absolute(folder, ec).lexically_normal().string() + " and in ";
+      where += "the working directory " + fs::current_path(ec).string() + ")";
+    }
+    error(field, "cannot find the " + kind + " file \"" + given + "\"" + where);
+    return "";
+  }
+  if (fs::is_directory(status)) {
+    error(field, "\"" + path + "\" is a directory, expected a " + kind + " file");
+    return "";
+  }
+  return path;
+}
 
 }  // namespace haystack

@@ -60,6 +60,10 @@ class Component : public DataOwner {
   void error(const BaseLink& link, const std::string& message) const;
   void warning(const std::string& message) const;
   void info(const std::string& message) const;
+  /// The file named by `field` (relative to the scene file's folder or the working directory,
+  /// Node::resolveFile), checked to exist and not to be a folder; "" after reporting on `field`
+  /// that it does not ("cannot find the <kind> file ..., looked in ..."). kind: "mesh", "URDF".
+  std::string findInputFile(const Data<std::string>& field, const std::string& kind) const;
   /// Number of errors reported through this component since it was created.
   int errorCount() const { return error_count_; }
 

@@ -138,26 +138,9 @@ bool URDFNeedleGuide::loadModel() {
     error(needle_link_, "no link name given");
     return false;
   }
-  const std::string path = node() ? node()->resolveFile(*filename_) : *filename_;
+  const std::string path = findInputFile(filename_, "URDF");
+  if (path.empty()) return false;
   std::error_code ec;
-  const fs::file_status status = fs::status(path, ec);
-  if (!fs::exists(status)) {
-    std::string where;
-    if (fs::path(*filename_).is_relative()) {
-      const std::string scene = node() ? node()->sceneFile() : std::string();
-      where = " (looked in ";
-      const fs::path folder = fs::path(scene).parent_path();
-      if (!scene.empty() && !folder.empty())
-        where += fs::absolute(folder, ec).lexically_normal().string() + " and in ";
-      where += "the working directory " + fs::current_path(ec).string() + ")";
-    }
-    error(filename_, "cannot find the URDF file \"" + *filename_ + "\"" + where);
-    return false;
-  }
-  if (fs::is_directory(status)) {
-    error(filename_, "\"" + path + "\" is a directory, expected a URDF file");
-    return false;
-  }
   const auto size = fs::file_size(path, ec);
   const auto mtime = fs::last_write_time(path, ec).time_since_epoch().count();
   const std::string key = "urdf-needle:" + fs::absolute(path, ec).lexically_normal().string() +

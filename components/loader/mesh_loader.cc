@@ -76,26 +76,9 @@ void MeshLoader::init() {
     error(filename_, "no mesh file given");
     return;
   }
-  const std::string path = node() ? node()->resolveFile(*filename_) : *filename_;
+  const std::string path = findInputFile(filename_, "mesh");
+  if (path.empty()) return;
   std::error_code ec;
-  const fs::file_status status = fs::status(path, ec);
-  if (!fs::exists(status)) {
-    std::string where;
-    if (fs::path(*filename_).is_relative()) {
-      const std::string scene = node() ? node()->sceneFile() : std::string();
-      where = " (looked in ";
-      const fs::path folder = fs::path(scene).parent_path();
-      if (!scene.empty() && !folder.empty())
-        where += fs::absolute(folder, ec).lexically_normal().string() + " and in ";
-      where += "the working directory " + fs::current_path(ec).string() + ")";
-    }
-    error(filename_, "cannot find the mesh file \"" + *filename_ + "\"" + where);
-    return;
-  }
-  if (fs::is_directory(status)) {
-    error(filename_, "\"" + path + "\" is a directory, expected a mesh file");
-    return;
-  }
   const auto size = fs::file_size(path, ec);
   const auto mtime = fs::last_write_time(path, ec).time_since_epoch().count();
   const std::string absolute = fs::absolute(path, ec).lexically_normal().string();
