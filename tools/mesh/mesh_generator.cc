@@ -41,18 +41,20 @@ double buildGeometry(const MeshRequest& request, double& smallest_extent) {
     }
     case Shape::kOrgan: {
       volume = occ::addSphere(0, 0, 0, 1);
-      occ::dilate({{3, volume}}, 0, 0, 0, kOrganSemiAxes[0], kOrganSemiAxes[1], kOrganSemiAxes[2]);
+      const auto& a = request.organ.semi_axes;
+      occ::dilate({{3, volume}}, 0, 0, 0, a[0], a[1], a[2]);
       break;
     }
     case Shape::kSlab: {
       // Sectors of two cylinders about z, opening angle from +x towards +y, then turned so that
       // the axis is along x and the sector is centred on +z.
-      const double angle = kSlabOuterArc / kSlabOuterRadius;
-      const double half = kSlabLength / 2;
+      const SlabShape& slab = request.slab;
+      const double angle = slab.outer_arc / slab.outer_radius;
+      const double half = slab.length / 2;
       const int outer =
-          occ::addCylinder(0, 0, -half, 0, 0, kSlabLength, kSlabOuterRadius, -1, angle);
-      const int inner = occ::addCylinder(0, 0, -half, 0, 0, kSlabLength,
-                                         kSlabOuterRadius - kSlabThickness, -1, angle);
+          occ::addCylinder(0, 0, -half, 0, 0, slab.length, slab.outer_radius, -1, angle);
+      const int inner = occ::addCylinder(0, 0, -half, 0, 0, slab.length,
+                                         slab.outer_radius - slab.thickness, -1, angle);
       gmsh::vectorpair out;
       std::vector<gmsh::vectorpair> map;
       occ::cut({{3, outer}}, {{3, inner}}, out, map);
@@ -62,7 +64,7 @@ double buildGeometry(const MeshRequest& request, double& smallest_extent) {
       occ::rotate(out, 0, 0, 0, 0, 0, 1, pi / 2 - angle / 2);  // centred on +y
       occ::rotate(out, 0, 0, 0, 1, 0, 0, pi / 2);              // +y → +z, axis z → -y
       occ::rotate(out, 0, 0, 0, 0, 0, 1, pi / 2);              // axis -y → x
-      occ::translate(out, 0, 0, -kSlabOuterRadius);            // apex of the skin at the origin
+      occ::translate(out, 0, 0, -slab.outer_radius);           // apex of the skin at the origin
       break;
     }
   }
@@ -107,18 +109,38 @@ TetMesh extractMesh() {
 
 }  // namespace
 
-Point warpOrgan(const Point& p) {
-  const double u = p[0] / kOrganSemiAxes[0];  // -1 at the right lobe's end, +1 at the left's
+Point warpOrgan(const Point& p, const OrganShape& shape) {
+  const double u = p[0] / shape.semi_axes[0];  // -1 at the right lobe's end, +1 at the left's
   // Thickness tapers from the right lobe to the left; the middle is lifted (domed top, concave
-  // visceral face); the left lobe is slightly narrower. Shears stay under ~0.35.
-  const double thickness = 1.0 - 0.3 * u;
-  const double width = 1.0 - 0.1 * u;
-  const double lift = 0.01 * (1.0 - u * u);  // m
+  // visceral face); the left lobe is slightly narrower. Shears stay under ~0.35 (defaults).
+  const double thickness = 1.0 - shape.taper * u;
+  const double width = 1.0 - shape.narrowing * u;
+  const double lift = shape.lift * (1.0 - u * u);  // m
   return {p[0], p[1] * width, p[2] * thickness + lift};
+}
+
+Point unwarpOrgan(const Point& q, const OrganShape& shape) {
+  const double u = q[0] / shape.semi_axes[0];  // x is unchanged by the warp
+  const double thickness = 1.0 - shape.taper * u;
+  const double width = 1.0 - shape.narrowing * u;
+  const double lift = shape.lift * (1.0 - u * u);
+  return {q[0], q[1] / width, (q[2] - lift) / thickness};
 }
 
 GeneratedMesh generateMesh(const MeshRequest& request) {
   if (request.target_elements == 0) throw MeshGenerationError("the element count must be > 0");
+  const SlabShape& slab = request.slab;
+  if (request.shape == Shape::kSlab &&
+      !(slab.thickness > 0 && slab.outer_radius > slab.thickness && slab.length > 0 &&
+        slab.outer_arc > 0 && slab.outer_arc < 2 * std::numbers::pi * slab.outer_radius))
+    throw MeshGenerationError(
+        "the slab needs outer radius > thickness > 0, a length > 0 and an "
+        "arc in (0, 2 pi outer radius)");
+  const OrganShape& organ = request.organ;
+  if (request.shape == Shape::kOrgan &&
+      !(organ.semi_axes[0] > 0 && organ.semi_axes[1] > 0 && organ.semi_axes[2] > 0 &&
+        std::abs(organ.taper) < 0.5 && std::abs(organ.narrowing) < 0.5))
+    throw MeshGenerationError("the organ needs semi-axes > 0 and |taper|, |narrowing| < 0.5");
   GmshSession session;
   try {
     double smallest_extent = 0;
@@ -158,7 +180,8 @@ GeneratedMesh generateMesh(const MeshRequest& request) {
       std::vector<double> coords, parametric;
       gmsh::model::mesh::getNodes(tags, coords, parametric, -1, -1, false, false);
       for (std::size_t i = 0; i < tags.size(); ++i) {
-        const Point p = warpOrgan({coords[3 * i], coords[3 * i + 1], coords[3 * i + 2]});
+        const Point p =
+            warpOrgan({coords[3 * i], coords[3 * i + 1], coords[3 * i + 2]}, request.organ);
         gmsh::model::mesh::setNode(tags[i], {p[0], p[1], p[2]}, {});
       }
       gmsh::model::mesh::optimize("", false, 1);

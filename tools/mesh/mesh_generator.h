@@ -32,9 +32,30 @@ inline constexpr double kSlabThickness = 0.025;
 inline constexpr double kSlabLength = 0.30;
 inline constexpr double kSlabOuterArc = 0.20;
 
+/// The slab's dimensions (kSlab), m; the defaults are the shipped wall's. outer_radius >
+/// thickness > 0, outer_arc < 2π outer_radius.
+struct SlabShape {
+  double outer_radius = kSlabOuterRadius;
+  double thickness = kSlabThickness;
+  double length = kSlabLength;       // along x, centred on x = 0
+  double outer_arc = kSlabOuterArc;  // of the outer surface, centred on +z
+};
+
+/// The organ's ellipsoid and warp (kOrgan); the defaults are the shipped liver's. With u = x / a
+/// (a = semi_axes[0]), the warp maps (x, y, z) to (x, y (1 - narrowing u), z (1 - taper u) +
+/// lift (1 - u²)): |taper|, |narrowing| < 0.5 keep its Jacobian positive.
+struct OrganShape {
+  std::array<double, 3> semi_axes = kOrganSemiAxes;  // m, each > 0
+  double taper = 0.3;      // thickness: 1 + taper at the right lobe's end (-x), 1 - taper at +x
+  double narrowing = 0.1;  // width: 1 + narrowing at -x, 1 - narrowing at +x
+  double lift = 0.01;      // m, the middle's rise (domed top, concave underside)
+};
+
 struct MeshRequest {
   Shape shape = Shape::kBox;
   std::array<double, 3> box_size = {0.1, 0.01, 0.01};  // m, kBox only, each > 0
+  SlabShape slab;                                      // kSlab only
+  OrganShape organ;                                    // kOrgan only
   std::size_t target_elements = 1000;                  // tetrahedra wanted, > 0
 };
 
@@ -56,6 +77,8 @@ GeneratedMesh generateMesh(const MeshRequest& request);
 
 /// The organ's warp, applied to the meshed ellipsoid (m → m). Smooth, with a positive Jacobian
 /// determinant everywhere in the ellipsoid.
-Point warpOrgan(const Point& p);
+Point warpOrgan(const Point& p, const OrganShape& shape = {});
+/// The inverse of warpOrgan(): the point of the unwarped ellipsoid that goes to `q`.
+Point unwarpOrgan(const Point& q, const OrganShape& shape = {});
 
 }  // namespace haystack::tools::mesh

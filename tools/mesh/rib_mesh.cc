@@ -26,17 +26,27 @@ std::string number(double v) {
 
 }  // namespace
 
+Point ribCentre(const RibRequest& r, int k, double x) {
+  const double centre_radius = r.slab.outer_radius - r.slab.thickness / 2;
+  const double u = x / r.half_length;
+  const double theta = std::asin(r.first_y / centre_radius) + k * r.spacing / centre_radius -
+                       r.droop / centre_radius * u * u;
+  return {x, centre_radius * std::sin(theta),
+          centre_radius * std::cos(theta) - r.slab.outer_radius};
+}
+
 SurfaceMesh generateRibs(const RibRequest& r) {
-  const double outer = kSlabOuterRadius;
-  const double centre_radius = kSlabOuterRadius - kSlabThickness / 2;  // R, m
-  const double half_arc_angle = kSlabOuterArc / 2 / kSlabOuterRadius;  // the slab's ±y sides
+  const double outer = r.slab.outer_radius;
+  const double thickness = r.slab.thickness;
+  const double centre_radius = outer - thickness / 2;          // R, m
+  const double half_arc_angle = r.slab.outer_arc / 2 / outer;  // the slab's ±y sides
   require(r.count >= 1, "--count must be at least 1");
-  require(r.radius > 0 && r.radius < kSlabThickness / 2,
-          "--radius must be in (0, " + number(kSlabThickness / 2) +
-              ") m, to stay inside the wall's thickness");
+  require(r.radius > 0 && r.radius < thickness / 2, "--radius must be in (0, " +
+                                                        number(thickness / 2) +
+                                                        ") m, to stay inside the wall's thickness");
   require(r.spacing > 2 * r.radius, "--spacing must exceed the ribs' diameter");
-  require(r.half_length > 0 && r.half_length <= kSlabLength / 2,
-          "--length must be in (0, " + number(kSlabLength) + "] m (the wall's length)");
+  require(r.half_length > 0 && r.half_length <= r.slab.length / 2,
+          "--length must be in (0, " + number(r.slab.length) + "] m (the wall's length)");
   require(r.droop >= 0, "--droop must be >= 0 m");
   require(r.around >= 3 && r.step > 0, "the sections need >= 3 vertices and a step > 0");
   require(std::abs(r.first_y) < centre_radius, "--first-y is outside the wall");

@@ -4,6 +4,7 @@
 #include <stdexcept>
 #include <vector>
 
+#include "tools/mesh/mesh_generator.h"
 #include "tools/mesh/tet_mesh.h"
 
 namespace haystack::tools::mesh {
@@ -26,6 +27,8 @@ struct RibRequest {
   double droop = 0.015;       // m, how far (along the arc) a rib's ends are below its middle
   int around = 16;            // vertices around a section, >= 3
   double step = 0.01;         // m, between sections along a rib, > 0
+  SlabShape slab;             // the wall they lie in (kSlabOuterRadius etc. above stand for
+                              // its outer_radius, thickness, length and outer_arc)
 };
 
 /// A closed triangulated surface (several closed pieces), normals pointing outwards.
@@ -41,5 +44,8 @@ struct RibError : std::invalid_argument {
 /// The ribs of `request`; throws RibError when a parameter is out of range or the ribs would
 /// leave the slab (through its inner or outer surface, or its +y side).
 SurfaceMesh generateRibs(const RibRequest& request);
+
+/// The centreline of rib `k` (0 ≤ k < count) of `request` at `x` (|x| ≤ half_length), m.
+Point ribCentre(const RibRequest& request, int k, double x);
 
 }  // namespace haystack::tools::mesh
