@@ -19,5 +19,6 @@ std::unique_ptr<Command> addListCommand(CLI::App& app);
 std::unique_ptr<Command> addDescribeCommand(CLI::App& app);
 std::unique_ptr<Command> addMeshCommand(CLI::App& app);
 std::unique_ptr<Command> addBenchCommand(CLI::App& app);
+std::unique_ptr<Command> addPhantomCommand(CLI::App& app);
 
 }  // namespace haystack::tools

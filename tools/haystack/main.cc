@@ -17,6 +17,7 @@ int main(int argc, char** argv) {
   commands.push_back(haystack::tools::addDescribeCommand(app));
   commands.push_back(haystack::tools::addMeshCommand(app));
   commands.push_back(haystack::tools::addBenchCommand(app));
+  commands.push_back(haystack::tools::addPhantomCommand(app));
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
