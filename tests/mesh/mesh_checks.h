@@ -120,8 +120,10 @@ inline components::TopologyContainer& topologyOf(Scene& scene) {
 /// The checks every generated volume mesh passes: count within ±20% of `target`, no inverted or
 /// degenerate tetrahedron, quality bounds, a closed outward boundary enclosing the volume, and a
 /// surface file (if given) holding exactly that boundary.
+/// `min_radius_ratio`: the bound on the worst element (0.2 for the shipped meshes).
 inline void expectGoodMesh(const components::TopologyContainer& volume, std::size_t target,
-                           const components::TopologyContainer* surface) {
+                           const components::TopologyContainer* surface,
+                           double min_radius_ratio = 0.2) {
   const auto& p = volume.positions();
   const auto& tets = volume.tetrahedra();
   EXPECT_GE(tets.size(), 0.8 * target);
@@ -130,7 +132,7 @@ inline void expectGoodMesh(const components::TopologyContainer& volume, std::siz
   // Degenerate: a volume far under that of a regular tetrahedron of the mean size.
   const double mean_volume = q.volume / tets.size();
   EXPECT_GT(q.min_volume, 0.01 * mean_volume) << "inverted or degenerate tetrahedra";
-  EXPECT_GT(q.min_radius_ratio, 0.2);
+  EXPECT_GT(q.min_radius_ratio, min_radius_ratio);
   EXPECT_GT(q.mean_radius_ratio, 0.7);
   EXPECT_GT(q.min_dihedral_deg, 8.0);
   const auto& boundary = volume.boundaryTriangles();

@@ -1,0 +1,74 @@
+// The datasets shipped under scenes/datasets/ (`haystack phantom --seed 1`, see its README.md):
+// Table 1's tumours and situations as dataset.json records them, the mesh sizes and quality of
+// every patient, and DS1's scene loading and stepping.
+
+#include <gtest/gtest.h>
+
+#include <nlohmann/json.hpp>
+#include <string>
+
+#include "components/controller/needle_insertion_controller.h"
+#include "framework/scene_loader.h"
+#include "tests/mesh/mesh_checks.h"
+#include "tests/test_support.h"
+#include "tools/phantom/anatomy.h"
+
+namespace haystack {
+namespace {
+
+namespace phantom = tools::phantom;
+const std::string kDatasets = std::string(HAYSTACK_SCENES_DIR) + "/datasets";
+
+class ShippedDatasetsTest : public testing::DiagnosticsTest {};
+
+TEST_F(ShippedDatasetsTest, TumoursHaveTableOneSizesAndSituations) {
+  for (int k = 1; k <= 12; ++k) {
+    SCOPED_TRACE("DS" + std::to_string(k));
+    const auto j = nlohmann::json::parse(
+        testing::readFile(kDatasets + "/DS" + std::to_string(k) + "/dataset.json"));
+    const phantom::TumourSpec& spec = phantom::tableOne(k);
+    const auto& t = j["tumour"];
+    EXPECT_NEAR(t["diameter"].get<double>(), spec.diameter, 0.10 * spec.diameter);
+    EXPECT_NEAR(t["volume"].get<double>(), spec.volume, 0.10 * spec.volume);
+    const double vessel = t["vessel_distance"], skin = t["skin_distance"];
+    EXPECT_GT(vessel, 0);
+    if (spec.close_to_vessels)
+      EXPECT_LE(vessel, 0.005);
+    else
+      EXPECT_GT(vessel, 0.010);
+    if (spec.close_to_skin)
+      EXPECT_LE(skin, phantom::kCloseToSkin);
+    else
+      EXPECT_GT(skin, phantom::kFarFromSkin);
+    EXPECT_EQ(j["patient"], (k - 1) / 3 + 1);
+  }
+}
+
+TEST_F(ShippedDatasetsTest, PatientMeshesHaveThePapersSizesAndQuality) {
+  for (int p = 1; p <= 4; ++p) {
+    SCOPED_TRACE("patient " + std::to_string(p));
+    const std::string dir = kDatasets + "/patient" + std::to_string(p) + "/";
+    auto wall = loadText(testing::volumeScene("abdominal_wall.msh"), dir + "scene.scn");
+    testing::expectGoodMesh(testing::topologyOf(*wall), 25000, nullptr);
+    auto liver = loadText(testing::volumeScene("liver.msh"), dir + "scene.scn");
+    auto surface = loadText(testing::surfaceScene("liver_surface.msh"), dir + "scene.scn");
+    // The warped livers' worst element: radius ratio 0.19 (patient 1), so the bound is 0.15.
+    testing::expectGoodMesh(testing::topologyOf(*liver), 15000, &testing::topologyOf(*surface),
+                            0.15);
+    const auto j = nlohmann::json::parse(testing::readFile(dir + "patient.json"));
+    const std::size_t fixed = j["meshes"]["liver"]["fixed_nodes"];
+    EXPECT_GT(fixed, 30u);
+    EXPECT_LT(fixed, testing::topologyOf(*liver).positions().size() / 4);
+  }
+}
+
+TEST_F(ShippedDatasetsTest, DS1SceneLoadsAndSteps) {
+  auto scene = loadScene(kDatasets + "/DS1/DS1.scn", components::defaultFactory());
+  auto& controller = *scene->root().get<components::NeedleInsertionController>(Search::kDown);
+  for (int step = 0; step < 3; ++step) scene->step();
+  EXPECT_NEAR(controller.depth(), 3 * 0.01 * 0.04, 1e-9);
+  EXPECT_EQ(controller.status(), components::InsertionStatus::kInserting);
+}
+
+}  // namespace
+}  // namespace haystack
