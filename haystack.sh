@@ -2,7 +2,7 @@
 # One entry point for a fresh Debian 12 machine: installs what is missing, configures, builds,
 # then runs the requested job.
 #   ./haystack.sh test            install, build (release), run the whole test suite
-#   ./haystack.sh demo            install, build (release), run the bundled example headless
+#   ./haystack.sh demo            install, build (release), insert the needle in dataset DS1
 #   ./haystack.sh build [PRESET]  install and build only (presets: release, debug, asan)
 #   ./haystack.sh test asan       the test suite under AddressSanitizer + UBSan
 set -euo pipefail
@@ -57,8 +57,10 @@ case "$cmd" in
   demo)
     install_missing
     build "$preset"
-    "build/$preset/tools/haystack" run scenes/examples/hanging_chain.scn --steps 1000 \
-      --print-state "build/$preset/hanging_chain_state.txt"
+    # Until the planner lands: the default straight insertion of the bundled dataset DS1,
+    # timed by phase, with its outcome (punctures, tip, tumour motion).
+    "build/$preset/tools/haystack" bench insertion --scene scenes/datasets/DS1/DS1.scn \
+      --no-half-step
     ;;
   *)
     echo "usage: ./haystack.sh {test|demo|build} [release|debug|asan]" >&2

@@ -114,7 +114,7 @@ std::string scene(const Anatomy& a, const Tumour& t) {
     << "entry, the liver where the large vessels enter and at the right triangular ligament; "
     << "the tumour and the vessels follow the liver; the ribs are obstacles. -->\n"
     << "<Node name=\"root\" dt=\"0.01\" gravity=\"0 0 0\">\n"
-    << "  <FreeMotionAnimationLoop/>\n"
+    << "  <FreeMotionAnimationLoop parallelODESolving=\"true\"/>\n"
     << "  <GenericConstraintSolver name=\"constraintSolver\" maxIterations=\"1000\" "
        "tolerance=\"1e-8\"/>\n"
     << "  <Node name=\"AbdominalWall\">\n"
