@@ -198,7 +198,7 @@ NeedleInsertionConstraint::TissuePoint NeedleInsertionConstraint::locate(const V
     const auto& tet = tets[t];
     if (boxed) {
       // Only a tetrahedron whose bounding box holds p can hold it (1 nm of slack: a weight of
-      // -1e-9 is a distance of about 1e-11 m in millimetre elements): a cheap rejection.
+      // -1e-9 is a distance of about 1e-11 m in centimetre elements): a cheap rejection.
       for (int c = 0; c < 3; ++c) {
         const double lo = std::min({x[tet[0]][c], x[tet[1]][c], x[tet[2]][c], x[tet[3]][c]});
         const double hi = std::max({x[tet[0]][c], x[tet[1]][c], x[tet[2]][c], x[tet[3]][c]});
