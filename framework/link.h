@@ -98,10 +98,8 @@ class MultiLink : public BaseLink {
   std::size_t size() const { return targets_.size(); }
   bool empty() const { return targets_.empty(); }
   T* operator[](std::size_t i) const { return targets_[i]; }
-  const std::vector<T*>& targets() const { return targets_; }
   auto begin() const { return targets_.begin(); }
   auto end() const { return targets_.end(); }
-  void add(T* target) { targets_.push_back(target); }
 
  private:
   const char* expected_;

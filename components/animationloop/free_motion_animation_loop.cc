@@ -1,5 +1,6 @@
 #include "components/animationloop/free_motion_animation_loop.h"
 
+#include <algorithm>
 #include <functional>
 #include <set>
 
@@ -62,6 +63,7 @@ void FreeMotionAnimationLoop::step(Node& root, double dt) {
   TimingStats& timing = root.timing();
   root.forEachComponent([&](Component& c) { c.onBeginStep(t, dt); });
   const bool parallel = *parallel_ode_solving_;
+  last_parallel_tasks_ = 0;
   {
     ScopedTiming s(timing, "free motion");
     const std::vector<BaseOdeSolver*> solvers =
@@ -70,6 +72,7 @@ void FreeMotionAnimationLoop::step(Node& root, double dt) {
       std::vector<std::function<void()>> tasks;
       for (auto* solver : solvers) tasks.emplace_back([solver, dt] { solver->solve(dt); });
       runTasks(tasks, true);
+      last_parallel_tasks_ = std::max(last_parallel_tasks_, static_cast<int>(tasks.size()));
     } else {
       DefaultAnimationLoop::integrateActive(root, dt);
     }
@@ -107,36 +110,39 @@ void FreeMotionAnimationLoop::step(Node& root, double dt) {
     // Each object adds its H A⁻¹ Hᵀ to W and its rows' motion to `moved`: side by side, each into
     // a zero matrix or vector of its own, then summed in the objects' order (each entry gets
     // the same additions in the same order as one after the other).
-    std::vector<Eigen::MatrixXd> w_parts(parallel ? responders.size() : 0);
-    std::vector<Eigen::VectorXd> moved_parts(w_parts.size());
-    auto correct = [&](const Eigen::VectorXd& forces, Eigen::VectorXd& moved) {
+    w_parts_.resize(responders.size());
+    moved_parts_.resize(responders.size());
+    // Calls add(k, target) for every responding object k: into `total` one after the other, or
+    // side by side into parts[k] (zeroed by `zero`) then summed into `total` in order.
+    auto perObject = [&](auto& parts, auto& total, auto zero, auto add) {
       if (!parallel) {
-        for (auto& [correction, h] : responders) correction->applyCorrection(h, forces, moved);
+        for (std::size_t k = 0; k < responders.size(); ++k) add(k, total);
         return;
       }
       std::vector<std::function<void()>> tasks;
       for (std::size_t k = 0; k < responders.size(); ++k)
         tasks.emplace_back([&, k] {
-          moved_parts[k].setZero(rows);
-          responders[k].first->applyCorrection(responders[k].second, forces, moved_parts[k]);
+          zero(parts[k]);
+          add(k, parts[k]);
         });
       runTasks(tasks, true);
-      for (const auto& part : moved_parts) moved += part;
+      last_parallel_tasks_ = std::max(last_parallel_tasks_, static_cast<int>(tasks.size()));
+      for (const auto& part : parts) total += part;
+    };
+    auto correct = [&](const Eigen::VectorXd& forces, Eigen::VectorXd& moved) {
+      perObject(
+          moved_parts_, moved, [&](Eigen::VectorXd& v) { v.setZero(rows); },
+          [&](std::size_t k, Eigen::VectorXd& out) {
+            responders[k].first->applyCorrection(responders[k].second, forces, out);
+          });
     };
     {
       ScopedTiming s(timing, "constraints: compliance W");
-      if (parallel) {
-        std::vector<std::function<void()>> tasks;
-        for (std::size_t k = 0; k < responders.size(); ++k)
-          tasks.emplace_back([&, k] {
-            w_parts[k].setZero(rows, rows);
-            responders[k].first->addCompliance(responders[k].second, w_parts[k]);
+      perObject(
+          w_parts_, w_, [&](Eigen::MatrixXd& m) { m.setZero(rows, rows); },
+          [&](std::size_t k, Eigen::MatrixXd& out) {
+            responders[k].first->addCompliance(responders[k].second, out);
           });
-        runTasks(tasks, true);
-        for (const auto& part : w_parts) w_ += part;
-      } else {
-        for (auto& [correction, h] : responders) correction->addCompliance(h, w_);
-      }
     }
     lambda_ = set_.initialGuess();
     bool solved = false;

@@ -41,6 +41,8 @@ class FreeMotionAnimationLoop : public BaseAnimationLoop {
   const Eigen::VectorXd& lastLambda() const { return lambda_; }
   /// Refinement passes made in the last step.
   int lastRefinements() const { return last_refinements_; }
+  /// The most tasks run side by side in the last step (parallelODESolving), 0 if none.
+  int lastParallelTasks() const { return last_parallel_tasks_; }
 
  private:
   Data<int> refinements_;
@@ -48,9 +50,14 @@ class FreeMotionAnimationLoop : public BaseAnimationLoop {
   Data<bool> parallel_ode_solving_;
   Link<BaseConstraintSolver> constraint_solver_;
   int last_refinements_ = 0;
+  int last_parallel_tasks_ = 0;
   ConstraintSet set_;
   Eigen::MatrixXd w_;
   Eigen::VectorXd lambda_;
+  // parallelODESolving: each responding object's share of W and of the rows' motion (kept
+  // between steps so that their storage is reused).
+  std::vector<Eigen::MatrixXd> w_parts_;
+  std::vector<Eigen::VectorXd> moved_parts_;
 };
 
 }  // namespace haystack::components

@@ -119,13 +119,6 @@ const char* jointTypeName(int type) {
   return "of unknown type";
 }
 
-std::string number(double v) {
-  std::ostringstream out;
-  out.precision(12);
-  out << v;
-  return out.str();
-}
-
 }  // namespace
 
 Pose GuideJoint::transform(double q) const {
@@ -255,8 +248,8 @@ GuideReadStatus readNeedleGuideModel(const std::string& path, const std::string&
   if (!(out.radius > 0 && std::isfinite(out.radius) && out.length > 0 &&
         std::isfinite(out.length))) {
     error = out.where(out.cylinder_line) + ": the cylinder of link '" + needle_link +
-            "' has radius " + number(out.radius) + " m and length " + number(out.length) +
-            " m: both must be positive";
+            "' has radius " + guideNumberText(out.radius) + " m and length " +
+            guideNumberText(out.length) + " m: both must be positive";
     return GuideReadStatus::kBadNeedleLink;
   }
 
@@ -305,8 +298,8 @@ GuideReadStatus readNeedleGuideModel(const std::string& path, const std::string&
       joint.lower = j.limits->lower;
       joint.upper = j.limits->upper;
       if (!(joint.lower <= joint.upper)) {
-        error = at + " has its lower limit " + number(joint.lower) + " above its upper limit " +
-                number(joint.upper);
+        error = at + " has its lower limit " + guideNumberText(joint.lower) +
+                " above its upper limit " + guideNumberText(joint.upper);
         return GuideReadStatus::kBadFile;
       }
     }
@@ -315,6 +308,13 @@ GuideReadStatus readNeedleGuideModel(const std::string& path, const std::string&
   std::reverse(out.chain.begin(), out.chain.end());
   out.root_link = model->getRoot() ? model->getRoot()->name : std::string();
   return GuideReadStatus::kOk;
+}
+
+std::string guideNumberText(double v) {
+  std::ostringstream out;
+  out.precision(12);
+  out << v;
+  return out.str();
 }
 
 }  // namespace haystack::components

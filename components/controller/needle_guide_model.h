@@ -66,6 +66,9 @@ enum class GuideReadStatus { kOk, kBadFile, kBadNeedleLink };
 /// `guide.urdf:12: not a valid URDF: joint limit: no velocity; ...`. Every error urdfdom reports
 /// while parsing is a failure, even where urdfdom carries on (it drops a <collision> whose
 /// numbers it cannot read). Thread-safe: urdfdom's console output is captured under a lock.
+/// A number in the guide's messages (12 significant digits).
+std::string guideNumberText(double v);
+
 GuideReadStatus readNeedleGuideModel(const std::string& path, const std::string& needle_link,
                                      NeedleGuideModel& out, std::string& error);
 

@@ -22,6 +22,18 @@ const char* insertionStatusName(InsertionStatus status) {
   return "?";
 }
 
+namespace {
+
+/// The first point index of `triangles` that is not below `points`, if any.
+std::optional<Index> pointOutOfRange(const std::vector<Triangle>& triangles, std::size_t points) {
+  for (const auto& t : triangles)
+    for (Index v : t)
+      if (v >= points) return v;
+  return std::nullopt;
+}
+
+}  // namespace
+
 NeedleInsertionController::NeedleInsertionController()
     : needle_(this, "needle", "MechanicalObject<Rigid3d>",
               "the needle's frames (default: the node's); the last one is the tip"),
@@ -62,7 +74,7 @@ void NeedleInsertionController::init() {
     axis = x[next].center - x[*index_].center;
     if (next < *index_) axis = -axis;
   }
-  if (axis.norm() == 0) {
+  if (!(axis.norm() > 0) || !axis.allFinite()) {
     error(direction_, "the direction of travel is zero");
     return;
   }
@@ -80,14 +92,11 @@ void NeedleInsertionController::bwdInit() {
           "attribute 'target': the target needs a closed triangulated surface in its node (a "
           "MeshTopology "
           "with triangles)");
-    else
-      for (const auto& t : target_topology_->triangles())
-        for (Index v : t)
-          if (v >= target_->size()) {
-            error("attribute 'target': the target's triangles refer to point " + std::to_string(v) +
-                  " of " + std::to_string(target_->size()));
-            return;
-          }
+    else if (const auto v = pointOutOfRange(target_topology_->triangles(), target_->size())) {
+      error("attribute 'target': the target's triangles refer to point " + std::to_string(*v) +
+            " of " + std::to_string(target_->size()));
+      return;
+    }
   }
   // The obstacles' surfaces, each from the topology in its node.
   obstacle_grids_.clear();
@@ -99,16 +108,13 @@ void NeedleInsertionController::bwdInit() {
                             "MeshTopology or TriangleSetTopologyContainer with triangles)");
       continue;
     }
-    bool valid = true;
-    for (const auto& t : topology->triangles())
-      for (Index v : t)
-        if (valid && v >= state->size()) {
-          error(obstacles_, "the triangles of " + topology->path() + " refer to point " +
-                                std::to_string(v) + " of " + std::to_string(state->size()) +
-                                " in " + state->path());
-          valid = false;
-        }
-    if (valid) obstacle_grids_.push_back({state, topology, {}, {}});
+    if (const auto v = pointOutOfRange(topology->triangles(), state->size())) {
+      error(obstacles_, "the triangles of " + topology->path() + " refer to point " +
+                            std::to_string(*v) + " of " + std::to_string(state->size()) + " in " +
+                            state->path());
+      continue;
+    }
+    obstacle_grids_.push_back({state, topology, {}, {}});
   }
 }
 
@@ -161,7 +167,8 @@ std::optional<ObstacleHit> NeedleInsertionController::findObstacleHit() {
   const double margin = *obstacle_margin_;
   const double reach = margin + kTouchTolerance;
   // Arc length along the axis from the tip (the last frame) back to each frame.
-  std::vector<double> from_tip(frames.size(), 0.0);
+  std::vector<double>& from_tip = from_tip_;
+  from_tip.assign(frames.size(), 0.0);
   for (std::size_t i = frames.size() - 1; i-- > 0;)
     from_tip[i] = from_tip[i + 1] + (frames[i + 1].center - frames[i].center).norm();
   std::optional<ObstacleHit> best;

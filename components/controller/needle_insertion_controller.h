@@ -98,6 +98,7 @@ class NeedleInsertionController : public Component {
   Data<double> obstacle_margin_;
   std::vector<Obstacle> obstacle_grids_;  // derived from the obstacles in bwdInit()
   std::vector<Index> candidates_;         // scratch: triangles near one segment
+  std::vector<double> from_tip_;          // scratch: m, arc length from the tip to each frame
   Vec3 start_ = Vec3::Zero();
   Vec3 axis_ = Vec3::UnitX();
   double depth_ = 0;  // m

@@ -126,9 +126,6 @@ void TriangleGrid::build(const std::vector<Vec3>& points, const std::vector<Tria
   }
   for (int k = 0; k < 3; ++k) cell_size_[k] = extent[k] > 0 ? extent[k] / dims_[k] : 1.0;
   const std::size_t cells = std::size_t(dims_[0]) * dims_[1] * dims_[2];
-  auto cellIndex = [&](int i, int j, int k) {
-    return (std::size_t(k) * dims_[1] + std::size_t(j)) * dims_[0] + std::size_t(i);
-  };
   // Two passes: count per cell, then fill (compressed rows).
   std::vector<Index> count(cells + 1, 0);
   for (int pass = 0; pass < 2; ++pass) {
@@ -154,6 +151,10 @@ void TriangleGrid::build(const std::vector<Vec3>& points, const std::vector<Tria
   }
 }
 
+std::size_t TriangleGrid::cellIndex(int i, int j, int k) const {
+  return (std::size_t(k) * dims_[1] + std::size_t(j)) * dims_[0] + std::size_t(i);
+}
+
 std::array<int, 3> TriangleGrid::cellOf(const Vec3& x) const {
   std::array<int, 3> cell;
   for (int k = 0; k < 3; ++k) {
@@ -175,7 +176,7 @@ void TriangleGrid::candidates(const Vec3& lo, const Vec3& hi, std::vector<Index>
   for (int k = a[2]; k <= b[2]; ++k)
     for (int j = a[1]; j <= b[1]; ++j)
       for (int i = a[0]; i <= b[0]; ++i) {
-        const std::size_t c = (std::size_t(k) * dims_[1] + std::size_t(j)) * dims_[0] + i;
+        const std::size_t c = cellIndex(i, j, k);
         for (Index n = cell_start_[c]; n < cell_start_[c + 1]; ++n) {
           const Index t = cell_triangles_[n];
           if (seen_[t] == query_) continue;

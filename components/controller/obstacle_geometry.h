@@ -58,6 +58,8 @@ class TriangleGrid {
 
  private:
   std::array<int, 3> cellOf(const Vec3& x) const;
+  /// The index of cell (i, j, k) in cell_start_.
+  std::size_t cellIndex(int i, int j, int k) const;
 
   Eigen::AlignedBox3d bounds_;
   std::vector<Eigen::AlignedBox3d> boxes_;  // per triangle

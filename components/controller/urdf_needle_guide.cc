@@ -4,7 +4,6 @@
 #include <cmath>
 #include <filesystem>
 #include <limits>
-#include <sstream>
 #include <system_error>
 
 #include "components/forcefield/beam_fem_force_field.h"
@@ -19,13 +18,6 @@ namespace {
 std::optional<std::string> atLeastTwoFrames(const Index& n) {
   if (n < 2) return std::string("expected at least 2 frames (a base and a tip)");
   return std::nullopt;
-}
-
-std::string number(double v) {
-  std::ostringstream out;
-  out.precision(12);
-  out << v;
-  return out.str();
 }
 
 std::string joinNames(const std::vector<const GuideJoint*>& joints) {
@@ -228,12 +220,13 @@ bool URDFNeedleGuide::resolveJointValues(std::vector<double>& q) {
   }
   for (std::size_t i = 0; i < movable.size(); ++i) {
     const GuideJoint& j = *movable[i];
-    const std::string limits = "[" + number(j.lower) + ", " + number(j.upper) + "] " + j.unit() +
-                               " (" + model.where(j.line) + ")";
+    const std::string limits = "[" + guideNumberText(j.lower) + ", " + guideNumberText(j.upper) +
+                               "] " + j.unit() + " (" + model.where(j.line) + ")";
     if (given[i] && !std::isfinite(q[i])) {
-      error(joint_values_, "joint '" + j.name + "': expected a finite value, got " + number(q[i]));
+      error(joint_values_,
+            "joint '" + j.name + "': expected a finite value, got " + guideNumberText(q[i]));
     } else if (given[i] && !(j.lower <= q[i] && q[i] <= j.upper)) {
-      error(joint_values_, "joint '" + j.name + "' = " + number(q[i]) + " " + j.unit() +
+      error(joint_values_, "joint '" + j.name + "' = " + guideNumberText(q[i]) + " " + j.unit() +
                                " is outside its limits " + limits);
     } else if (!given[i] && !(j.lower <= 0 && 0 <= j.upper)) {
       error(joint_names_, "joint '" + j.name + "' is not given a value and its limits " + limits +
@@ -276,10 +269,11 @@ void URDFNeedleGuide::checkScene() {
     const auto* radius = dynamic_cast<const Data<double>*>(beam->findField("radius"));
     if (!radius || radius->parent() == &radius_) continue;
     if (std::abs(**radius - model_->radius) > 1e-12 * model_->radius)
-      error("the needle's radius differs: " + number(**radius) + " m in BeamFEMForceField " +
-            beam->path() + ", " + number(model_->radius) + " m in the cylinder of link '" +
-            model_->needle_link + "' (" + model_->where(model_->cylinder_line) +
-            "); write radius=\"" + (beam->node() == node() ? "@" + name() : "@" + path()) +
+      error("the needle's radius differs: " + guideNumberText(**radius) +
+            " m in BeamFEMForceField " + beam->path() + ", " + guideNumberText(model_->radius) +
+            " m in the cylinder of link '" + model_->needle_link + "' (" +
+            model_->where(model_->cylinder_line) + "); write radius=\"" +
+            (beam->node() == node() ? "@" + name() : "@" + path()) +
             ".radius\" on the force field");
   }
 }

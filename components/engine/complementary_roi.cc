@@ -7,9 +7,10 @@
 namespace haystack::components {
 
 ComplementaryROI::ComplementaryROI()
-    : position_(this, "position", {}, "m",
-                "the points (n x 3), world frame; default: those of this node's MechanicalObject at "
-                "init"),
+    : position_(
+          this, "position", {}, "m",
+          "the points (n x 3), world frame; default: those of this node's MechanicalObject at "
+          "init"),
       nb_set_(this, "nbSet", 0, "", "number of index sets used (setS1 .. setS<nbSet>), 0 to 8",
               check::nonNegativeInteger),
       indices_(this, "indices", {}, "",
@@ -18,8 +19,8 @@ ComplementaryROI::ComplementaryROI()
   for (int i = 1; i <= kMaxSets; ++i)
     sets_.push_back(std::make_unique<Data<std::vector<Index>>>(
         this, "setS" + std::to_string(i), std::vector<Index>{}, "",
-        "index set " + std::to_string(i) + " (points to leave out), used when nbSet >= " +
-            std::to_string(i)));
+        "index set " + std::to_string(i) +
+            " (points to leave out), used when nbSet >= " + std::to_string(i)));
 }
 
 void ComplementaryROI::init() {

@@ -44,9 +44,12 @@ Vec12 blockApply(const Mat3& r, const Vec12& v) {
 
 }  // namespace
 
+LameCoefficients lameCoefficients(double e, double nu) {
+  return {e * nu / ((1 + nu) * (1 - 2 * nu)), e / (2 * (1 + nu))};
+}
+
 Eigen::Matrix<double, 6, 6> isotropicElasticity(double e, double nu) {
-  const double lambda = e * nu / ((1 + nu) * (1 - 2 * nu));
-  const double mu = e / (2 * (1 + nu));
+  const auto [lambda, mu] = lameCoefficients(e, nu);
   Eigen::Matrix<double, 6, 6> d = Eigen::Matrix<double, 6, 6>::Zero();
   d.topLeftCorner<3, 3>().setConstant(lambda);
   d.topLeftCorner<3, 3>().diagonal().array() += 2 * mu;
@@ -132,8 +135,9 @@ void TetrahedronFEMForceField::init() {
     e.k0 = std::abs(volume) * b.transpose() * isotropicElasticity(e_t, *poisson_ratio_) * b;
     e.gradients = g;
     e.volume = std::abs(volume);
-    e.lambda = e_t * *poisson_ratio_ / ((1 + *poisson_ratio_) * (1 - 2 * *poisson_ratio_));
-    e.mu = e_t / (2 * (1 + *poisson_ratio_));
+    const LameCoefficients lame = lameCoefficients(e_t, *poisson_ratio_);
+    e.lambda = lame.lambda;
+    e.mu = lame.mu;
     elements_.push_back(e);
   }
   reset();

@@ -53,6 +53,12 @@ namespace haystack::components {
 /// Isotropic linear elasticity matrix D (6x6) for strains (xx, yy, zz, xy, yz, zx) with
 /// engineering shears, Pa.
 Eigen::Matrix<double, 6, 6> isotropicElasticity(double young_modulus, double poisson_ratio);
+/// Lamé's coefficients λ and μ (Pa) of an isotropic material: E ν / ((1 + ν)(1 − 2ν)) and
+/// E / (2 (1 + ν)).
+struct LameCoefficients {
+  double lambda, mu;
+};
+LameCoefficients lameCoefficients(double young_modulus, double poisson_ratio);
 
 /// Linear tetrahedra (P1) with linear or corotational elasticity (SOFA's
 /// TetrahedronFEMForceField; paper Eq. 7): per element f = −R K0 (Rᵀ x − X), with K0 = V Bᵀ D B

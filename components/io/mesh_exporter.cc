@@ -34,8 +34,7 @@ void MeshExporter::reset() {
 
 void MeshExporter::onBeginStep(double time, double) {
   // The initial state, as file 0, before the first step.
-  if (steps_ == 0 && written_ == 0 && *export_at_begin_ && mstate_ && !filename_->empty())
-    write(0, time);
+  if (steps_ == 0 && *export_at_begin_ && mstate_ && !filename_->empty()) write(0, time);
 }
 
 void MeshExporter::onEndStep(double time, double) {

@@ -12,8 +12,9 @@ PCGLinearSolver::PCGLinearSolver()
                   check::positiveInteger),
       tolerance_(this, "tolerance", 1e-5, "1", "stop when |r|/|b| falls to this",
                  check::nonNegativeNumber),
-      absolute_tolerance_(this, "absoluteTolerance", 0.0, "units of b",
-                          "also stop when |r| falls to this (a right-hand side made of rounding "
+      absolute_tolerance_(this, "absoluteTolerance", 0.0, "N s",
+                          "also stop when |r| falls to this (the right-hand side's unit: N s for "
+                          "EulerImplicitSolver's h f; a right-hand side made of rounding "
                           "errors, e.g. a body at rest, costs no iteration); 0: off",
                           check::nonNegativeNumber),
       use_preconditioner_(this, "use_precond", true, "", "apply the preconditioner"),

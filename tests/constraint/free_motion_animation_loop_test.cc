@@ -224,6 +224,7 @@ TEST_F(FreeMotionTest, ParallelObjectsGiveTheSequentialRunBitForBit) {
     EXPECT_EQ(state(*parallel, "/Tissue/dofs"), state(*sequential, "/Tissue/dofs"))
         << "after " << 10 * (block + 1) << " steps";
     EXPECT_EQ(state(*parallel, "/Needle/frames"), state(*sequential, "/Needle/frames"));
+    EXPECT_EQ(loop->lastParallelTasks(), 2) << "the needle and the tissue side by side";
   }
   const auto phases = parallel->timing().entries();
   EXPECT_GT(phases.at("constraint correction: motion").calls, 0) << "the objects were corrected";

@@ -1,6 +1,6 @@
-// BoxROI, SphereROI and ComplementaryROI: which points are selected (boundaries included), several regions, the
-// tetrahedra inside, a FixedConstraint linked to the indices, an edit of the box applied by
-// Scene::reinit(), and the errors for bad regions.
+// BoxROI, SphereROI and ComplementaryROI: which points are selected (boundaries included), several
+// regions, the tetrahedra inside, a FixedConstraint linked to the indices, an edit of the box
+// applied by Scene::reinit(), and the errors for bad regions.
 
 #include <gtest/gtest.h>
 
@@ -183,8 +183,8 @@ TEST_F(RoiTest, BadRegionsAreErrors) {
 }
 
 TEST_F(RoiTest, ComplementaryKeepsThePointsInNoSet) {
-  // Six points on a line; the sphere takes 0..2 (within 2.5 of the origin, boundary included at
-  // 2), a second set takes 4; the complement is 3 and 5, and fixes them.
+  // Six points on a line; the sphere takes 0..2 (within 2 of the origin, boundary included), a
+  // second set takes 4; the complement is 3 and 5, and fixes them.
   auto scene = loadText(R"(<Node name="root">
   <MechanicalObject name="dofs" position="0 0 0  1 0 0  2 0 0  3 0 0  4 0 0  5 0 0"/>
   <SphereROI name="near" centers="0 0 0" radii="2"/>
