@@ -5,11 +5,18 @@ find_library(GMSH_LIBRARY gmsh REQUIRED)
 add_library(haystack_mesh STATIC
   mesh/mesh_generator.cc
   mesh/rib_mesh.cc
+  mesh/surface_mesh.cc
   mesh/tet_mesh.cc
 )
 haystack_target_defaults(haystack_mesh)
 target_include_directories(haystack_mesh SYSTEM PRIVATE ${GMSH_INCLUDE_DIR})
 target_link_libraries(haystack_mesh PRIVATE ${GMSH_LIBRARY} Eigen3::Eigen)
+
+# The XML of needle-insertion scenes (`haystack phantom`, `haystack scene build`).
+add_library(haystack_scene_writer STATIC
+  scene/insertion_scene.cc
+)
+haystack_target_defaults(haystack_scene_writer)
 
 # Patient-like anatomies and the paper's datasets (`haystack phantom`).
 add_library(haystack_phantom STATIC
@@ -17,7 +24,7 @@ add_library(haystack_phantom STATIC
   phantom/phantom_writer.cc
 )
 haystack_target_defaults(haystack_phantom)
-target_link_libraries(haystack_phantom PUBLIC haystack_mesh PRIVATE Eigen3::Eigen)
+target_link_libraries(haystack_phantom PUBLIC haystack_mesh PRIVATE haystack_scene_writer Eigen3::Eigen)
 
 add_executable(haystack
   haystack/main.cc

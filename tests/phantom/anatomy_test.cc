@@ -16,7 +16,9 @@ namespace {
 namespace phantom = tools::phantom;
 using tools::mesh::Point;
 
-double enclosedVolume(const tools::mesh::SurfaceMesh& m) {
+// Written out here, not the library's mesh::enclosedVolume(): tumourSurface() is scaled by that
+// one.
+double volumeByDivergence(const tools::mesh::SurfaceMesh& m) {
   double v = 0;
   for (const auto& t : m.triangles) {
     const Point &a = m.points[t[0]], &b = m.points[t[1]], &c = m.points[t[2]];
@@ -46,7 +48,7 @@ TEST_P(AnatomyTest, TumoursMatchTableOneInSizeAndSituation) {
     const auto surface = phantom::tumourSurface(t);
     EXPECT_EQ(surface.triangles.size(), 1280u);
     // Closed and outward (positive volume), within 10% of Table 1.
-    const double volume = enclosedVolume(surface);
+    const double volume = volumeByDivergence(surface);
     EXPECT_NEAR(volume, t.spec.volume, 0.10 * t.spec.volume);
     EXPECT_NEAR(diameter(surface), t.spec.diameter, 0.10 * t.spec.diameter);
     // The situations, measured independently on the written surface's points.
@@ -81,7 +83,7 @@ TEST_P(AnatomyTest, VesselsLieInsideTheLiverAndTheLiverBelowTheWall) {
   ASSERT_EQ(a.vessels.size(), 3u);
   for (const auto& tree : a.vessels) {
     const auto surface = phantom::vesselSurface(tree);
-    EXPECT_GT(enclosedVolume(surface), 0) << tree.name;
+    EXPECT_GT(volumeByDivergence(surface), 0) << tree.name;
     for (const Point& p : surface.points) EXPECT_LT(a.liver.implicit(p), 1.0) << tree.name;
   }
   // The liver's top stays below the wall's inner surface (skin distance > thickness).

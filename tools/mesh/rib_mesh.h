@@ -5,6 +5,7 @@
 #include <vector>
 
 #include "tools/mesh/mesh_generator.h"
+#include "tools/mesh/surface_mesh.h"
 #include "tools/mesh/tet_mesh.h"
 
 namespace haystack::tools::mesh {
@@ -29,12 +30,6 @@ struct RibRequest {
   double step = 0.01;         // m, between sections along a rib, > 0
   SlabShape slab;             // the wall they lie in (kSlabOuterRadius etc. above stand for
                               // its outer_radius, thickness, length and outer_arc)
-};
-
-/// A closed triangulated surface (several closed pieces), normals pointing outwards.
-struct SurfaceMesh {
-  std::vector<Point> points;  // (n x 3), metres
-  std::vector<Tri> triangles;
 };
 
 struct RibError : std::invalid_argument {

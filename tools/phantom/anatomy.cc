@@ -5,7 +5,6 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
-#include <map>
 #include <numbers>
 #include <utility>
 
@@ -134,48 +133,6 @@ std::array<Vec, 3> randomAxes(Random& random) {
   return {r.col(0), r.col(1), r.col(2)};
 }
 
-/// Unit icosphere subdivided `levels` times, triangles outwards.
-mesh::SurfaceMesh icosphere(int levels) {
-  const double t = (1 + std::sqrt(5.0)) / 2;
-  std::vector<Vec> p = {{-1, t, 0},  {1, t, 0},  {-1, -t, 0}, {1, -t, 0}, {0, -1, t},  {0, 1, t},
-                        {0, -1, -t}, {0, 1, -t}, {t, 0, -1},  {t, 0, 1},  {-t, 0, -1}, {-t, 0, 1}};
-  for (Vec& v : p) v.normalize();
-  std::vector<mesh::Tri> tris = {{0, 11, 5}, {0, 5, 1},  {0, 1, 7},   {0, 7, 10}, {0, 10, 11},
-                                 {1, 5, 9},  {5, 11, 4}, {11, 10, 2}, {10, 7, 6}, {7, 1, 8},
-                                 {3, 9, 4},  {3, 4, 2},  {3, 2, 6},   {3, 6, 8},  {3, 8, 9},
-                                 {4, 9, 5},  {2, 4, 11}, {6, 2, 10},  {8, 6, 7},  {9, 8, 1}};
-  for (int level = 0; level < levels; ++level) {
-    std::map<std::pair<std::size_t, std::size_t>, std::size_t> middle;
-    auto mid = [&](std::size_t a, std::size_t b) {
-      const auto key = std::minmax(a, b);
-      auto [it, added] = middle.emplace(key, p.size());
-      if (added) p.push_back((p[a] + p[b]).normalized());
-      return it->second;
-    };
-    std::vector<mesh::Tri> next;
-    for (const auto& f : tris) {
-      const std::size_t a = mid(f[0], f[1]), b = mid(f[1], f[2]), c = mid(f[2], f[0]);
-      next.insert(next.end(), {{f[0], a, c}, {f[1], b, a}, {f[2], c, b}, {a, b, c}});
-    }
-    tris = std::move(next);
-  }
-  mesh::SurfaceMesh out;
-  for (const Vec& v : p) out.points.push_back(point(v));
-  for (auto f : tris) {
-    const Vec n = (p[f[1]] - p[f[0]]).cross(p[f[2]] - p[f[0]]);
-    if (n.dot(p[f[0]] + p[f[1]] + p[f[2]]) < 0) std::swap(f[1], f[2]);
-    out.triangles.push_back(f);
-  }
-  return out;
-}
-
-double enclosedVolume(const mesh::SurfaceMesh& m) {
-  double v = 0;
-  for (const auto& t : m.triangles)
-    v += vec(m.points[t[0]]).dot(vec(m.points[t[1]]).cross(vec(m.points[t[2]]))) / 6;
-  return v;
-}
-
 /// The tumour's surface points: the unit points `unit` on its ellipsoid, scaled by `scale`.
 std::vector<Vec> onTumour(const Tumour& t, const std::vector<Point>& unit, double scale = 1) {
   std::vector<Vec> out;
@@ -244,7 +201,7 @@ double skinDistance(const mesh::SlabShape& wall, const Point& p) {
 }
 
 mesh::SurfaceMesh tumourSurface(const Tumour& tumour, int levels) {
-  mesh::SurfaceMesh unit = icosphere(levels);
+  mesh::SurfaceMesh unit = mesh::icosphere(levels);
   mesh::SurfaceMesh out = unit;
   auto place = [&](double scale) {
     const auto p = onTumour(tumour, unit.points, scale);
@@ -252,7 +209,7 @@ mesh::SurfaceMesh tumourSurface(const Tumour& tumour, int levels) {
   };
   place(1);
   // Centred volumes scale as the cube of the radii.
-  place(std::cbrt(tumour.spec.volume / enclosedVolume(out)));
+  place(std::cbrt(tumour.spec.volume / mesh::enclosedVolume(out)));
   return out;
 }
 
@@ -417,7 +374,7 @@ Anatomy makeAnatomy(std::uint32_t seed, int patient) {
                      {lo[0] + 0.02, hi[1] + 0.01, hi[2] + 0.01}});
 
   // Tumours: rejection sampling, each constraint checked on 162 points of the surface.
-  const std::vector<Point> probe = icosphere(2).points;
+  const std::vector<Point> probe = mesh::icosphere(2).points;
   std::vector<std::pair<const VesselBranch*, std::size_t>> segments;
   for (const VesselTree& t : a.vessels)
     for (const VesselBranch& b : t.branches)

@@ -13,6 +13,7 @@
 
 #include "tools/mesh/mesh_generator.h"
 #include "tools/mesh/tet_mesh.h"
+#include "tools/scene/insertion_scene.h"
 
 namespace haystack::tools::phantom {
 
@@ -26,8 +27,6 @@ std::string format(const char* pattern, double v) {
   std::snprintf(text, sizeof text, pattern, v);
   return text;
 }
-std::string num(double v) { return format("%.9g", v); }
-std::string triple(const Point& p) { return num(p[0]) + " " + num(p[1]) + " " + num(p[2]); }
 json jpoint(const Point& p) { return json::array({p[0], p[1], p[2]}); }
 
 void writeText(const fs::path& path, const std::string& text) {
@@ -73,134 +72,38 @@ json meshVolume(const std::string& name, const mesh::MeshRequest& request, mesh:
           {"volume_m3", q.volume}};
 }
 
-/// The needle's 21 frames, base first, the tip 5 mm outside the skin, x axes along `d`.
-std::string needleFrames(const Tumour& t) {
-  const double w = 1 + t.direction[0];  // quaternion turning +x onto d: (1 + x·d, x × d)
-  double q[4] = {0, -t.direction[2], t.direction[1], w};
-  const double n = std::sqrt(q[0] * q[0] + q[1] * q[1] + q[2] * q[2] + q[3] * q[3]);
-  std::string out;
-  for (int i = 0; i <= 20; ++i) {
-    const double back = 0.005 + 0.0085 * (20 - i);
-    Point p;
-    for (int k = 0; k < 3; ++k) p[k] = t.entry[k] - back * t.direction[k];
-    if (i) out += " ";
-    out += triple(p) + " " + num(q[0] / n) + " " + num(q[1] / n) + " " + num(q[2] / n) + " " +
-           num(q[3] / n);
-  }
-  return out;
-}
-
-std::string scene(const Anatomy& a, const Tumour& t) {
+/// The dataset's scene: the insertion scene on this anatomy, the needle along the default
+/// straight approach.
+std::string datasetScene(const Anatomy& a, const Tumour& t) {
   const std::string patient = "../patient" + std::to_string(a.patient) + "/";
-  std::string boxes;
-  for (const FixedRegion& r : a.fixed)
-    boxes += (boxes.empty() ? "" : "\n                            ") + triple(r.min) + "  " +
-             triple(r.max);
-  std::string lines;
-  for (int i = 0; i < 20; ++i)
-    lines += (i ? " " : "") + std::to_string(i) + " " + std::to_string(i + 1);
-  const double max_depth = std::min(0.16, t.depth + t.radii[0] + 0.02);
-  std::ostringstream s;
-  s << "<?xml version=\"1.0\"?>\n"
-    << "<!-- DS" << t.dataset << " (made by `haystack phantom --seed " << a.seed << "`): patient "
-    << a.patient << ", tumour " << (t.dataset - 1) % 3 + 1 << " of Table 1 (diameter "
-    << format("%.0f", t.spec.diameter * 1e3) << " mm, volume "
-    << format("%.0f", t.spec.volume * 1e9) << " mm3, "
-    << (t.spec.close_to_vessels ? "close to" : "away from") << " vessels, "
-    << (t.spec.close_to_skin ? "close to" : "away from") << " the skin; dataset.json has the "
-    << "figures). The scene of scenes/insertion/needle_wall_liver.scn on this anatomy: the "
-    << "needle enters the skin above the tumour along the skin's normal (a default straight "
-    << "approach, for the planner to improve); the wall is fixed farther than 10 cm from the "
-    << "entry, the liver where the large vessels enter and at the right triangular ligament; "
-    << "the tumour and the vessels follow the liver; the ribs are obstacles. -->\n"
-    << "<Node name=\"root\" dt=\"0.01\" gravity=\"0 0 0\">\n"
-    << "  <FreeMotionAnimationLoop parallelODESolving=\"true\"/>\n"
-    << "  <GenericConstraintSolver name=\"constraintSolver\" maxIterations=\"1000\" "
-       "tolerance=\"1e-8\"/>\n"
-    << "  <Node name=\"AbdominalWall\">\n"
-    << "    <EulerImplicitSolver name=\"odeSolver\" rayleighMass=\"0.1\"/>\n"
-    << "    <PCGLinearSolver name=\"linearSolver\" iterations=\"100\" tolerance=\"1e-6\" "
-       "update_step=\"1000000\"\n"
-    << "                     absoluteTolerance=\"1e-12\" preconditioner=\"@ldl\"/>\n"
-    << "    <SparseLDLSolver name=\"ldl\"/>\n"
-    << "    <MeshGmshLoader name=\"loader\" filename=\"" << patient << "abdominal_wall.msh\"/>\n"
-    << "    <TetrahedronSetTopologyContainer name=\"topology\" src=\"@loader\"/>\n"
-    << "    <MechanicalObject name=\"dofs\" template=\"Vec3d\" src=\"@loader\"/>\n"
-    << "    <MeshMatrixMass name=\"mass\" massDensity=\"1000\" lumping=\"true\"/>\n"
-    << "    <TetrahedronFEMForceField name=\"FEM\" method=\"small\" youngModulus=\"5000\" "
-       "poissonRatio=\"0.45\"/>\n"
-    << "    <SphereROI name=\"nearEntry\" centers=\"" << triple(t.entry) << "\" radii=\"0.10\"/>\n"
-    << "    <ComplementaryROI name=\"farFromEntry\" nbSet=\"1\" setS1=\"@nearEntry.indices\"/>\n"
-    << "    <FixedConstraint name=\"fixed\" indices=\"@farFromEntry.indices\"/>\n"
-    << "    <LinearSolverConstraintCorrection/>\n"
-    << "  </Node>\n"
-    << "  <Node name=\"Liver\">\n"
-    << "    <EulerImplicitSolver name=\"odeSolver\" rayleighMass=\"0.1\"/>\n"
-    << "    <PCGLinearSolver name=\"linearSolver\" iterations=\"200\" tolerance=\"1e-3\" "
-       "update_step=\"1000000\"\n"
-    << "                     refresh_iterations=\"3\" absoluteTolerance=\"1e-12\" "
-       "preconditioner=\"@warp\"/>\n"
-    << "    <WarpPreconditioner name=\"warp\" linearSolver=\"@ldl\"/>\n"
-    << "    <SparseLDLSolver name=\"ldl\"/>\n"
-    << "    <MeshGmshLoader name=\"loader\" filename=\"" << patient << "liver.msh\"/>\n"
-    << "    <TetrahedronSetTopologyContainer name=\"topology\" src=\"@loader\"/>\n"
-    << "    <MechanicalObject name=\"dofs\" template=\"Vec3d\" src=\"@loader\"/>\n"
-    << "    <MeshMatrixMass name=\"mass\" massDensity=\"1000\" lumping=\"true\"/>\n"
-    << "    <TetrahedronFEMForceField name=\"FEM\" method=\"large\" youngModulus=\"1000\" "
-       "poissonRatio=\"0.45\"/>\n"
-    << "    <!-- the hilum (portal vein), along the vena cava, the right lobe's end -->\n"
-    << "    <BoxROI name=\"roi\" box=\"" << boxes << "\"/>\n"
-    << "    <FixedConstraint name=\"fixed\" indices=\"@roi.indices\"/>\n"
-    << "    <LinearSolverConstraintCorrection/>\n"
-    << "    <Node name=\"Tumour\">\n"
-    << "      <MeshGmshLoader name=\"loader\" filename=\"tumour.msh\"/>\n"
-    << "      <MeshTopology name=\"topology\" src=\"@loader\"/>\n"
-    << "      <MechanicalObject name=\"surface\" template=\"Vec3d\" src=\"@loader\"/>\n"
-    << "      <BarycentricMapping name=\"mapping\" input=\"@../dofs\" output=\"@surface\"/>\n"
-    << "    </Node>\n";
-  for (const auto& [node, file] : {std::pair{"PortalVein", "portal_vein"},
-                                   {"HepaticVeins", "hepatic_veins"},
-                                   {"VenaCava", "vena_cava"}})
-    s << "    <Node name=\"" << node << "\">\n"
-      << "      <MeshGmshLoader name=\"loader\" filename=\"" << patient << file << ".msh\"/>\n"
-      << "      <MeshTopology name=\"topology\" src=\"@loader\"/>\n"
-      << "      <MechanicalObject name=\"surface\" template=\"Vec3d\" src=\"@loader\"/>\n"
-      << "      <BarycentricMapping name=\"mapping\" input=\"@../dofs\" output=\"@surface\"/>\n"
-      << "    </Node>\n";
-  s << "  </Node>\n"
-    << "  <Node name=\"Ribs\">\n"
-    << "    <MeshGmshLoader name=\"loader\" filename=\"" << patient << "ribs.msh\"/>\n"
-    << "    <MeshTopology name=\"topology\" src=\"@loader\"/>\n"
-    << "    <MechanicalObject name=\"surface\" template=\"Vec3d\" src=\"@loader\"/>\n"
-    << "  </Node>\n"
-    << "  <Node name=\"Needle\">\n"
-    << "    <EulerImplicitSolver name=\"odeSolver\" rayleighMass=\"1\"/>\n"
-    << "    <SparseLDLSolver name=\"linearSolver\"/>\n"
-    << "    <MechanicalObject name=\"frames\" template=\"Rigid3d\" position=\"" << needleFrames(t)
-    << "\"/>\n"
-    << "    <MeshTopology name=\"lines\" lines=\"" << lines << "\"/>\n"
-    << "    <UniformMass name=\"mass\" totalMass=\"0.001389\" vertexMass=\"1 1 2.016e-07 0 0 0 "
-       "6.12e-06 0 0 0 6.12e-06\"/>\n"
-    << "    <FixedConstraint name=\"base\" indices=\"0\"/>\n"
-    << "    <BeamFEMForceField name=\"beams\" radius=\"0.000635\" youngModulus=\"7.5e10\" "
-       "poissonRatio=\"0.3\"/>\n"
-    << "    <NeedleInsertionController name=\"controller\" speed=\"0.04\" direction=\""
-    << triple(t.direction) << "\" maxDepth=\"" << num(max_depth) << "\"\n"
-    << "                               target=\"@../Liver/Tumour/surface\"\n"
-    << "                               obstacles=\"@../Ribs/surface\" "
-       "obstacleMargin=\"0.000635\"/>\n"
-    << "    <LinearSolverConstraintCorrection/>\n"
-    << "  </Node>\n"
-    << "  <NeedleInsertionConstraint name=\"wallInsertion\" needle=\"@Needle/frames\" "
-       "tissue=\"@AbdominalWall/dofs\"\n"
-    << "      punctureForce=\"0.6\" cuttingForce=\"0.3\" frictionForce=\"0.02\" "
-       "pointSpacing=\"0.005\"/>\n"
-    << "  <NeedleInsertionConstraint name=\"liverInsertion\" needle=\"@Needle/frames\" "
-       "tissue=\"@Liver/dofs\"\n"
-    << "      punctureForce=\"0.15\" cuttingForce=\"0.08\" frictionForce=\"0.01\" "
-       "pointSpacing=\"0.005\"/>\n"
-    << "</Node>\n";
-  return s.str();
+  std::ostringstream comment;
+  comment << "DS" << t.dataset << " (made by haystack phantom, seed " << a.seed << "): patient "
+          << a.patient << ", tumour " << (t.dataset - 1) % 3 + 1 << " of Table 1 (diameter "
+          << format("%.0f", t.spec.diameter * 1e3) << " mm, volume "
+          << format("%.0f", t.spec.volume * 1e9) << " mm3, "
+          << (t.spec.close_to_vessels ? "close to" : "away from") << " vessels, "
+          << (t.spec.close_to_skin ? "close to" : "away from") << " the skin; dataset.json has "
+          << "the figures). The scene of scenes/insertion/needle_wall_liver.scn on this anatomy: "
+          << "the needle enters the skin above the tumour along the skin's normal (a default "
+          << "straight approach, for the planner to improve); the wall is fixed farther than 10 "
+          << "cm from the entry, the liver where the large vessels enter and at the right "
+          << "triangular ligament; the tumour and the vessels follow the liver; the ribs are "
+          << "obstacles.";
+  scene::InsertionScene s;
+  s.comment = comment.str();
+  s.wall_mesh = patient + "abdominal_wall.msh";
+  s.liver_mesh = patient + "liver.msh";
+  s.tumour_mesh = "tumour.msh";
+  for (const FixedRegion& r : a.fixed) s.fixed_boxes.push_back({r.min, r.max});
+  s.fixed_comment = "the hilum (portal vein), along the vena cava, the right lobe's end";
+  s.mapped = {{"PortalVein", patient + "portal_vein.msh"},
+              {"HepaticVeins", patient + "hepatic_veins.msh"},
+              {"VenaCava", patient + "vena_cava.msh"}};
+  s.obstacles = {{"Ribs", patient + "ribs.msh"}};
+  s.entry = t.entry;
+  s.direction = t.direction;
+  s.max_depth = std::min(0.16, t.depth + t.radii[0] + 0.02);
+  return scene::insertionSceneXml(s);
 }
 
 }  // namespace
@@ -304,7 +207,7 @@ void writePatient(const Anatomy& a, const PhantomOptions& options, std::ostream&
     if (ec) throw PhantomError("cannot create \"" + ds.string() + "\": " + ec.message());
     const mesh::SurfaceMesh surface = tumourSurface(t);
     writeSurface(ds / "tumour.msh", surface);
-    writeText(ds / ("DS" + std::to_string(t.dataset) + ".scn"), scene(a, t));
+    writeText(ds / ("DS" + std::to_string(t.dataset) + ".scn"), datasetScene(a, t));
     double diameter = 0, volume = 0;
     for (const Point& p : surface.points)
       for (const Point& q : surface.points)

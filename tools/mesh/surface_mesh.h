@@ -1,0 +1,23 @@
+#pragma once
+
+#include <vector>
+
+#include "tools/mesh/tet_mesh.h"
+
+namespace haystack::tools::mesh {
+
+/// A triangulated surface (one or several pieces). Unless said otherwise closed, with normals
+/// (right-hand rule) pointing outwards.
+struct SurfaceMesh {
+  std::vector<Point> points;  // (n x 3), metres
+  std::vector<Tri> triangles;
+};
+
+/// The unit sphere as an icosahedron subdivided `levels` times (levels >= 0; 3: 642 points,
+/// 1,280 triangles), points on the sphere, normals outwards.
+SurfaceMesh icosphere(int levels);
+
+/// The volume a closed surface encloses (divergence theorem), m³: positive for outward normals.
+double enclosedVolume(const SurfaceMesh& surface);
+
+}  // namespace haystack::tools::mesh

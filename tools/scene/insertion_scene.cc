@@ -1,0 +1,176 @@
+#include "tools/scene/insertion_scene.h"
+
+#include <cmath>
+#include <cstdio>
+#include <sstream>
+#include <stdexcept>
+
+namespace haystack::tools::scene {
+
+namespace {
+
+std::string triple(const Point& p) {
+  return sceneNumber(p[0]) + " " + sceneNumber(p[1]) + " " + sceneNumber(p[2]);
+}
+
+/// The ROI element that selects the liver's fixed nodes, named "roi".
+std::string fixedRoi(const InsertionScene& s) {
+  const std::string indent = "\n                            ";  // under the first box
+  std::string out;
+  if (!s.fixed_boxes.empty()) {
+    for (const FixedBox& b : s.fixed_boxes)
+      out += (out.empty() ? "" : indent) + triple(b.min) + "  " + triple(b.max);
+    return "<BoxROI name=\"roi\" box=\"" + out + "\"/>";
+  }
+  std::string radii;
+  for (const FixedBall& b : s.fixed_balls) {
+    out += (out.empty() ? "" : indent) + triple(b.centre);
+    radii += (radii.empty() ? "" : " ") + sceneNumber(b.radius);
+  }
+  return "<SphereROI name=\"roi\" centers=\"" + out + "\"" + indent + "radii=\"" + radii + "\"/>";
+}
+
+void check(const InsertionScene& s) {
+  if (s.fixed_boxes.empty() == s.fixed_balls.empty())
+    throw std::invalid_argument("insertion scene: give the liver's fixed boxes or balls");
+  for (const FixedBall& b : s.fixed_balls)
+    if (!(b.radius > 0)) throw std::invalid_argument("insertion scene: a fixed ball's radius <= 0");
+  const double n = std::hypot(s.direction[0], s.direction[1], s.direction[2]);
+  if (!(std::abs(n - 1) < 1e-9))
+    throw std::invalid_argument("insertion scene: the direction is not a unit vector");
+  if (!(s.max_depth > 0)) throw std::invalid_argument("insertion scene: max_depth <= 0");
+  for (const std::string* text : {&s.comment, &s.fixed_comment})
+    if (text->find("--") != std::string::npos)
+      throw std::invalid_argument("insertion scene: \"--\" in an XML comment");
+}
+
+/// A Node holding a static triangulated surface, mapped to the liver or not.
+void surfaceNode(std::ostream& s, const SceneSurface& surface, const std::string& indent,
+                 bool mapped) {
+  s << indent << "<Node name=\"" << surface.name << "\">\n"
+    << indent << "  <MeshGmshLoader name=\"loader\" filename=\"" << surface.file << "\"/>\n"
+    << indent << "  <MeshTopology name=\"topology\" src=\"@loader\"/>\n"
+    << indent << "  <MechanicalObject name=\"surface\" template=\"Vec3d\" src=\"@loader\"/>\n";
+  if (mapped)
+    s << indent
+      << "  <BarycentricMapping name=\"mapping\" input=\"@../dofs\" output=\"@surface\"/>\n";
+  s << indent << "</Node>\n";
+}
+
+}  // namespace
+
+std::string sceneNumber(double v) {
+  char text[64];
+  std::snprintf(text, sizeof text, "%.9g", v);
+  return text;
+}
+
+std::string needleFrames(const Point& entry, const Point& d) {
+  const double w = 1 + d[0];  // quaternion turning +x onto d: (1 + x·d, x × d)
+  double q[4] = {0, -d[2], d[1], w};
+  const double n = std::sqrt(q[0] * q[0] + q[1] * q[1] + q[2] * q[2] + q[3] * q[3]);
+  std::string out;
+  for (int i = 0; i <= 20; ++i) {
+    const double back = 0.005 + 0.0085 * (20 - i);
+    Point p;
+    for (int k = 0; k < 3; ++k) p[k] = entry[k] - back * d[k];
+    if (i) out += " ";
+    out += triple(p) + " " + sceneNumber(q[0] / n) + " " + sceneNumber(q[1] / n) + " " +
+           sceneNumber(q[2] / n) + " " + sceneNumber(q[3] / n);
+  }
+  return out;
+}
+
+std::string insertionSceneXml(const InsertionScene& scene) {
+  check(scene);
+  std::string lines;
+  for (int i = 0; i < 20; ++i)
+    lines += (i ? " " : "") + std::to_string(i) + " " + std::to_string(i + 1);
+  std::string obstacles;
+  for (const SceneSurface& o : scene.obstacles)
+    obstacles += (obstacles.empty() ? "@../" : " @../") + o.name + "/surface";
+  std::ostringstream s;
+  s << "<?xml version=\"1.0\"?>\n"
+    << "<!-- " << scene.comment << " -->\n"
+    << "<Node name=\"root\" dt=\"0.01\" gravity=\"0 0 0\">\n"
+    << "  <FreeMotionAnimationLoop parallelODESolving=\"true\"/>\n"
+    << "  <GenericConstraintSolver name=\"constraintSolver\" maxIterations=\"1000\" "
+       "tolerance=\"1e-8\"/>\n"
+    << "  <Node name=\"AbdominalWall\">\n"
+    << "    <EulerImplicitSolver name=\"odeSolver\" rayleighMass=\"0.1\"/>\n"
+    << "    <PCGLinearSolver name=\"linearSolver\" iterations=\"100\" tolerance=\"1e-6\" "
+       "update_step=\"1000000\"\n"
+    << "                     absoluteTolerance=\"1e-12\" preconditioner=\"@ldl\"/>\n"
+    << "    <SparseLDLSolver name=\"ldl\"/>\n"
+    << "    <MeshGmshLoader name=\"loader\" filename=\"" << scene.wall_mesh << "\"/>\n"
+    << "    <TetrahedronSetTopologyContainer name=\"topology\" src=\"@loader\"/>\n"
+    << "    <MechanicalObject name=\"dofs\" template=\"Vec3d\" src=\"@loader\"/>\n"
+    << "    <MeshMatrixMass name=\"mass\" massDensity=\"1000\" lumping=\"true\"/>\n"
+    << "    <TetrahedronFEMForceField name=\"FEM\" method=\"small\" youngModulus=\"5000\" "
+       "poissonRatio=\"0.45\"/>\n"
+    << "    <SphereROI name=\"nearEntry\" centers=\"" << triple(scene.entry)
+    << "\" radii=\"0.10\"/>\n"
+    << "    <ComplementaryROI name=\"farFromEntry\" nbSet=\"1\" setS1=\"@nearEntry.indices\"/>\n"
+    << "    <FixedConstraint name=\"fixed\" indices=\"@farFromEntry.indices\"/>\n"
+    << "    <LinearSolverConstraintCorrection/>\n"
+    << "  </Node>\n"
+    << "  <Node name=\"Liver\">\n"
+    << "    <EulerImplicitSolver name=\"odeSolver\" rayleighMass=\"0.1\"/>\n"
+    << "    <PCGLinearSolver name=\"linearSolver\" iterations=\"200\" tolerance=\"1e-3\" "
+       "update_step=\"1000000\"\n"
+    << "                     refresh_iterations=\"3\" absoluteTolerance=\"1e-12\" "
+       "preconditioner=\"@warp\"/>\n"
+    << "    <WarpPreconditioner name=\"warp\" linearSolver=\"@ldl\"/>\n"
+    << "    <SparseLDLSolver name=\"ldl\"/>\n"
+    << "    <MeshGmshLoader name=\"loader\" filename=\"" << scene.liver_mesh << "\"/>\n"
+    << "    <TetrahedronSetTopologyContainer name=\"topology\" src=\"@loader\"/>\n"
+    << "    <MechanicalObject name=\"dofs\" template=\"Vec3d\" src=\"@loader\"/>\n"
+    << "    <MeshMatrixMass name=\"mass\" massDensity=\"1000\" lumping=\"true\"/>\n"
+    << "    <TetrahedronFEMForceField name=\"FEM\" method=\"large\" youngModulus=\"1000\" "
+       "poissonRatio=\"0.45\"/>\n"
+    << "    <!-- " << scene.fixed_comment << " -->\n"
+    << "    " << fixedRoi(scene) << "\n"
+    << "    <FixedConstraint name=\"fixed\" indices=\"@roi.indices\"/>\n"
+    << "    <LinearSolverConstraintCorrection/>\n"
+    << "    <Node name=\"Tumour\">\n"
+    << "      <MeshGmshLoader name=\"loader\" filename=\"" << scene.tumour_mesh << "\"/>\n"
+    << "      <MeshTopology name=\"topology\" src=\"@loader\"/>\n"
+    << "      <MechanicalObject name=\"surface\" template=\"Vec3d\" src=\"@loader\"/>\n"
+    << "      <BarycentricMapping name=\"mapping\" input=\"@../dofs\" output=\"@surface\"/>\n"
+    << "    </Node>\n";
+  for (const SceneSurface& m : scene.mapped) surfaceNode(s, m, "    ", true);
+  s << "  </Node>\n";
+  for (const SceneSurface& o : scene.obstacles) surfaceNode(s, o, "  ", false);
+  s << "  <Node name=\"Needle\">\n"
+    << "    <EulerImplicitSolver name=\"odeSolver\" rayleighMass=\"1\"/>\n"
+    << "    <SparseLDLSolver name=\"linearSolver\"/>\n"
+    << "    <MechanicalObject name=\"frames\" template=\"Rigid3d\" position=\""
+    << needleFrames(scene.entry, scene.direction) << "\"/>\n"
+    << "    <MeshTopology name=\"lines\" lines=\"" << lines << "\"/>\n"
+    << "    <UniformMass name=\"mass\" totalMass=\"0.001389\" vertexMass=\"1 1 2.016e-07 0 0 0 "
+       "6.12e-06 0 0 0 6.12e-06\"/>\n"
+    << "    <FixedConstraint name=\"base\" indices=\"0\"/>\n"
+    << "    <BeamFEMForceField name=\"beams\" radius=\"0.000635\" youngModulus=\"7.5e10\" "
+       "poissonRatio=\"0.3\"/>\n"
+    << "    <NeedleInsertionController name=\"controller\" speed=\"0.04\" direction=\""
+    << triple(scene.direction) << "\" maxDepth=\"" << sceneNumber(scene.max_depth) << "\"\n"
+    << "                               target=\"@../Liver/Tumour/surface\"";
+  if (!obstacles.empty())
+    s << "\n                               obstacles=\"" << obstacles
+      << "\" obstacleMargin=\"0.000635\"";
+  s << "/>\n"
+    << "    <LinearSolverConstraintCorrection/>\n"
+    << "  </Node>\n"
+    << "  <NeedleInsertionConstraint name=\"wallInsertion\" needle=\"@Needle/frames\" "
+       "tissue=\"@AbdominalWall/dofs\"\n"
+    << "      punctureForce=\"0.6\" cuttingForce=\"0.3\" frictionForce=\"0.02\" "
+       "pointSpacing=\"0.005\"/>\n"
+    << "  <NeedleInsertionConstraint name=\"liverInsertion\" needle=\"@Needle/frames\" "
+       "tissue=\"@Liver/dofs\"\n"
+    << "      punctureForce=\"0.15\" cuttingForce=\"0.08\" frictionForce=\"0.01\" "
+       "pointSpacing=\"0.005\"/>\n"
+    << "</Node>\n";
+  return s.str();
+}
+
+}  // namespace haystack::tools::scene
