@@ -4,6 +4,7 @@ find_path(GMSH_INCLUDE_DIR gmsh.h REQUIRED)
 find_library(GMSH_LIBRARY gmsh REQUIRED)
 add_library(haystack_mesh STATIC
   mesh/mesh_generator.cc
+  mesh/mesh_report.cc
   mesh/rib_mesh.cc
   mesh/surface_mesh.cc
   mesh/tet_mesh.cc

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <map>
+#include <numbers>
 #include <utility>
 
 #include <Eigen/Dense>
@@ -53,6 +54,19 @@ double enclosedVolume(const SurfaceMesh& m) {
   for (const auto& t : m.triangles)
     v += vec(m.points[t[0]]).dot(vec(m.points[t[1]]).cross(vec(m.points[t[2]]))) / 6;
   return v;
+}
+
+double windingNumber(const SurfaceMesh& m, const Point& p) {
+  const Vec x = vec(p);
+  double total = 0;
+  for (const auto& t : m.triangles) {
+    const Vec a = vec(m.points[t[0]]) - x, b = vec(m.points[t[1]]) - x, c = vec(m.points[t[2]]) - x;
+    const double la = a.norm(), lb = b.norm(), lc = c.norm();
+    const double numerator = a.dot(b.cross(c));
+    const double denominator = la * lb * lc + a.dot(b) * lc + b.dot(c) * la + c.dot(a) * lb;
+    total += 2 * std::atan2(numerator, denominator);  // the triangle's solid angle, signed
+  }
+  return total / (4 * std::numbers::pi);
 }
 
 }  // namespace haystack::tools::mesh

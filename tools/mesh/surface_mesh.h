@@ -20,4 +20,9 @@ SurfaceMesh icosphere(int levels);
 /// The volume a closed surface encloses (divergence theorem), m³: positive for outward normals.
 double enclosedVolume(const SurfaceMesh& surface);
 
+/// The generalised winding number of `surface` (closed) about `p`: the sum of the solid angles
+/// of its triangles seen from p over 4π (Van Oosterom & Strackee's formula). About 1 inside,
+/// 0 outside for outward normals, whatever the mesh's small defects; O(triangles) per point.
+double windingNumber(const SurfaceMesh& surface, const Point& p);
+
 }  // namespace haystack::tools::mesh

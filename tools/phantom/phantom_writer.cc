@@ -12,6 +12,7 @@
 #include <nlohmann/json.hpp>
 
 #include "tools/mesh/mesh_generator.h"
+#include "tools/mesh/mesh_report.h"
 #include "tools/mesh/tet_mesh.h"
 #include "tools/scene/insertion_scene.h"
 
@@ -53,23 +54,10 @@ json meshVolume(const std::string& name, const mesh::MeshRequest& request, mesh:
     throw PhantomError(name + ": " + e.what());
   }
   out = std::move(generated.mesh);
-  const mesh::MeshQuality q = mesh::computeQuality(out);
-  const std::size_t open = mesh::openEdgeCount(mesh::boundaryTriangles(out));
-  log << "  " << name << ": " << out.tets.size() << " tetrahedra (target "
-      << request.target_elements << "), " << out.points.size() << " nodes; radius ratio min "
-      << format("%.3f", q.min_radius_ratio) << " mean " << format("%.3f", q.mean_radius_ratio)
-      << "; dihedral angles " << format("%.2f", q.min_dihedral_deg) << " to "
-      << format("%.2f", q.max_dihedral_deg) << " deg; " << q.inverted << " inverted\n";
-  if (q.inverted > 0) throw PhantomError(name + ": inverted or flat tetrahedra");
-  if (open > 0) throw PhantomError(name + ": the boundary is not closed");
-  return {{"tetrahedra", out.tets.size()},
-          {"nodes", out.points.size()},
-          {"target", request.target_elements},
-          {"min_radius_ratio", q.min_radius_ratio},
-          {"mean_radius_ratio", q.mean_radius_ratio},
-          {"min_dihedral_deg", q.min_dihedral_deg},
-          {"max_dihedral_deg", q.max_dihedral_deg},
-          {"volume_m3", q.volume}};
+  std::string problem;
+  json figures = mesh::describeVolumeMesh(name, out, request.target_elements, log, problem);
+  if (!problem.empty()) throw PhantomError(problem);
+  return figures;
 }
 
 /// The dataset's scene: the insertion scene on this anatomy, the needle along the default
