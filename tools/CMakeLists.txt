@@ -19,6 +19,18 @@ add_library(haystack_phantom STATIC
 haystack_target_defaults(haystack_phantom)
 target_link_libraries(haystack_phantom PUBLIC haystack_mesh PRIVATE Eigen3::Eigen)
 
+# Pictures (PNG) of scenes: a software rasteriser, libpng, and the scene front end.
+find_package(PNG REQUIRED)
+add_library(haystack_render STATIC
+  render/bitmap_font.cc
+  render/png_image.cc
+  render/scene_picture.cc
+  render/surface_renderer.cc
+)
+haystack_target_defaults(haystack_render)
+target_link_libraries(haystack_render PUBLIC haystack_components haystack_framework Eigen3::Eigen
+                      PRIVATE PNG::PNG)
+
 add_executable(haystack
   haystack/main.cc
   haystack/run_command.cc
@@ -27,9 +39,10 @@ add_executable(haystack
   haystack/bench_command.cc
   haystack/bench_insertion.cc
   haystack/phantom_command.cc
+  haystack/picture_command.cc
 )
 haystack_target_defaults(haystack)
 target_include_directories(haystack SYSTEM PRIVATE ${CLI11_INCLUDE_DIR})
 # Default data folders of `haystack bench` (overridable on its command line).
 target_compile_definitions(haystack PRIVATE HAYSTACK_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-target_link_libraries(haystack PRIVATE haystack_phantom haystack_mesh haystack_components haystack_framework)
+target_link_libraries(haystack PRIVATE haystack_render haystack_phantom haystack_mesh haystack_components haystack_framework)

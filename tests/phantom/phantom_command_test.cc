@@ -1,6 +1,6 @@
-// `haystack phantom` at reduced element counts (one patient, fast): the files it writes, that
-// the same seed gives the same bytes, the meshes' checks, that a dataset's scene loads and
-// steps, and clear errors for bad arguments.
+// `haystack phantom` at reduced element counts (one patient, fast): the files it writes (the
+// datasets' pictures too), that the same seed gives the same bytes, the meshes' checks, that a
+// dataset's scene loads and steps, and clear errors for bad arguments.
 
 #include <gtest/gtest.h>
 
@@ -47,7 +47,8 @@ TEST_F(PhantomCommandTest, SameSeedGivesTheSameFilesAndTheMeshesAreGood) {
   for (const auto& f : kPatientFiles) files.push_back("patient1/" + f);
   for (int k = 1; k <= 3; ++k)
     for (const std::string& f : std::vector<std::string>{"/tumour.msh", "/dataset.json",
-                                                         "/DS" + std::to_string(k) + ".scn"})
+                                                         "/DS" + std::to_string(k) + ".scn",
+                                                         "/DS" + std::to_string(k) + ".png"})
       files.push_back("DS" + std::to_string(k) + f);
   for (const auto& f : files) {
     ASSERT_TRUE(fs::exists(dir_ + "/a/" + f)) << f;

@@ -9,9 +9,11 @@
 #include <utility>
 #include <vector>
 
+#include "framework/error.h"
 #include "tools/haystack/commands.h"
 #include "tools/phantom/anatomy.h"
 #include "tools/phantom/phantom_writer.h"
+#include "tools/render/scene_picture.h"
 
 namespace haystack::tools {
 
@@ -68,11 +70,22 @@ struct PhantomCommand : Command {
       for (int p : patients) {
         const phantom::Anatomy anatomy = phantom::makeAnatomy(std::uint32_t(seed), p);
         phantom::writePatient(anatomy, options, std::cout);
+        // A picture of each dataset, drawn from the scene as written (as `haystack picture`).
+        for (int tumour = 1; tumour <= 3; ++tumour) {
+          const std::string name = "DS" + std::to_string(3 * (p - 1) + tumour);
+          const std::filesystem::path dataset = folder / name;
+          render::writeScenePicture((dataset / (name + ".scn")).string(),
+                                    (dataset / (name + ".png")).string(), render::kPictureWidth,
+                                    render::kPictureHeight);
+        }
       }
     } catch (const phantom::AnatomyError& e) {
       std::cerr << "haystack phantom: error: " << e.what() << "\n";
       return 1;
     } catch (const phantom::PhantomError& e) {
+      std::cerr << "haystack phantom: error: " << e.what() << "\n";
+      return 1;
+    } catch (const InputError& e) {  // a written scene that does not load, a picture not written
       std::cerr << "haystack phantom: error: " << e.what() << "\n";
       return 1;
     }
