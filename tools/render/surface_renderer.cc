@@ -34,6 +34,19 @@ struct PixelRect {
   int x0 = 0, y0 = 0, x1 = 0, y1 = 0;
 };
 
+/// The pixels of `clip` that [x_min, x_max] x [y_min, y_max] (pixel units) touches; empty when a
+/// bound is not a number. Clamped before the conversion to int, which far points would overflow.
+PixelRect pixelsOver(double x_min, double x_max, double y_min, double y_max,
+                     const PixelRect& clip) {
+  if (!(x_min <= x_max && y_min <= y_max)) return {};
+  auto bound = [](double v, int lo, int hi) {
+    return static_cast<int>(std::clamp(v, double(lo), double(hi)));
+  };
+  return {bound(std::floor(x_min), clip.x0, clip.x1), bound(std::floor(y_min), clip.y0, clip.y1),
+          bound(std::ceil(x_max) + 1, clip.x0, clip.x1),
+          bound(std::ceil(y_max) + 1, clip.y0, clip.y1)};
+}
+
 /// Where each part of the image goes.
 struct Layout {
   int top = 0;     // height of the title strip, pixels
@@ -173,12 +186,11 @@ void rasterise(Vec3 a, Vec3 b, Vec3 c, const PixelRect& rect, Fragment&& fragmen
     return dy > 0 || (dy == 0 && dx < 0);
   };
   const bool own_a = owns(b, c), own_b = owns(c, a), own_c = owns(a, b);
-  const int x_begin = std::max(rect.x0, int(std::floor(std::min({a.x(), b.x(), c.x()}))));
-  const int x_end = std::min(rect.x1, int(std::ceil(std::max({a.x(), b.x(), c.x()}))) + 1);
-  const int y_begin = std::max(rect.y0, int(std::floor(std::min({a.y(), b.y(), c.y()}))));
-  const int y_end = std::min(rect.y1, int(std::ceil(std::max({a.y(), b.y(), c.y()}))) + 1);
-  for (int y = y_begin; y < y_end; ++y)
-    for (int x = x_begin; x < x_end; ++x) {
+  const PixelRect box =
+      pixelsOver(std::min({a.x(), b.x(), c.x()}), std::max({a.x(), b.x(), c.x()}),
+                 std::min({a.y(), b.y(), c.y()}), std::max({a.y(), b.y(), c.y()}), rect);
+  for (int y = box.y0; y < box.y1; ++y)
+    for (int x = box.x0; x < box.x1; ++x) {
       const double px = x + 0.5, py = y + 0.5;
       const double wa = edge(b, c, px, py), wb = edge(c, a, px, py), wc = edge(a, b, px, py);
       if (wa < 0 || wb < 0 || wc < 0) continue;
@@ -239,12 +251,11 @@ void drawPolyline(const Polyline& line, const OrthographicCamera& camera, const 
     const Vec3 b = line.points.size() > 1 ? camera.project(line.points[s + 1]) : a;
     const Eigen::Vector2d ab(b.x() - a.x(), b.y() - a.y());
     const double length2 = ab.squaredNorm();
-    const int x_begin = std::max(rect.x0, int(std::floor(std::min(a.x(), b.x()) - radius)));
-    const int x_end = std::min(rect.x1, int(std::ceil(std::max(a.x(), b.x()) + radius)) + 1);
-    const int y_begin = std::max(rect.y0, int(std::floor(std::min(a.y(), b.y()) - radius)));
-    const int y_end = std::min(rect.y1, int(std::ceil(std::max(a.y(), b.y()) + radius)) + 1);
-    for (int y = y_begin; y < y_end; ++y)
-      for (int x = x_begin; x < x_end; ++x) {
+    const PixelRect box =
+        pixelsOver(std::min(a.x(), b.x()) - radius, std::max(a.x(), b.x()) + radius,
+                   std::min(a.y(), b.y()) - radius, std::max(a.y(), b.y()) + radius, rect);
+    for (int y = box.y0; y < box.y1; ++y)
+      for (int x = box.x0; x < box.x1; ++x) {
         const Eigen::Vector2d ap(x + 0.5 - a.x(), y + 0.5 - a.y());
         const double t = length2 > 0 ? std::clamp(ap.dot(ab) / length2, 0.0, 1.0) : 0.0;
         const double distance = (ap - t * ab).norm();
