@@ -142,7 +142,7 @@ RenderOptions scenePictureOptions(const RenderScene& geometry, int width, int he
   for (const auto& m : geometry.meshes)
     for (const auto& t : m.triangles)
       for (Index i : t) options.fit_box.extend(m.positions[i]);
-  options.scale_bar = 0.05;
+  options.scale_bar = true;
   options.width = width;
   options.height = height;
   options.views = {{-Vec3::UnitZ(), Vec3::UnitY(), "front"},

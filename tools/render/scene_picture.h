@@ -46,7 +46,7 @@ RenderScene sceneGeometry(Node& root);
 
 /// The two panels of a picture of `geometry`, of width x height pixels: the front (looking into
 /// the body along -z, +y up) and the side (looking along -x, +z up), fitted to the meshes (a
-/// needle's shaft beyond them is cut), with a legend and a 5 cm scale bar.
+/// needle's shaft beyond them is cut), with a legend and a scale bar.
 RenderOptions scenePictureOptions(const RenderScene& geometry, int width, int height);
 
 /// Loads `scene_file` (initialised, not stepped), draws it with scenePictureOptions() titled

@@ -304,11 +304,20 @@ std::string lengthText(double metres) {
   return text;
 }
 
-/// A bar of `metres` with its length written above it, at the panel's bottom right.
+/// The largest of 1, 2, 5 times a power of ten that is at most `metres` (> 0).
+double roundLength(double metres) {
+  const double power = std::pow(10.0, std::floor(std::log10(metres)));
+  for (double m : {5.0, 2.0, 1.0})
+    if (m * power <= metres) return m * power;
+  return power;
+}
+
+/// A bar of a round length with its length written above it, at the panel's bottom right.
 void drawScaleBar(Image& image, const OrthographicCamera& camera, const PixelRect& rect,
-                  double metres, const TextBox& box, Rgb colour) {
+                  const TextBox& box, Rgb colour) {
+  const double metres = roundLength(0.25 * (rect.x1 - rect.x0) / camera.scale());
   const int length = static_cast<int>(std::lround(metres * camera.scale()));
-  if (length < 2 || length > rect.x1 - rect.x0 - 2 * box.pad) return;
+  if (length < 2) return;
   const int x1 = rect.x1 - box.pad, x0 = x1 - length;
   const int y = rect.y1 - box.pad - box.scale;
   image.fillRect(x0, y, length, box.scale, colour);
@@ -322,16 +331,18 @@ void drawScaleBar(Image& image, const OrthographicCamera& camera, const PixelRec
 void drawLabels(Image& image, const RenderScene& scene, const RenderOptions& options,
                 const Layout& layout, const std::vector<OrthographicCamera>& cameras) {
   const TextBox box(options.text_scale);
-  if (options.scale_bar > 0)
+  if (options.scale_bar)
     for (std::size_t p = 0; p < cameras.size(); ++p)
-      drawScaleBar(image, cameras[p], layout.panels[p], options.scale_bar, box,
-                   options.text_colour);
+      drawScaleBar(image, cameras[p], layout.panels[p], box, options.text_colour);
   if (layout.top > 0) {
     drawText(image, box.pad, box.pad, scene.title, options.text_colour, box.scale);
+    // A long title pushes the first panel's to its right.
+    const int free_from =
+        scene.title.empty() ? 0 : box.pad + textWidth(scene.title, box.scale) + 3 * box.pad;
     for (std::size_t p = 0; p < options.views.size(); ++p) {
       const auto& rect = layout.panels[p];
       const std::string& title = options.views[p].title;
-      const int x = (rect.x0 + rect.x1 - textWidth(title, box.scale)) / 2;
+      const int x = std::max(free_from, (rect.x0 + rect.x1 - textWidth(title, box.scale)) / 2);
       drawText(image, x, box.pad, title, options.text_colour, box.scale);
     }
   }

@@ -81,9 +81,11 @@ struct RenderOptions {
   Eigen::AlignedBox3d fit_box;
   Rgb background{255, 255, 255};
   Rgb text_colour{20, 20, 20};
-  int text_scale = 2;    // font pixels per glyph pixel; 0: no text (titles and legend)
-  bool legend = true;    // a row of colour swatches with the labels under the panels
-  double scale_bar = 0;  // m: a bar this long at each panel's bottom right; 0: none
+  int text_scale = 2;  // font pixels per glyph pixel; 0: no text (titles and legend)
+  bool legend = true;  // a row of colour swatches with the labels under the panels
+  /// A bar of a round length (1, 2 or 5 times a power of ten metres, at most a quarter of the
+  /// panel's width) with its length written, at each panel's bottom right.
+  bool scale_bar = false;
 };
 
 /// Renders `scene` into an RGB image of options.width x options.height pixels.
