@@ -19,6 +19,15 @@ add_library(haystack_scene_writer STATIC
 )
 haystack_target_defaults(haystack_scene_writer)
 
+# Reading, checking and repairing users' surface meshes (`haystack scene build`), without Gmsh:
+# the file readers are the scene loaders' (haystack_components).
+add_library(haystack_surface STATIC
+  mesh/surface_file.cc
+  mesh/surface_repair.cc
+)
+haystack_target_defaults(haystack_surface)
+target_link_libraries(haystack_surface PRIVATE haystack_components assimp::assimp)
+
 # Patient-like anatomies and the paper's datasets (`haystack phantom`).
 add_library(haystack_phantom STATIC
   phantom/anatomy.cc
@@ -53,4 +62,5 @@ haystack_target_defaults(haystack)
 target_include_directories(haystack SYSTEM PRIVATE ${CLI11_INCLUDE_DIR})
 # Default data folders of `haystack bench` (overridable on its command line).
 target_compile_definitions(haystack PRIVATE HAYSTACK_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-target_link_libraries(haystack PRIVATE haystack_render haystack_phantom haystack_mesh haystack_components haystack_framework)
+target_link_libraries(haystack PRIVATE haystack_render haystack_phantom haystack_mesh haystack_surface
+                      haystack_components haystack_framework)

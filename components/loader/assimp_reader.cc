@@ -47,7 +47,8 @@ std::string faceName(const aiScene& scene, unsigned int mesh_index, unsigned int
 }  // namespace
 
 bool readWithAssimp(const std::string& path, unsigned int post_processing, MeshData& out,
-                    std::string& error) {
+                    std::string& error, DegenerateFaces degenerate) {
+  const bool strict = degenerate == DegenerateFaces::kReject;
   Assimp::Importer importer;
   const aiScene* scene = importer.ReadFile(path, post_processing);
   if (!scene) {
@@ -84,7 +85,7 @@ bool readWithAssimp(const std::string& path, unsigned int post_processing, MeshD
         if (inserted) out.positions.emplace_back(p.x, p.y, p.z);
         v[k] = it->second;
       }
-      for (unsigned int a = 0; a < n; ++a)
+      for (unsigned int a = 0; a < n && strict; ++a)
         for (unsigned int b = a + 1; b < n; ++b)
           if (v[a] == v[b]) {
             error = path + ": " + where() + " is degenerate: its vertices " + std::to_string(a) +
@@ -95,7 +96,8 @@ bool readWithAssimp(const std::string& path, unsigned int post_processing, MeshD
         out.edges.push_back({v[0], v[1]});
       } else if (n == 3) {
         const Vec3& p0 = out.positions[v[0]];
-        if ((out.positions[v[1]] - p0).cross(out.positions[v[2]] - p0).squaredNorm() == 0) {
+        if (strict &&
+            (out.positions[v[1]] - p0).cross(out.positions[v[2]] - p0).squaredNorm() == 0) {
           error =
               path + ": " + where() + " is a triangle of zero area (its vertices are collinear)";
           return false;

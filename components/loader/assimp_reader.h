@@ -10,9 +10,12 @@ namespace haystack::components {
 /// file, in assimp's order. Vertices are welded by exact position and numbered in the order the
 /// faces first use them (assimp does not keep the file's vertex order; unused vertices are
 /// dropped). Coordinates come through assimp's single precision.
-/// Faces of more than 4 vertices, faces with a repeated vertex, triangles of zero area and files
-/// without any face or segment are errors. On failure returns false with a phrase naming `path`.
+/// Faces of more than 4 vertices and files without any face or segment are errors, and so (with
+/// kReject) are faces with a repeated vertex and triangles of zero area; with kKeep these come
+/// through as they are, for a caller that repairs them (`haystack scene build`). On failure
+/// returns false with a phrase naming `path`.
+enum class DegenerateFaces { kReject, kKeep };
 bool readWithAssimp(const std::string& path, unsigned int post_processing, MeshData& out,
-                    std::string& error);
+                    std::string& error, DegenerateFaces degenerate = DegenerateFaces::kReject);
 
 }  // namespace haystack::components

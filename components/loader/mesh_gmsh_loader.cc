@@ -473,6 +473,10 @@ class GmshParser {
 }  // namespace
 
 bool MeshGmshLoader::read(const std::string& path, MeshData& out, std::string& error) const {
+  return readGmshFile(path, out, error);
+}
+
+bool readGmshFile(const std::string& path, MeshData& out, std::string& error) {
   std::string content;
   if (!readWholeFile(path, content, error)) return false;
   try {

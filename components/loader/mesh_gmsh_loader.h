@@ -21,4 +21,8 @@ class MeshGmshLoader : public MeshLoader {
   const char* formatKey() const override { return "gmsh"; }
 };
 
+/// The parser of MeshGmshLoader, for tools that read a mesh without a scene. On failure returns
+/// false with `error` a phrase naming `path` and the line.
+bool readGmshFile(const std::string& path, MeshData& out, std::string& error);
+
 }  // namespace haystack::components

@@ -9,6 +9,10 @@
 namespace haystack::components {
 
 bool MeshVTKLoader::read(const std::string& path, MeshData& out, std::string& error) const {
+  return readVtkFile(path, out, error);
+}
+
+bool readVtkFile(const std::string& path, MeshData& out, std::string& error) {
   std::string content;
   if (!readWholeFile(path, content, error)) return false;
   std::string_view text(content);

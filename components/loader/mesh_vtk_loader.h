@@ -21,4 +21,8 @@ class MeshVTKLoader : public MeshLoader {
   const char* formatKey() const override { return "vtk"; }
 };
 
+/// The reader of MeshVTKLoader (format from the content, as above), for tools that read a mesh
+/// without a scene. On failure returns false with `error` a phrase naming `path`.
+bool readVtkFile(const std::string& path, MeshData& out, std::string& error);
+
 }  // namespace haystack::components

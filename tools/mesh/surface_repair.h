@@ -1,0 +1,68 @@
+#pragma once
+
+#include <cstddef>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "tools/mesh/surface_mesh.h"
+
+namespace haystack::tools::mesh {
+
+/// What a surface must become.
+enum class SurfaceKind {
+  /// An organ, vessel, bone or tumour: closed and manifold, normals outward. Several closed
+  /// pieces are allowed (the branches of a vessel tree, the bones of a spine).
+  kClosed,
+  /// A skin: may stay open where the CT volume was cut (boundary loops larger than a small hole).
+  kOpenSkin,
+};
+
+/// A defect that repairSurface() does not repair. what() names the problem and where it is, in
+/// metres (`3 edges are shared by more than two triangles (non-manifold), first at (0.012,
+/// -0.034, 0.101) m`); the caller prefixes the file name.
+struct SurfaceDefect : std::runtime_error {
+  using std::runtime_error::runtime_error;
+};
+
+struct RepairOptions {
+  /// m, >= 0: vertices closer than this are one vertex; a triangle whose height (twice its area
+  /// over its longest edge) is at most this has zero area.
+  double weld_tolerance = 1e-6;
+  /// A boundary loop whose perimeter is below this fraction of the bounding-box diagonal is a
+  /// small hole, filled; a larger one is a defect (kClosed) or a cut of the CT volume (kOpenSkin).
+  double max_hole_fraction = 0.05;
+  /// Connected pieces (sharing no vertex with each other) with fewer than this fraction of the
+  /// triangles are segmentation islands, dropped; the largest piece is always kept.
+  double max_fragment_fraction = 0.01;
+};
+
+struct RepairedSurface {
+  /// Consistently oriented; every connected piece enclosing a positive volume (outward normals).
+  /// kOpenSkin: the volume of a piece with its open loops capped. Points that no triangle uses are
+  /// dropped; points and triangles otherwise keep their order, points added to fill holes and
+  /// triangles that fill them or replace a zero-area one come last.
+  SurfaceMesh surface;
+  /// One phrase per kind of repair made, with counts, in the order they were made: "welded 1,204
+  /// duplicate vertices", "filled 2 holes of 5 and 9 edges". Empty when the input was clean, and
+  /// then `surface` is the input, unchanged.
+  std::vector<std::string> repairs;
+  std::size_t boundary_loops = 0;  // loops left open (kOpenSkin only; 0 for kClosed)
+  double enclosed_volume = 0;      // m³, > 0 (kClosed only; 0 for kOpenSkin)
+};
+
+/// Checks `in` and makes the standard repairs, in this order: joins vertices within
+/// weld_tolerance; drops triangles with a repeated vertex, splits the neighbour of a zero-area
+/// triangle at its middle vertex and drops it; drops duplicate triangles (same three vertices in
+/// any order) and small fragments; makes the orientation consistent, flipping the fewest
+/// triangles; fills small holes with a fan around the loop's centroid (a triangle for a loop of
+/// 3 edges); turns each piece outward.
+/// Throws SurfaceDefect for what it does not repair: an index out of range or a non-finite
+/// coordinate, edges of more than two triangles (non-manifold), vertices where separate fans of
+/// triangles meet (bow-tie), a non-orientable piece (Möbius-like), a hole too large to fill
+/// (kClosed), triangles that cross each other (self-intersection; triangles sharing an edge or a
+/// vertex only are not tested against each other beyond that), no triangle left.
+RepairedSurface repairSurface(const SurfaceMesh& in, SurfaceKind kind,
+                              const RepairOptions& options = {});
+
+}  // namespace haystack::tools::mesh
