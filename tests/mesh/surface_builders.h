@@ -49,6 +49,38 @@ inline SurfaceMesh openBand(std::size_t around, std::size_t rows, double radius,
   return s;
 }
 
+/// The surface of the cube [0, side]³ (m), each face an n x n grid of squares split in two,
+/// normals outward.
+inline SurfaceMesh tessellatedBox(std::size_t n, double side) {
+  SurfaceMesh s;
+  std::map<Point, std::size_t> index;  // the faces share their edges' points
+  auto point = [&](int axis, double level, std::size_t i, std::size_t j) {
+    Point p;
+    p[axis] = level;
+    p[(axis + 1) % 3] = side * static_cast<double>(i) / static_cast<double>(n);
+    p[(axis + 2) % 3] = side * static_cast<double>(j) / static_cast<double>(n);
+    auto [it, inserted] = index.emplace(p, s.points.size());
+    if (inserted) s.points.push_back(p);
+    return it->second;
+  };
+  for (int axis = 0; axis < 3; ++axis)
+    for (double level : {0.0, side})
+      for (std::size_t i = 0; i < n; ++i)
+        for (std::size_t j = 0; j < n; ++j) {
+          const std::size_t a = point(axis, level, i, j), b = point(axis, level, i + 1, j),
+                            c = point(axis, level, i + 1, j + 1), d = point(axis, level, i, j + 1);
+          // (u, v, axis) is right-handed: counter-clockwise in (u, v) faces +axis.
+          if (level > 0) {
+            s.triangles.push_back({a, b, c});
+            s.triangles.push_back({a, c, d});
+          } else {
+            s.triangles.push_back({a, c, b});
+            s.triangles.push_back({a, d, c});
+          }
+        }
+  return s;
+}
+
 /// `b`'s triangles after `a`'s, as one surface.
 inline SurfaceMesh merged(const SurfaceMesh& a, const SurfaceMesh& b) {
   SurfaceMesh s = a;

@@ -65,6 +65,15 @@ TEST(SurfaceRepair, CleanSphereIsReturnedUnchanged) {
   EXPECT_GT(r.enclosed_volume, 0.97 * ball);
 }
 
+TEST(SurfaceRepair, CleanBoxIsReturnedUnchanged) {
+  // Coplanar neighbours and exactly collinear points are not defects.
+  const SurfaceMesh box = tessellatedBox(6, 0.03);
+  const RepairedSurface r = repairSurface(box, SurfaceKind::kClosed);
+  EXPECT_TRUE(r.repairs.empty());
+  EXPECT_EQ(r.surface.triangles, box.triangles);
+  EXPECT_NEAR(r.enclosed_volume, 2.7e-5, 1e-18);
+}
+
 TEST(SurfaceRepair, UnweldedTrianglesAreWeldedBack) {
   // As in an STL file: three points per triangle, moved by up to 0.3 µm (under the 1 µm weld
   // tolerance) as a single-precision round trip of millimetre coordinates would.
@@ -190,6 +199,22 @@ TEST(SurfaceRepair, OverlappingSpheresAreRejectedAsSelfIntersecting) {
   const Point p = pointIn(message, "cross at");
   EXPECT_NEAR(distance(p, {0, 0, 0}), 0.05, 5e-4);
   EXPECT_NEAR(distance(p, {0.05, 0.01, 0}), 0.05, 5e-4);
+}
+
+TEST(SurfaceRepair, LargeTrianglesCuttingThroughAreFound) {
+  // A tetrahedron whose faces are ten times the sphere's size, one face through the sphere's
+  // centre: its triangles are tested against all the others, not through the grid.
+  SurfaceMesh tet{{{-0.3, -0.3, 0}, {0.3, -0.3, 0}, {0, 0.3, 0}, {0, 0, -0.4}},
+                  {{0, 1, 2}, {0, 3, 1}, {1, 3, 2}, {2, 3, 0}}};
+  RepairOptions options;
+  options.max_fragment_fraction = 0;  // keep the 4 triangles
+  const std::string message =
+      defectOf(merged(icosphere(3, 0.05), tet), SurfaceKind::kClosed, options);
+  EXPECT_EQ(message.rfind("it intersects itself: ", 0), 0u) << message;
+  EXPECT_NE(message.find(" and triangle 1,28"), std::string::npos) << message;  // the tet's
+  const Point p = pointIn(message, "cross at");
+  EXPECT_NEAR(p[2], 0, 1e-12);
+  EXPECT_NEAR(std::hypot(p[0], p[1]), 0.05, 5e-4);
 }
 
 TEST(SurfaceRepair, BigHoleInAClosedSurfaceIsRejected) {

@@ -1,6 +1,7 @@
 #include "tools/mesh/surface_repair.h"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstdint>
 #include <cstdio>
@@ -54,6 +55,7 @@ std::string millimetres(double metres) {
 /// "5 and 9", "3, 4 and 7", or "3 to 40" when there are many.
 std::string sizeList(std::vector<std::size_t> sizes) {
   std::sort(sizes.begin(), sizes.end());
+  if (sizes.front() == sizes.back()) return count(sizes.front());
   if (sizes.size() > 4) return count(sizes.front()) + " to " + count(sizes.back());
   std::string text;
   for (std::size_t i = 0; i < sizes.size(); ++i)
@@ -279,16 +281,21 @@ std::size_t removeZeroArea(Work& w, double tolerance) {
     }
   };
   for (std::size_t t = 0; t < w.triangles.size(); ++t) link(t, true);
-  std::vector<bool> keep(w.triangles.size(), true);
+  std::vector<bool> keep(w.triangles.size(), true), is_flat(w.triangles.size(), false);
+  for (const Flat& f : flats) is_flat[f.triangle] = true;
   for (const Flat& flat : flats) {
     const Tri v = w.triangles[flat.triangle];
     const std::size_t c = v[flat.corner], a = v[(flat.corner + 1) % 3],
                       b = v[(flat.corner + 2) % 3];
     link(flat.triangle, false);
     keep[flat.triangle] = false;
+    // Split a neighbour that is not flat itself (whose corner would then be stale); none: the
+    // edge is on the boundary and dropping the triangle leaves no crack.
     const auto& across = by_edge[key(a, b)];
-    if (across.empty()) continue;  // on the boundary: dropping it leaves no crack
-    const std::size_t u = across.front();
+    const auto it =
+        std::find_if(across.begin(), across.end(), [&](std::size_t u) { return !is_flat[u]; });
+    if (it == across.end()) continue;
+    const std::size_t u = *it;
     link(u, false);
     Tri& n = w.triangles[u];
     int k = 0;
@@ -298,6 +305,7 @@ std::size_t removeZeroArea(Work& w, double tolerance) {
     w.triangles.push_back({c, q, d});
     w.origin.push_back(w.origin[u]);
     keep.push_back(true);
+    is_flat.push_back(false);
     link(u, true);
     link(w.triangles.size() - 1, true);
   }
@@ -418,14 +426,20 @@ void rejectBowTies(const Work& w) {
 /// were flipped.
 std::size_t orientConsistently(Work& w, const std::vector<EdgeUse>& uses) {
   const std::size_t n = w.triangles.size();
-  // Neighbours across each edge, and whether they run through it the same way (one must flip
-  // relative to the other).
-  std::vector<std::vector<std::pair<std::size_t, bool>>> next(n);
+  // The neighbour across each of a triangle's (manifold) edges, kNone on the boundary, and
+  // whether the two run through the edge the same way (one must flip relative to the other).
+  struct Neighbour {
+    std::size_t triangle = kNone;
+    bool same = false;
+  };
+  std::vector<std::array<Neighbour, 3>> next(n);
+  std::vector<int> filled(n, 0);
   forEachEdge(uses, [&](std::size_t i, std::size_t j) {
     if (j - i != 2) return;
     const bool same = uses[i].forward == uses[i + 1].forward;
-    next[uses[i].triangle].push_back({uses[i + 1].triangle, same});
-    next[uses[i + 1].triangle].push_back({uses[i].triangle, same});
+    const std::size_t s = uses[i].triangle, t = uses[i + 1].triangle;
+    next[s][filled[s]++] = {t, same};
+    next[t][filled[t]++] = {s, same};
   });
   std::vector<int> flip(n, -1);
   std::vector<std::size_t> queue, piece;
@@ -440,6 +454,7 @@ std::size_t orientConsistently(Work& w, const std::vector<EdgeUse>& uses) {
       queue.pop_back();
       piece.push_back(t);
       for (const auto& [u, same] : next[t]) {
+        if (u == kNone) continue;
         const int wanted = flip[t] ^ static_cast<int>(same);
         if (flip[u] < 0) {
           flip[u] = wanted;
@@ -526,15 +541,12 @@ void fillLoop(Work& w, const std::vector<std::size_t>& loop) {
 }
 
 double bboxDiagonal(const Work& w) {
-  Point lo{}, hi{};
-  bool first = true;
+  Point lo = w.points[w.triangles[0][0]], hi = lo;
   for (const Tri& t : w.triangles)
     for (std::size_t v : t)
       for (int k = 0; k < 3; ++k) {
-        const double c = w.points[v][k];
-        lo[k] = first || c < lo[k] ? c : lo[k];
-        hi[k] = first || c > hi[k] ? c : hi[k];
-        first = first && k < 2;
+        lo[k] = std::min(lo[k], w.points[v][k]);
+        hi[k] = std::max(hi[k], w.points[v][k]);
       }
   return norm(sub(hi, lo));
 }
@@ -642,6 +654,7 @@ void rejectSelfIntersections(const Work& w) {
   }
   // A uniform grid of cells about a triangle's size, no more cells than a few per triangle.
   double cell = std::max(mean_extent, 1e-12 * norm(sub(all_hi, all_lo)));
+  if (!(cell > 0)) return;  // every point at one place: no triangle of non-zero area is left
   std::uint64_t dims[3];
   for (;;) {
     double total = 1;
@@ -655,49 +668,66 @@ void rejectSelfIntersections(const Work& w) {
   auto cellOf = [&](const Point& p, int k) {
     return std::min(dims[k] - 1, static_cast<std::uint64_t>((p[k] - all_lo[k]) / cell));
   };
+  auto cellIndex = [&](const Point& p) {
+    return (cellOf(p, 0) * dims[1] + cellOf(p, 1)) * dims[2] + cellOf(p, 2);
+  };
+  std::size_t crossings = 0;
+  std::pair<std::size_t, std::size_t> first{kNone, kNone};
+  Point first_at{};
+  auto overlap = [&](std::size_t s, std::size_t t) {
+    for (int k = 0; k < 3; ++k)
+      if (lo[s][k] > hi[t][k] || lo[t][k] > hi[s][k]) return false;
+    return true;
+  };
+  auto test = [&](std::size_t s, std::size_t t) {
+    int shared = 0;
+    for (std::size_t u : w.triangles[s])
+      for (std::size_t v : w.triangles[t]) shared += u == v;
+    Point where;
+    if (shared >= 2 || !trianglesCross(w, w.triangles[s], w.triangles[t], where)) return;
+    ++crossings;
+    const std::pair<std::size_t, std::size_t> pair{std::min(s, t), std::max(s, t)};
+    if (first.first == kNone || pair < first) {
+      first = pair;
+      first_at = where;
+    }
+  };
+  // Triangles much larger than the cells (a CAD-like mesh's big flat faces) are tested against
+  // all others instead of filling many cells.
+  constexpr std::uint64_t kMaxCells = 64;
+  std::vector<bool> large(n, false);
   std::vector<std::pair<std::uint64_t, std::size_t>> entries;  // (cell, triangle)
-  for (std::size_t t = 0; t < n; ++t)
+  for (std::size_t t = 0; t < n; ++t) {
+    std::uint64_t covered = 1;
+    for (int k = 0; k < 3; ++k) covered *= cellOf(hi[t], k) - cellOf(lo[t], k) + 1;
+    if (covered > kMaxCells) {
+      large[t] = true;
+      continue;
+    }
     for (std::uint64_t i = cellOf(lo[t], 0); i <= cellOf(hi[t], 0); ++i)
       for (std::uint64_t j = cellOf(lo[t], 1); j <= cellOf(hi[t], 1); ++j)
         for (std::uint64_t k = cellOf(lo[t], 2); k <= cellOf(hi[t], 2); ++k)
           entries.push_back({(i * dims[1] + j) * dims[2] + k, t});
+  }
   std::sort(entries.begin(), entries.end());
-  std::size_t crossings = 0;
-  std::pair<std::size_t, std::size_t> first{kNone, kNone};
-  Point first_at{};
   for (std::size_t a = 0; a < entries.size();) {
     std::size_t b = a + 1;
     while (b < entries.size() && entries[b].first == entries[a].first) ++b;
     for (std::size_t i = a; i < b; ++i)
       for (std::size_t j = i + 1; j < b; ++j) {
         const std::size_t s = entries[i].second, t = entries[j].second;
-        Point overlap_lo;
-        bool overlap = true;
-        for (int k = 0; k < 3; ++k) {
-          overlap = overlap && lo[s][k] <= hi[t][k] && lo[t][k] <= hi[s][k];
-          overlap_lo[k] = std::max(lo[s][k], lo[t][k]);
-        }
-        if (!overlap) continue;
+        if (!overlap(s, t)) continue;
         // Each pair once: in the cell of the low corner of the boxes' overlap.
-        if ((cellOf(overlap_lo, 0) * dims[1] + cellOf(overlap_lo, 1)) * dims[2] +
-                cellOf(overlap_lo, 2) !=
-            entries[a].first)
-          continue;
-        int shared = 0;
-        for (std::size_t u : w.triangles[s])
-          for (std::size_t v : w.triangles[t]) shared += u == v;
-        if (shared >= 2) continue;
-        Point where;
-        if (!trianglesCross(w, w.triangles[s], w.triangles[t], where)) continue;
-        ++crossings;
-        const std::pair<std::size_t, std::size_t> pair{std::min(s, t), std::max(s, t)};
-        if (first.first == kNone || pair < first) {
-          first = pair;
-          first_at = where;
-        }
+        Point overlap_lo;
+        for (int k = 0; k < 3; ++k) overlap_lo[k] = std::max(lo[s][k], lo[t][k]);
+        if (cellIndex(overlap_lo) == entries[a].first) test(s, t);
       }
     a = b;
   }
+  for (std::size_t s = 0; s < n; ++s)
+    if (large[s])
+      for (std::size_t t = 0; t < n; ++t)
+        if (t != s && (!large[t] || t > s) && overlap(s, t)) test(s, t);
   if (crossings > 0)
     throw SurfaceDefect("it intersects itself: " + counted(crossings, "pair", "pairs") +
                         " of triangles cross; " + w.name(first.first) + " and " +
