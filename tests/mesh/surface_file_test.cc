@@ -8,6 +8,7 @@
 
 #include "tests/mesh/surface_builders.h"
 #include "tests/test_support.h"
+#include "tools/mesh/surface_repair.h"
 
 namespace haystack::testing {
 namespace {
@@ -70,6 +71,19 @@ TEST(SurfaceFile, ReadsDegenerateFacesAsTheyAreAndSplitsQuads) {
   EXPECT_EQ(s.triangles[1][1], s.triangles[1][2]);
   EXPECT_DOUBLE_EQ(s.points[s.triangles[0][2]][0], 0.02);  // cm to m
   EXPECT_EQ(s.triangles[2][0], s.triangles[3][0]);
+}
+
+TEST(SurfaceFile, SkinWrittenAsStlInMillimetresIsReadBackClean) {
+  // STL keeps three points per triangle; assimp joins them by exact position again, so the skin
+  // needs no repair: still open at its two cut planes, and outward.
+  const std::string path = scratchDir("surface_skin_stl") + "/skin.STL";
+  const SurfaceMesh band = openBand(48, 12, 0.15, 0.3);
+  writeSurfaceFile(path, band, 1e-3);
+  const SurfaceMesh skin = readSurfaceFile(path, 1e-3);
+  EXPECT_EQ(skin.points.size(), band.points.size());
+  const auto repaired = tools::mesh::repairSurface(skin, tools::mesh::SurfaceKind::kOpenSkin);
+  EXPECT_TRUE(repaired.repairs.empty());
+  EXPECT_EQ(repaired.boundary_loops, 2u);
 }
 
 TEST(SurfaceFile, MissingGarbageAndVolumeFilesAreErrorsNamingThePath) {
