@@ -51,17 +51,20 @@ struct RepairedSurface {
   double enclosed_volume = 0;      // m³, > 0 (kClosed only; 0 for kOpenSkin)
 };
 
-/// Checks `in` and makes the standard repairs, in this order: joins vertices within
-/// weld_tolerance; drops triangles with a repeated vertex, splits the neighbour of a zero-area
-/// triangle at its middle vertex and drops it; drops duplicate triangles (same three vertices in
-/// any order) and small fragments; makes the orientation consistent, flipping the fewest
-/// triangles; fills small holes with a fan around the loop's centroid (a triangle for a loop of
-/// 3 edges); turns each piece outward.
+/// Checks `in` and makes the standard repairs, each reported, in this order: drops unused
+/// vertices; joins vertices within weld_tolerance; drops triangles with a repeated vertex; removes
+/// zero-area triangles, splitting the neighbour across the long edge at the middle vertex so that
+/// no crack is left; drops duplicate triangles (the same three vertices in any order); drops
+/// pieces under max_fragment_fraction (every piece above it is kept, for vessel trees and bones);
+/// makes the orientation consistent, flipping the fewest triangles; fills small holes with a fan
+/// around the loop's centroid (one triangle for a loop of 3 edges); turns inside-out pieces
+/// outward.
 /// Throws SurfaceDefect for what it does not repair: an index out of range or a non-finite
-/// coordinate, edges of more than two triangles (non-manifold), vertices where separate fans of
-/// triangles meet (bow-tie), a non-orientable piece (Möbius-like), a hole too large to fill
-/// (kClosed), triangles that cross each other (self-intersection; triangles sharing an edge or a
-/// vertex only are not tested against each other beyond that), no triangle left.
+/// coordinate; edges of more than two triangles (non-manifold); vertices where separate fans of
+/// triangles meet (bow-tie); a non-orientable piece (Möbius-like); a hole too large to fill
+/// (kClosed); triangles that cross (self-intersection: neighbours sharing an edge are not tested,
+/// those sharing a vertex only away from it, and coplanar overlaps are not detected); no triangle
+/// left.
 RepairedSurface repairSurface(const SurfaceMesh& in, SurfaceKind kind,
                               const RepairOptions& options = {});
 
