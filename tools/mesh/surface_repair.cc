@@ -820,14 +820,14 @@ RepairedSurface repairSurface(const SurfaceMesh& in, SurfaceKind kind,
   if (too_large > 0) {
     const auto& loop = loops[largest];
     const std::string hole =
-        "of " + count(loop.size()) + " edges (perimeter " + millimetres(largest_perimeter) + ") ";
+        "of " + count(loop.size()) + " edges (perimeter " + millimetres(largest_perimeter) + ")";
     const std::string rule = "; holes are filled below " + millimetres(limit) +
                              " (max_hole_fraction of the bounding-box diagonal)";
     throw SurfaceDefect(too_large == 1
-                            ? "a hole " + hole + "is too large to fill, at " +
+                            ? "a hole " + hole + " is too large to fill, at " +
                                   at(w.points[loop[0]]) + rule
                             : count(too_large) + " holes are too large to fill; the largest, " +
-                                  hole + "passes through " + at(w.points[loop[0]]) + rule);
+                                  hole + ", passes through " + at(w.points[loop[0]]) + rule);
   }
   if (!filled.empty())
     repairs.push_back("filled " + counted(filled.size(), "hole", "holes") + " of " +
