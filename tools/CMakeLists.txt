@@ -3,9 +3,12 @@
 find_path(GMSH_INCLUDE_DIR gmsh.h REQUIRED)
 find_library(GMSH_LIBRARY gmsh REQUIRED)
 add_library(haystack_mesh STATIC
+  mesh/gmsh_session.cc
   mesh/mesh_generator.cc
   mesh/rib_mesh.cc
+  mesh/surface_volume_mesher.cc
   mesh/tet_mesh.cc
+  mesh/wall_shell.cc
 )
 haystack_target_defaults(haystack_mesh)
 target_include_directories(haystack_mesh SYSTEM PRIVATE ${GMSH_INCLUDE_DIR})

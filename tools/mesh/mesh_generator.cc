@@ -2,32 +2,16 @@
 
 #include <algorithm>
 #include <cmath>
-#include <limits>
 #include <numbers>
-#include <unordered_map>
 #include <vector>
 
 #include <gmsh.h>
 
+#include "tools/mesh/gmsh_session.h"
+
 namespace haystack::tools::mesh {
 
 namespace {
-
-/// One Gmsh session: quiet, single-threaded (deterministic), no user configuration files.
-class GmshSession {
- public:
-  GmshSession() {
-    gmsh::initialize(0, nullptr, false);
-    gmsh::option::setNumber("General.Terminal", 0);
-    gmsh::option::setNumber("General.Verbosity", 0);
-    gmsh::option::setNumber("General.NumThreads", 1);
-    gmsh::option::setNumber("Mesh.MaxNumThreads3D", 1);
-    gmsh::model::add("haystack");
-  }
-  ~GmshSession() { gmsh::finalize(); }
-  GmshSession(const GmshSession&) = delete;
-  GmshSession& operator=(const GmshSession&) = delete;
-};
 
 /// Builds the shape's geometry; returns its volume in m³ and its smallest extent (m).
 double buildGeometry(const MeshRequest& request, double& smallest_extent) {
@@ -78,35 +62,6 @@ double buildGeometry(const MeshRequest& request, double& smallest_extent) {
   return mass;
 }
 
-/// The tetrahedra of the current mesh, nodes renumbered densely in Gmsh's tag order.
-TetMesh extractMesh() {
-  std::vector<std::size_t> element_tags, element_nodes;
-  gmsh::model::mesh::getElementsByType(4, element_tags, element_nodes);
-  std::vector<std::size_t> node_tags;
-  std::vector<double> coords, parametric;
-  gmsh::model::mesh::getNodes(node_tags, coords, parametric, -1, -1, false, false);
-  std::vector<std::size_t> order(node_tags.size());
-  for (std::size_t i = 0; i < order.size(); ++i) order[i] = i;
-  std::sort(order.begin(), order.end(),
-            [&](std::size_t a, std::size_t b) { return node_tags[a] < node_tags[b]; });
-  std::unordered_map<std::size_t, std::size_t> used;  // Gmsh tag → our index
-  for (std::size_t tag : element_nodes) used.emplace(tag, 0);
-  TetMesh mesh;
-  for (std::size_t i : order) {
-    auto it = used.find(node_tags[i]);
-    if (it == used.end()) continue;
-    it->second = mesh.points.size();
-    mesh.points.push_back({coords[3 * i], coords[3 * i + 1], coords[3 * i + 2]});
-  }
-  mesh.tets.reserve(element_tags.size());
-  for (std::size_t e = 0; e < element_tags.size(); ++e) {
-    Tet t;
-    for (int k = 0; k < 4; ++k) t[k] = used.at(element_nodes[4 * e + k]);
-    mesh.tets.push_back(t);
-  }
-  return mesh;
-}
-
 }  // namespace
 
 Point warpOrgan(const Point& p, const OrganShape& shape) {
@@ -142,37 +97,19 @@ GeneratedMesh generateMesh(const MeshRequest& request) {
         std::abs(organ.taper) < 0.5 && std::abs(organ.narrowing) < 0.5))
     throw MeshGenerationError("the organ needs semi-axes > 0 and |taper|, |narrowing| < 0.5");
   GmshSession session;
-  try {
+  return withGmshErrors([&] {
     double smallest_extent = 0;
     const double volume = buildGeometry(request, smallest_extent);
     // Coarser than half the thinnest extent, Gmsh may fail to fill the volume: a tiny target
     // gives more tetrahedra than asked for instead.
     const double coarsest = 0.5 * smallest_extent;
-    const double target = static_cast<double>(request.target_elements);
-    // A regular tetrahedron of edge h has volume h³ / (6√2); Delaunay meshes come close.
-    double h = std::min(coarsest, std::cbrt(volume * 6 * std::numbers::sqrt2 / target));
     gmsh::option::setNumber("Mesh.MeshSizeFromPoints", 0);
     gmsh::option::setNumber("Mesh.MeshSizeFromCurvature", 0);
     gmsh::option::setNumber("Mesh.MeshSizeExtendFromBoundary", 0);
     gmsh::option::setNumber("Mesh.Algorithm3D", 1);  // Delaunay
     gmsh::option::setNumber("Mesh.Optimize", 1);
-    GeneratedMesh result;
-    for (int pass = 1; pass <= 5; ++pass) {
-      gmsh::model::mesh::clear();
-      gmsh::option::setNumber("Mesh.MeshSizeMin", 0.5 * h);
-      gmsh::option::setNumber("Mesh.MeshSizeMax", h);
-      gmsh::model::mesh::generate(3);
-      std::vector<std::size_t> tags, nodes;
-      gmsh::model::mesh::getElementsByType(4, tags, nodes);
-      if (tags.empty()) throw MeshGenerationError("Gmsh made no tetrahedra");
-      result.mesh_size = h;
-      result.passes = pass;
-      const double ratio = static_cast<double>(tags.size()) / target;
-      if (std::abs(ratio - 1) <= 0.03 || pass == 5) break;
-      const double next = std::min(coarsest, h * std::cbrt(ratio));
-      if (next == h) break;
-      h = next;
-    }
+    GeneratedMesh result = meshToTargetCount(volume, coarsest, request.target_elements,
+                                             [] { gmsh::model::mesh::clear(); });
     if (request.shape == Shape::kOrgan) {
       // Warp the meshed ellipsoid, then let Gmsh's tetrahedral optimizer (swaps and interior
       // relocation) recover the quality the warp took.
@@ -186,17 +123,9 @@ GeneratedMesh generateMesh(const MeshRequest& request) {
       }
       gmsh::model::mesh::optimize("", false, 1);
     }
-    result.mesh = extractMesh();
+    result.mesh = extractTetMesh();
     return result;
-  } catch (const MeshGenerationError&) {
-    throw;
-  } catch (const std::exception& e) {
-    throw MeshGenerationError(std::string("Gmsh: ") + e.what());
-  } catch (const std::string& e) {
-    throw MeshGenerationError("Gmsh: " + e);
-  } catch (...) {
-    throw MeshGenerationError("Gmsh failed");
-  }
+  });
 }
 
 }  // namespace haystack::tools::mesh

@@ -1,0 +1,123 @@
+// meshEnclosedVolume: a closed surface's volume tetrahedralised by Gmsh at a target count (an
+// ellipsoid, patient 1's liver surface against its shipped volume mesh), and the surfaces it
+// refuses.
+
+#include "tools/mesh/surface_volume_mesher.h"
+
+#include <gtest/gtest.h>
+
+#include <chrono>
+#include <cstdio>
+#include <string>
+
+#include "tests/mesh/mesh_checks.h"
+#include "tests/mesh/surface_fixtures.h"
+#include "tests/test_support.h"
+
+namespace haystack {
+namespace {
+
+namespace mesh = tools::mesh;
+using testing::ellipsoidSurface;
+const std::string kPatient1 = std::string(HAYSTACK_SCENES_DIR) + "/datasets/patient1/";
+
+class SurfaceVolumeMesherTest : public testing::DiagnosticsTest {};
+
+void printQuality(const char* what, const mesh::GeneratedMesh& m, double seconds) {
+  const mesh::MeshQuality q = mesh::computeQuality(m.mesh);
+  std::printf(
+      "%s: %zu tetrahedra, %zu nodes, %d passes, size %.4g m, %.2f s; radius ratio min %.3f mean "
+      "%.3f, dihedral %.1f-%.1f deg, inverted %zu, volume %.6g m3\n",
+      what, m.mesh.tets.size(), m.mesh.points.size(), m.passes, m.mesh_size, seconds,
+      q.min_radius_ratio, q.mean_radius_ratio, q.min_dihedral_deg, q.max_dihedral_deg, q.inverted,
+      q.volume);
+}
+
+/// Checks shared by every mesh: the count within 3%, none inverted or poor, a closed boundary,
+/// the volume within `tolerance` (relative) of `volume`.
+void expectGood(const mesh::GeneratedMesh& m, std::size_t target, double volume, double tolerance) {
+  EXPECT_NEAR(double(m.mesh.tets.size()), double(target), 0.03 * target);
+  EXPECT_LE(m.passes, 5);
+  const mesh::MeshQuality q = mesh::computeQuality(m.mesh);
+  EXPECT_EQ(q.inverted, 0u);
+  EXPECT_GE(q.min_radius_ratio, 0.15);
+  EXPECT_GT(q.mean_radius_ratio, 0.7);
+  EXPECT_GT(q.min_dihedral_deg, 8.0);
+  EXPECT_EQ(mesh::openEdgeCount(mesh::boundaryTriangles(m.mesh)), 0u);
+  EXPECT_NEAR(q.volume, volume, tolerance * volume);
+}
+
+TEST_F(SurfaceVolumeMesherTest, EllipsoidHasTheTargetCountAndTheSurfacesVolume) {
+  const mesh::SurfaceMesh surface = ellipsoidSurface(4, {0.06, 0.04, 0.03}, {0.01, -0.02, 0.3});
+  const double volume = mesh::enclosedVolume(surface);
+  // The fine polyhedron's volume is close to the ellipsoid's: the test surface is what it says.
+  ASSERT_NEAR(volume, 4.0 / 3 * std::numbers::pi * 0.06 * 0.04 * 0.03, 0.01 * volume);
+  const auto start = std::chrono::steady_clock::now();
+  const mesh::GeneratedMesh m = mesh::meshEnclosedVolume(surface, 3000);
+  printQuality("ellipsoid", m,
+               std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count());
+  expectGood(m, 3000, volume, 0.01);
+  // Its nodes stay on or inside the ellipsoid: (x/a)² + ... ≤ 1, within the chords' sag.
+  for (const mesh::Point& p : m.mesh.points) {
+    const double r2 = std::pow((p[0] - 0.01) / 0.06, 2) + std::pow((p[1] + 0.02) / 0.04, 2) +
+                      std::pow((p[2] - 0.3) / 0.03, 2);
+    ASSERT_LE(r2, 1 + 1e-6);
+  }
+}
+
+TEST_F(SurfaceVolumeMesherTest, SameSurfaceGivesTheSameMesh) {
+  const mesh::SurfaceMesh surface = ellipsoidSurface(3, {0.05, 0.05, 0.05});
+  const mesh::GeneratedMesh a = mesh::meshEnclosedVolume(surface, 800);
+  const mesh::GeneratedMesh b = mesh::meshEnclosedVolume(surface, 800);
+  EXPECT_EQ(a.mesh.points, b.mesh.points);
+  EXPECT_EQ(a.mesh.tets, b.mesh.tets);
+}
+
+TEST_F(SurfaceVolumeMesherTest, Patient1LiverSurfaceGivesTheShippedLiversVolume) {
+  auto surface = loadText(testing::surfaceScene("liver_surface.msh"), kPatient1 + "scene.scn");
+  auto liver = loadText(testing::volumeScene("liver.msh"), kPatient1 + "scene.scn");
+  const auto& shipped = testing::topologyOf(*liver);
+  const double volume =
+      testing::tetQuality(shipped.positions(), shipped.tetrahedra()).volume;  // m³
+  const auto start = std::chrono::steady_clock::now();
+  const mesh::GeneratedMesh m =
+      mesh::meshEnclosedVolume(testing::surfaceOf(testing::topologyOf(*surface)), 15000);
+  printQuality("patient 1 liver", m,
+               std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count());
+  expectGood(m, 15000, volume, 0.02);
+}
+
+TEST_F(SurfaceVolumeMesherTest, RefusesOpenInwardAndEmptySurfaces) {
+  mesh::SurfaceMesh open = ellipsoidSurface(1, {1, 1, 1});
+  open.triangles.pop_back();
+  EXPECT_THROW(
+      {
+        try {
+          mesh::meshEnclosedVolume(open, 100);
+        } catch (const mesh::MeshGenerationError& e) {
+          EXPECT_STREQ(e.what(),
+                       "the surface is not closed: 3 edges are not shared by exactly two "
+                       "triangles");
+          throw;
+        }
+      },
+      mesh::MeshGenerationError);
+  EXPECT_THROW(
+      {
+        try {
+          mesh::meshEnclosedVolume(testing::reversed(ellipsoidSurface(1, {1, 1, 1})), 100);
+        } catch (const mesh::MeshGenerationError& e) {
+          EXPECT_NE(std::string(e.what()).find("encloses no volume"), std::string::npos)
+              << e.what();
+          EXPECT_NE(std::string(e.what()).find("normals inward"), std::string::npos) << e.what();
+          throw;
+        }
+      },
+      mesh::MeshGenerationError);
+  EXPECT_THROW(mesh::meshEnclosedVolume({}, 100), mesh::MeshGenerationError);
+  EXPECT_THROW(mesh::meshEnclosedVolume(ellipsoidSurface(1, {1, 1, 1}), 0),
+               mesh::MeshGenerationError);
+}
+
+}  // namespace
+}  // namespace haystack

@@ -1,0 +1,178 @@
+// skinPatch and wallShell: the closed surface of a wall under an open skin (patient 1's skin
+// against its shipped abdominal wall, an open tube against the annulus), its orientation, the
+// offset that folds, and the patch kept around a point.
+
+#include "tools/mesh/wall_shell.h"
+
+#include <gtest/gtest.h>
+
+#include <nlohmann/json.hpp>
+
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <numbers>
+#include <regex>
+#include <set>
+#include <string>
+
+#include "tests/mesh/mesh_checks.h"
+#include "tests/mesh/surface_fixtures.h"
+#include "tests/test_support.h"
+#include "tools/mesh/surface_volume_mesher.h"
+
+namespace haystack {
+namespace {
+
+namespace mesh = tools::mesh;
+using testing::closedAndConsistent;
+using testing::tubeSurface;
+const std::string kPatient1 = std::string(HAYSTACK_SCENES_DIR) + "/datasets/patient1/";
+
+class WallShellTest : public testing::DiagnosticsTest {};
+
+/// π (R² - r²) L, m³.
+double annulus(double outer, double inner, double length) {
+  return std::numbers::pi * (outer * outer - inner * inner) * length;
+}
+
+TEST_F(WallShellTest, Patient1SkinGivesTheShippedWallsVolume) {
+  const auto patient = nlohmann::json::parse(testing::readFile(kPatient1 + "patient.json"));
+  const double thickness = patient["wall"]["thickness"];
+  const auto offset = patient["liver"]["offset"];  // the liver's centre, under the skin
+  auto skin = loadText(testing::surfaceScene("skin.msh"), kPatient1 + "scene.scn");
+  auto wall = loadText(testing::volumeScene("abdominal_wall.msh"), kPatient1 + "scene.scn");
+  const auto& shipped = testing::topologyOf(*wall);
+  const double volume = testing::tetQuality(shipped.positions(), shipped.tetrahedra()).volume;
+  const mesh::SurfaceMesh input = testing::surfaceOf(testing::topologyOf(*skin));
+  const mesh::SurfaceMesh shell =
+      mesh::wallShell(input, thickness, {offset[0], offset[1], offset[2]});
+  EXPECT_TRUE(closedAndConsistent(shell.triangles));
+  EXPECT_NEAR(mesh::enclosedVolume(shell), volume, 0.02 * volume);  // positive: outward
+  // The skin's triangles come first and face away from the body (the skin's own normals).
+  for (std::size_t f = 0; f < input.triangles.size(); ++f)
+    ASSERT_EQ(shell.triangles[2 * f], input.triangles[f]);
+  // Meshed (smaller than the shipped 25,000 here: the point is the volume).
+  const auto start = std::chrono::steady_clock::now();
+  const mesh::GeneratedMesh m = mesh::meshEnclosedVolume(shell, 6000);
+  const double seconds =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  const mesh::MeshQuality q = mesh::computeQuality(m.mesh);
+  std::printf("patient 1 wall: %zu tetrahedra in %.2f s, radius ratio min %.3f mean %.3f\n",
+              m.mesh.tets.size(), seconds, q.min_radius_ratio, q.mean_radius_ratio);
+  EXPECT_NEAR(double(m.mesh.tets.size()), 6000, 0.03 * 6000);
+  EXPECT_EQ(q.inverted, 0u);
+  EXPECT_GE(q.min_radius_ratio, 0.15);
+  EXPECT_NEAR(q.volume, volume, 0.02 * volume);
+  // The outer surface keeps the skin's shape: the wall's bounding box is the shipped one's.
+  const mesh::MeshQuality expected = [&] {
+    mesh::TetMesh t;
+    for (const Vec3& p : shipped.positions()) t.points.push_back({p.x(), p.y(), p.z()});
+    return mesh::computeQuality(t);
+  }();
+  for (int k = 0; k < 3; ++k) {
+    EXPECT_NEAR(q.min[k], expected.min[k], 1e-3) << "axis " << k;
+    EXPECT_NEAR(q.max[k], expected.max[k], 1e-3) << "axis " << k;
+  }
+}
+
+TEST_F(WallShellTest, OpenTubeGivesTheAnnulusOnEitherSideInEitherOrientation) {
+  const double radius = 0.1, length = 0.2, thickness = 0.02;
+  const mesh::SurfaceMesh tube = tubeSurface(radius, length, 96, 24);
+  const double inwards = annulus(radius, radius - thickness, length);
+  for (const bool flip : {false, true}) {
+    SCOPED_TRACE(flip ? "normals towards the axis" : "normals away from the axis");
+    const mesh::SurfaceMesh skin = flip ? testing::reversed(tube) : tube;
+    const mesh::SurfaceMesh shell = mesh::wallShell(skin, thickness, {0.01, 0, 0});
+    EXPECT_TRUE(closedAndConsistent(shell.triangles));
+    EXPECT_NEAR(mesh::enclosedVolume(shell), inwards, 0.02 * inwards);
+    // The copy lies on the inner cylinder.
+    for (std::size_t i = tube.points.size(); i < 2 * tube.points.size(); ++i)
+      ASSERT_NEAR(std::hypot(shell.points[i][1], shell.points[i][2]), radius - thickness, 1e-3);
+  }
+  // The body outside the tube: the wall grows outwards.
+  const double outwards = annulus(radius + thickness, radius, length);
+  const mesh::SurfaceMesh shell = mesh::wallShell(tube, thickness, {0, 0.5, 0});
+  EXPECT_TRUE(closedAndConsistent(shell.triangles));
+  EXPECT_NEAR(mesh::enclosedVolume(shell), outwards, 0.02 * outwards);
+}
+
+TEST_F(WallShellTest, OpenTubesWallMeshesToTheAnnulus) {
+  const double radius = 0.1, length = 0.2, thickness = 0.02;
+  const mesh::GeneratedMesh m = mesh::meshEnclosedVolume(
+      mesh::wallShell(tubeSurface(radius, length, 96, 24), thickness, {0, 0, 0}), 4000);
+  const mesh::MeshQuality q = mesh::computeQuality(m.mesh);
+  EXPECT_NEAR(double(m.mesh.tets.size()), 4000, 0.03 * 4000);
+  EXPECT_EQ(q.inverted, 0u);
+  EXPECT_GE(q.min_radius_ratio, 0.15);
+  const double expected = annulus(radius, radius - thickness, length);
+  EXPECT_NEAR(q.volume, expected, 0.02 * expected);
+}
+
+TEST_F(WallShellTest, OffsetThatFoldsIsAnErrorSayingWhere) {
+  // 2 cm of wall inside a tube of 1.5 cm radius: the copy passes through the axis.
+  try {
+    mesh::wallShell(tubeSurface(0.015, 0.1, 32, 10), 0.02, {0, 0, 0});
+    FAIL() << "no error";
+  } catch (const mesh::WallShellError& e) {
+    EXPECT_TRUE(std::regex_search(
+        e.what(), std::regex("the wall's inner surface folds: moving the skin 0.02 m inwards "
+                             "turns over [0-9]+ of its triangles, the worst at \\(.+\\) m: the "
+                             "skin's radius of curvature there is smaller than the thickness")))
+        << e.what();
+  }
+  EXPECT_THROW(mesh::wallShell(tubeSurface(0.1, 0.1, 32, 10), 0, {0, 0, 0}), mesh::WallShellError);
+}
+
+TEST_F(WallShellTest, SkinPatchKeepsTheNearComponentWithinTheRadius) {
+  // Two parallel tubes 25 cm apart; a sphere of 20 cm about a point just above the first one
+  // reaches the second too, but only the first's triangles are kept.
+  mesh::SurfaceMesh skin = tubeSurface(0.1, 0.4, 48, 20);
+  const mesh::SurfaceMesh second = tubeSurface(0.1, 0.4, 48, 20, {0, 0.25, 0});
+  const std::size_t first_points = skin.points.size();
+  const std::size_t first_triangles = skin.triangles.size();
+  skin.points.insert(skin.points.end(), second.points.begin(), second.points.end());
+  for (mesh::Tri t : second.triangles) {
+    for (std::size_t& v : t) v += first_points;
+    skin.triangles.push_back(t);
+  }
+  const mesh::Point centre = {0.02, 0, 0.11};
+  const double radius = 0.2;
+  std::set<std::array<double, 9>> expected, second_reached;
+  for (std::size_t f = 0; f < skin.triangles.size(); ++f) {
+    const mesh::Tri& t = skin.triangles[f];
+    std::array<double, 9> corners;
+    double distance2 = 0;
+    for (int k = 0; k < 3; ++k) {
+      const double centroid =
+          (skin.points[t[0]][k] + skin.points[t[1]][k] + skin.points[t[2]][k]) / 3;
+      distance2 += std::pow(centroid - centre[k], 2);
+      for (int j = 0; j < 3; ++j) corners[3 * j + k] = skin.points[t[j]][k];
+    }
+    if (distance2 > radius * radius) continue;
+    (f < first_triangles ? expected : second_reached).insert(corners);
+  }
+  ASSERT_FALSE(second_reached.empty()) << "the test's sphere should reach the second tube";
+  const mesh::SurfaceMesh patch = mesh::skinPatch(skin, centre, radius);
+  std::set<std::array<double, 9>> kept;
+  for (const mesh::Tri& t : patch.triangles) {
+    std::array<double, 9> corners;
+    for (int j = 0; j < 3; ++j)
+      for (int k = 0; k < 3; ++k) corners[3 * j + k] = patch.points[t[j]][k];
+    kept.insert(corners);
+  }
+  EXPECT_EQ(kept, expected);  // same triangles, same orientation (corner order)
+  EXPECT_EQ(patch.triangles.size(), expected.size());
+  // Only used vertices.
+  std::set<std::size_t> used;
+  for (const mesh::Tri& t : patch.triangles) used.insert(t.begin(), t.end());
+  EXPECT_EQ(used.size(), patch.points.size());
+  // One boundary loop: the patch's wall is closed.
+  EXPECT_TRUE(closedAndConsistent(mesh::wallShell(patch, 0.02, {0, 0, 0}).triangles));
+
+  EXPECT_THROW(mesh::skinPatch(skin, centre, 1e-4), mesh::WallShellError);
+  EXPECT_THROW(mesh::skinPatch(skin, centre, -1), mesh::WallShellError);
+}
+
+}  // namespace
+}  // namespace haystack

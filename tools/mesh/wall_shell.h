@@ -1,0 +1,34 @@
+#pragma once
+
+#include <stdexcept>
+
+#include "tools/mesh/rib_mesh.h"
+#include "tools/mesh/tet_mesh.h"
+
+namespace haystack::tools::mesh {
+
+/// A skin that cannot give a wall: nothing near the patch's centre, a bad thickness, an offset
+/// that folds, an edge shared by more than two triangles. The message says where (m).
+struct WallShellError : std::invalid_argument {
+  using std::invalid_argument::invalid_argument;
+};
+
+/// The connected piece of an open `skin` (metres) kept for the abdominal wall: of the triangles
+/// whose centroids lie within `radius` (m, > 0) of `centre` (m), the edge-connected component
+/// holding the skin vertex nearest `centre`. Vertices renumbered in their input order, triangles
+/// kept in theirs (orientation unchanged). Throws WallShellError when nothing is kept.
+SurfaceMesh skinPatch(const SurfaceMesh& skin, const Point& centre, double radius);
+
+/// The closed surface of a wall `thickness` (m, > 0) thick under an open, consistently oriented
+/// `skin` (metres; either orientation; one or more boundary loops: a patch has one, a CT skin
+/// cut at top and bottom has two). Made of the skin; its copy moved by `thickness` along the
+/// smoothed vertex normals (averaged over about `thickness` around each vertex) towards the side
+/// where `inside` lies (m; a point in the body, e.g. the liver's centre; decided at the skin
+/// vertex nearest it); and a band of triangles joining each boundary loop to its copy, in layers
+/// about as tall as the boundary's edges are long. Normals point out of the wall; points: the
+/// skin's used vertices (in their order), then their copies, then the band's inner layers.
+/// Throws WallShellError when the offset folds (a copied triangle turns over: the thickness
+/// exceeds the skin's radius of curvature there), naming where.
+SurfaceMesh wallShell(const SurfaceMesh& skin, double thickness, const Point& inside);
+
+}  // namespace haystack::tools::mesh
