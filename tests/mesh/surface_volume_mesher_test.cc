@@ -48,19 +48,21 @@ void expectGood(const mesh::GeneratedMesh& m, std::size_t target, double volume,
 }
 
 TEST_F(SurfaceVolumeMesherTest, EllipsoidHasTheTargetCountAndTheSurfacesVolume) {
-  const mesh::SurfaceMesh surface = ellipsoidSurface(4, {0.06, 0.04, 0.03}, {0.01, -0.02, 0.3});
+  const mesh::SurfaceMesh surface = ellipsoidSurface(4, {0.06, 0.05, 0.04}, {0.01, -0.02, 0.3});
   const double volume = mesh::enclosedVolume(surface);
   // The fine polyhedron's volume is close to the ellipsoid's: the test surface is what it says.
-  ASSERT_NEAR(volume, 4.0 / 3 * std::numbers::pi * 0.06 * 0.04 * 0.03, 0.01 * volume);
+  ASSERT_NEAR(volume, 4.0 / 3 * std::numbers::pi * 0.06 * 0.05 * 0.04, 0.01 * volume);
   const auto start = std::chrono::steady_clock::now();
-  const mesh::GeneratedMesh m = mesh::meshEnclosedVolume(surface, 3000);
+  const mesh::GeneratedMesh m = mesh::meshEnclosedVolume(surface, 6000);
   printQuality("ellipsoid", m,
                std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count());
-  expectGood(m, 3000, volume, 0.01);
+  expectGood(m, 6000, volume, 0.01);
+  // Remeshed, not the input's 5,120 triangles kept: about 1,500 at this size.
+  EXPECT_LT(mesh::boundaryTriangles(m.mesh).size(), surface.triangles.size() / 2);
   // Its nodes stay on or inside the ellipsoid: (x/a)² + ... ≤ 1, within the chords' sag.
   for (const mesh::Point& p : m.mesh.points) {
-    const double r2 = std::pow((p[0] - 0.01) / 0.06, 2) + std::pow((p[1] + 0.02) / 0.04, 2) +
-                      std::pow((p[2] - 0.3) / 0.03, 2);
+    const double r2 = std::pow((p[0] - 0.01) / 0.06, 2) + std::pow((p[1] + 0.02) / 0.05, 2) +
+                      std::pow((p[2] - 0.3) / 0.04, 2);
     ASSERT_LE(r2, 1 + 1e-6);
   }
 }
@@ -84,6 +86,8 @@ TEST_F(SurfaceVolumeMesherTest, Patient1LiverSurfaceGivesTheShippedLiversVolume)
       mesh::meshEnclosedVolume(testing::surfaceOf(testing::topologyOf(*surface)), 15000);
   printQuality("patient 1 liver", m,
                std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count());
+  std::printf("patient 1 liver: volume %+.2f%% of the shipped liver's\n",
+              100 * (mesh::computeQuality(m.mesh).volume / volume - 1));
   expectGood(m, 15000, volume, 0.02);
 }
 

@@ -58,8 +58,11 @@ TEST_F(WallShellTest, Patient1SkinGivesTheShippedWallsVolume) {
   const double seconds =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   const mesh::MeshQuality q = mesh::computeQuality(m.mesh);
-  std::printf("patient 1 wall: %zu tetrahedra in %.2f s, radius ratio min %.3f mean %.3f\n",
-              m.mesh.tets.size(), seconds, q.min_radius_ratio, q.mean_radius_ratio);
+  std::printf(
+      "patient 1 wall: shell %+.2f%%, %zu tetrahedra in %.2f s, radius ratio min %.3f mean %.3f, "
+      "volume %+.2f%% of the shipped wall's\n",
+      100 * (mesh::enclosedVolume(shell) / volume - 1), m.mesh.tets.size(), seconds,
+      q.min_radius_ratio, q.mean_radius_ratio, 100 * (q.volume / volume - 1));
   EXPECT_NEAR(double(m.mesh.tets.size()), 6000, 0.03 * 6000);
   EXPECT_EQ(q.inverted, 0u);
   EXPECT_GE(q.min_radius_ratio, 0.15);

@@ -73,9 +73,10 @@ GeneratedMesh meshEnclosedVolume(const SurfaceMesh& surface, std::size_t target_
       const int input = gmsh::model::addDiscreteEntity(2);
       gmsh::model::mesh::addNodes(2, input, node_tags, coords);
       gmsh::model::mesh::addElementsByType(input, 2, {}, triangle_nodes);
-      // Smooth patches split at the feature edges, each given a parametrisation that the
-      // remeshing works in (the input triangles stay the shape).
-      gmsh::model::mesh::classifySurfaces(kFeatureAngle, true, false, std::numbers::pi);
+      // Patches split at the feature edges and cut further until each has a single
+      // parametrisation (a disk), which the remeshing works in; the input triangles stay the
+      // shape. Without the cuts Gmsh keeps a closed smooth surface's triangles as they are.
+      gmsh::model::mesh::classifySurfaces(kFeatureAngle, true, true, std::numbers::pi);
       gmsh::model::mesh::createGeometry();
       gmsh::vectorpair patches;
       gmsh::model::getEntities(patches, 2);
