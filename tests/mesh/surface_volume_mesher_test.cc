@@ -7,8 +7,10 @@
 #include <gtest/gtest.h>
 
 #include <chrono>
+#include <cmath>
 #include <cstdio>
 #include <string>
+#include <utility>
 
 #include "tests/mesh/mesh_checks.h"
 #include "tests/mesh/surface_fixtures.h"
@@ -121,6 +123,37 @@ TEST_F(SurfaceVolumeMesherTest, RefusesOpenInwardAndEmptySurfaces) {
   EXPECT_THROW(mesh::meshEnclosedVolume({}, 100), mesh::MeshGenerationError);
   EXPECT_THROW(mesh::meshEnclosedVolume(ellipsoidSurface(1, {1, 1, 1}), 0),
                mesh::MeshGenerationError);
+}
+
+/// A flat tetrahedron (a, b, c, d) lying on two tetrahedra by its faces at the diagonal b-d,
+/// its faces at a-c on the boundary; c `lift` (m) above the plane of a, b, d.
+mesh::TetMesh sliverOnTwoTetrahedra(double lift) {
+  mesh::TetMesh m;
+  m.points = {{0, 0, 0}, {1, 0, 0}, {1, 1, lift}, {0, 1, 0}, {0.5, 0.5, -1}};
+  for (mesh::Tet t : {mesh::Tet{0, 1, 2, 3}, mesh::Tet{0, 1, 3, 4}, mesh::Tet{1, 2, 3, 4}}) {
+    if (mesh::signedVolume(m.points[t[0]], m.points[t[1]], m.points[t[2]], m.points[t[3]]) < 0)
+      std::swap(t[0], t[1]);
+    m.tets.push_back(t);
+  }
+  return m;
+}
+
+TEST(PeelBoundarySliversTest, RemovesAFlatTetrahedronOnTwoBoundaryFacesOnly) {
+  mesh::TetMesh m = sliverOnTwoTetrahedra(0.02);
+  const double sliver = mesh::signedVolume(m.points[0], m.points[1], m.points[2], m.points[3]);
+  ASSERT_GT(std::abs(sliver), 0);
+  const double before = mesh::computeQuality(m).volume;
+  EXPECT_EQ(mesh::peelBoundarySlivers(m), 1u);
+  ASSERT_EQ(m.tets.size(), 2u);
+  EXPECT_EQ(mesh::computeQuality(m).inverted, 0u);
+  EXPECT_EQ(mesh::openEdgeCount(mesh::boundaryTriangles(m)), 0u);
+  EXPECT_NEAR(mesh::computeQuality(m).volume, before - std::abs(sliver), 1e-15);
+  // Not flat (radius ratio over 0.15): kept.
+  mesh::TetMesh tall = sliverOnTwoTetrahedra(0.6);
+  ASSERT_GT(mesh::radiusRatio(tall.points[0], tall.points[1], tall.points[2], tall.points[3]),
+            mesh::kSliverRadiusRatio);
+  EXPECT_EQ(mesh::peelBoundarySlivers(tall), 0u);
+  EXPECT_EQ(tall.tets.size(), 3u);
 }
 
 }  // namespace

@@ -42,11 +42,15 @@ std::string firstLoggedError() {
 
 }  // namespace
 
-GeneratedMesh meshToTargetCount(double volume, double coarsest, std::size_t target_elements,
+double regularTetrahedronEdge(double volume, std::size_t count) {
+  // A regular tetrahedron of edge h has volume h³ / (6√2).
+  return std::cbrt(volume * 6 * std::numbers::sqrt2 / static_cast<double>(count));
+}
+
+GeneratedMesh meshToTargetCount(double first_size, double coarsest, std::size_t target_elements,
                                 const std::function<void()>& prepare) {
   const double target = static_cast<double>(target_elements);
-  // A regular tetrahedron of edge h has volume h³ / (6√2); Delaunay meshes come close.
-  double h = std::min(coarsest, std::cbrt(volume * 6 * std::numbers::sqrt2 / target));
+  double h = std::min(coarsest, first_size);
   GeneratedMesh result;
   for (int pass = 1; pass <= 5; ++pass) {
     prepare();

@@ -26,14 +26,18 @@ class GmshSession {
   GmshSession& operator=(const GmshSession&) = delete;
 };
 
-/// Meshes the current model's volumes (3D) at a uniform size, re-meshing with the size corrected
-/// by the cube root of the count's ratio until the tetrahedron count is within 3% of `target`
-/// (at most 5 passes). `volume` (m³) gives the first size; no pass is coarser than `coarsest`
-/// (m). `prepare` runs before each pass and leaves a model without a mesh (clears the mesh, or
-/// rebuilds a model whose geometry is a mesh). The caller sets the other mesh options. Returns
-/// the final size and the passes used (`mesh` left empty: see extractTetMesh()). Throws
+/// The edge length of a regular tetrahedron, m, such that `count` of them fill `volume` (m³):
+/// the first guess of a uniform mesh size.
+double regularTetrahedronEdge(double volume, std::size_t count);
+
+/// Meshes the current model's volumes (3D) at a uniform size, starting at `first_size` (m) and
+/// re-meshing with the size corrected by the cube root of the count's ratio until the
+/// tetrahedron count is within 3% of `target` (at most 5 passes); no pass is coarser than
+/// `coarsest` (m). `prepare` runs before each pass and leaves a model without a mesh (clears the
+/// mesh, or rebuilds a model whose geometry is a mesh). The caller sets the other mesh options.
+/// Returns the final size and the passes used (`mesh` left empty: see extractTetMesh()). Throws
 /// MeshGenerationError with Gmsh's first error of the pass, or when it makes no tetrahedra.
-GeneratedMesh meshToTargetCount(double volume, double coarsest, std::size_t target,
+GeneratedMesh meshToTargetCount(double first_size, double coarsest, std::size_t target,
                                 const std::function<void()>& prepare);
 
 /// The tetrahedra of the current mesh, nodes renumbered densely in Gmsh's tag order.

@@ -108,8 +108,10 @@ GeneratedMesh generateMesh(const MeshRequest& request) {
     gmsh::option::setNumber("Mesh.MeshSizeExtendFromBoundary", 0);
     gmsh::option::setNumber("Mesh.Algorithm3D", 1);  // Delaunay
     gmsh::option::setNumber("Mesh.Optimize", 1);
-    GeneratedMesh result = meshToTargetCount(volume, coarsest, request.target_elements,
-                                             [] { gmsh::model::mesh::clear(); });
+    // Delaunay meshes come close to regular tetrahedra.
+    GeneratedMesh result =
+        meshToTargetCount(regularTetrahedronEdge(volume, request.target_elements), coarsest,
+                          request.target_elements, [] { gmsh::model::mesh::clear(); });
     if (request.shape == Shape::kOrgan) {
       // Warp the meshed ellipsoid, then let Gmsh's tetrahedral optimizer (swaps and interior
       // relocation) recover the quality the warp took.

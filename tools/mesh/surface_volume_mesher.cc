@@ -91,8 +91,19 @@ GeneratedMesh meshEnclosedVolume(const SurfaceMesh& surface, std::size_t target_
     gmsh::option::setNumber("Mesh.MeshSizeExtendFromBoundary", 0);
     gmsh::option::setNumber("Mesh.Algorithm3D", 1);  // Delaunay
     gmsh::option::setNumber("Mesh.Optimize", 1);
-    GeneratedMesh result = meshToTargetCount(volume, coarsest, target_elements, build);
+    // Optimise every tetrahedron of quality under 0.5 rather than 0.3: these walls are two or
+    // three elements thick, their tetrahedra mostly on surface nodes that stay fixed, and the
+    // wider net gives the optimiser's swaps more room (worst radius ratio 0.13 → 0.23 on a
+    // 2 cm tube wall, 0.18 → 0.22 on patient 1's).
+    gmsh::option::setNumber("Mesh.OptimizeThreshold", 0.5);
+    // At the regular tetrahedron's edge these meshes come out with about 0.57 times the count
+    // (the liver, a CT-like torso wall): start at the size that corrects it, since every pass
+    // classifies the surface again (seconds for tens of thousands of triangles).
+    GeneratedMesh result = meshToTargetCount(0.83 * regularTetrahedronEdge(volume, target_elements),
+                                             coarsest, target_elements, build);
     result.mesh = extractTetMesh();
+    // Gmsh's optimiser leaves flat tetrahedra on four boundary nodes (seen on a CT-like torso).
+    peelBoundarySlivers(result.mesh);
     return result;
   });
 }

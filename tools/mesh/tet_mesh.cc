@@ -119,6 +119,66 @@ std::vector<Tri> boundaryTriangles(const TetMesh& mesh) {
   return out;
 }
 
+std::size_t peelBoundarySlivers(TetMesh& mesh) {
+  auto key = [](std::size_t a, std::size_t b, std::size_t c) {
+    std::array<std::size_t, 3> k = {a, b, c};
+    std::sort(k.begin(), k.end());
+    return k;
+  };
+  std::map<std::array<std::size_t, 3>, int> face_count;
+  for (const Tet& t : mesh.tets)
+    for (const auto& f : kFaces) ++face_count[key(t[f[0]], t[f[1]], t[f[2]])];
+  std::map<std::pair<std::size_t, std::size_t>, int> boundary_edges;  // boundary faces per edge
+  auto edge = [](std::size_t a, std::size_t b) {
+    return std::pair{std::min(a, b), std::max(a, b)};
+  };
+  for (const auto& [f, count] : face_count)
+    if (count == 1)
+      for (int j = 0; j < 3; ++j) ++boundary_edges[edge(f[j], f[(j + 1) % 3])];
+  auto normal = [](const Point& a, const Point& b, const Point& c) {
+    return cross(sub(b, a), sub(c, a));
+  };
+  std::vector<Tet> kept;
+  kept.reserve(mesh.tets.size());
+  for (const Tet& t : mesh.tets) {
+    const std::array<Point, 4> p = {mesh.points[t[0]], mesh.points[t[1]], mesh.points[t[2]],
+                                    mesh.points[t[3]]};
+    std::vector<int> on_boundary;  // local faces (opposite vertex k) on the boundary
+    for (int k = 0; k < 4; ++k) {
+      const auto& f = kFaces[k];
+      if (face_count.at(key(t[f[0]], t[f[1]], t[f[2]])) == 1) on_boundary.push_back(k);
+    }
+    bool peel = on_boundary.size() == 2 && radiusRatio(p[0], p[1], p[2], p[3]) < kSliverRadiusRatio;
+    if (peel) {
+      const auto& f = kFaces[on_boundary[0]];
+      const auto& g = kFaces[on_boundary[1]];
+      const Point n = normal(p[f[0]], p[f[1]], p[f[2]]), m = normal(p[g[0]], p[g[1]], p[g[2]]);
+      const double cosine = dot(n, m) / (norm(n) * norm(m));
+      // The interior faces' common edge joins the vertices opposite the boundary faces.
+      const auto opposite = edge(t[on_boundary[0]], t[on_boundary[1]]);
+      peel = cosine > std::cos(kSliverFaceAngle * std::numbers::pi / 180) &&
+             !boundary_edges.count(opposite);
+    }
+    if (!peel) {
+      kept.push_back(t);
+      continue;
+    }
+    for (int k = 0; k < 4; ++k) {
+      const auto& f = kFaces[k];
+      const auto face = key(t[f[0]], t[f[1]], t[f[2]]);
+      const int change = face_count.at(face) == 1 ? -1 : 1;  // leaves or joins the boundary
+      --face_count.at(face);
+      for (int j = 0; j < 3; ++j) {
+        const auto it = boundary_edges.try_emplace(edge(face[j], face[(j + 1) % 3]), 0).first;
+        if ((it->second += change) == 0) boundary_edges.erase(it);
+      }
+    }
+  }
+  const std::size_t peeled = mesh.tets.size() - kept.size();
+  mesh.tets = std::move(kept);
+  return peeled;
+}
+
 std::size_t openEdgeCount(const std::vector<Tri>& triangles) {
   std::map<std::pair<std::size_t, std::size_t>, int> edges;
   for (const Tri& t : triangles)

@@ -42,6 +42,18 @@ MeshQuality computeQuality(const TetMesh& mesh);
 
 /// The faces of exactly one tetrahedron, normals (right-hand rule) pointing out of the volume.
 std::vector<Tri> boundaryTriangles(const TetMesh& mesh);
+/// Below this radius ratio, a tetrahedron with two faces on the boundary is a sliver to peel.
+inline constexpr double kSliverRadiusRatio = 0.15;
+/// Largest angle between a sliver's two boundary faces' normals, degrees (a smooth surface).
+inline constexpr double kSliverFaceAngle = 30.0;
+
+/// Removes the flat tetrahedra (radius ratio < kSliverRadiusRatio) that lie on the boundary by
+/// two faces within kSliverFaceAngle of each other: four surface nodes where the surface is
+/// smooth, which an optimiser that keeps the boundary nodes fixed cannot improve. Taking one away
+/// swaps the surface's diagonal there (its other two faces become the boundary) and loses the
+/// sliver's volume. Kept when its other two faces' common edge is on the boundary already (the
+/// surface would stop being manifold there). Returns how many were removed.
+std::size_t peelBoundarySlivers(TetMesh& mesh);
 /// Number of edges of `triangles` that are not shared by exactly two of them (0: closed surface).
 std::size_t openEdgeCount(const std::vector<Tri>& triangles);
 
