@@ -47,25 +47,30 @@ double regularTetrahedronEdge(double volume, std::size_t count) {
   return std::cbrt(volume * 6 * std::numbers::sqrt2 / static_cast<double>(count));
 }
 
+std::size_t meshAtSize(double h, const std::function<void()>& prepare) {
+  prepare();
+  firstLoggedError();
+  gmsh::option::setNumber("Mesh.MeshSizeMin", 0.5 * h);
+  gmsh::option::setNumber("Mesh.MeshSizeMax", h);
+  gmsh::model::mesh::generate(3);
+  if (const std::string error = firstLoggedError(); !error.empty())
+    throw MeshGenerationError("Gmsh: " + error);
+  std::vector<std::size_t> tags, nodes;
+  gmsh::model::mesh::getElementsByType(4, tags, nodes);
+  if (tags.empty()) throw MeshGenerationError("Gmsh made no tetrahedra");
+  return tags.size();
+}
+
 GeneratedMesh meshToTargetCount(double first_size, double coarsest, std::size_t target_elements,
                                 const std::function<void()>& prepare) {
   const double target = static_cast<double>(target_elements);
   double h = std::min(coarsest, first_size);
   GeneratedMesh result;
   for (int pass = 1; pass <= 5; ++pass) {
-    prepare();
-    firstLoggedError();
-    gmsh::option::setNumber("Mesh.MeshSizeMin", 0.5 * h);
-    gmsh::option::setNumber("Mesh.MeshSizeMax", h);
-    gmsh::model::mesh::generate(3);
-    if (const std::string error = firstLoggedError(); !error.empty())
-      throw MeshGenerationError("Gmsh: " + error);
-    std::vector<std::size_t> tags, nodes;
-    gmsh::model::mesh::getElementsByType(4, tags, nodes);
-    if (tags.empty()) throw MeshGenerationError("Gmsh made no tetrahedra");
+    const std::size_t count = meshAtSize(h, prepare);
     result.mesh_size = h;
     result.passes = pass;
-    const double ratio = static_cast<double>(tags.size()) / target;
+    const double ratio = static_cast<double>(count) / target;
     if (std::abs(ratio - 1) <= 0.03 || pass == 5) break;
     const double next = std::min(coarsest, h * std::cbrt(ratio));
     if (next == h) break;

@@ -30,13 +30,17 @@ class GmshSession {
 /// the first guess of a uniform mesh size.
 double regularTetrahedronEdge(double volume, std::size_t count);
 
+/// One meshing pass: `prepare` (leaves a model without a mesh: clears the mesh, or rebuilds a
+/// model whose geometry is a mesh), then the volumes meshed at the uniform size `h` (m; edges
+/// from h / 2 to h). Returns the tetrahedron count. Throws MeshGenerationError with Gmsh's first
+/// error, or when it makes no tetrahedra.
+std::size_t meshAtSize(double h, const std::function<void()>& prepare);
+
 /// Meshes the current model's volumes (3D) at a uniform size, starting at `first_size` (m) and
 /// re-meshing with the size corrected by the cube root of the count's ratio until the
 /// tetrahedron count is within 3% of `target` (at most 5 passes); no pass is coarser than
-/// `coarsest` (m). `prepare` runs before each pass and leaves a model without a mesh (clears the
-/// mesh, or rebuilds a model whose geometry is a mesh). The caller sets the other mesh options.
-/// Returns the final size and the passes used (`mesh` left empty: see extractTetMesh()). Throws
-/// MeshGenerationError with Gmsh's first error of the pass, or when it makes no tetrahedra.
+/// `coarsest` (m); each pass is a meshAtSize(). The caller sets the other mesh options. Returns
+/// the final size and the passes used (`mesh` left empty: see extractTetMesh()).
 GeneratedMesh meshToTargetCount(double first_size, double coarsest, std::size_t target,
                                 const std::function<void()>& prepare);
 

@@ -1,9 +1,11 @@
 #include "tools/mesh/surface_volume_mesher.h"
 
 #include <algorithm>
+#include <cmath>
 #include <limits>
 #include <numbers>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include <gmsh.h>
@@ -101,9 +103,28 @@ GeneratedMesh meshEnclosedVolume(const SurfaceMesh& surface, std::size_t target_
     // classifies the surface again (seconds for tens of thousands of triangles).
     GeneratedMesh result = meshToTargetCount(0.83 * regularTetrahedronEdge(volume, target_elements),
                                              coarsest, target_elements, build);
-    result.mesh = extractTetMesh();
     // Gmsh's optimiser leaves flat tetrahedra on four boundary nodes (seen on a CT-like torso).
-    peelBoundarySlivers(result.mesh);
+    auto extract = [] {
+      TetMesh mesh = extractTetMesh();
+      peelBoundarySlivers(mesh);
+      return mesh;
+    };
+    result.mesh = extract();
+    // A poor element left is on surface nodes by a rim, where the surface mesh decides its
+    // shape: the final size once more with MeshAdapt's surface meshes (better near rims on these
+    // walls, 4-7 times slower, so only then), kept if better and still near the target.
+    const double worst = computeQuality(result.mesh).min_radius_ratio;
+    if (worst < kWantedRadiusRatio) {
+      gmsh::option::setNumber("Mesh.Algorithm", 1);  // MeshAdapt
+      const std::size_t count = meshAtSize(result.mesh_size, build);
+      if (std::abs(double(count) / double(target_elements) - 1) <= 0.03) {
+        TetMesh retry = extract();
+        if (computeQuality(retry).min_radius_ratio > worst) {
+          result.mesh = std::move(retry);
+          ++result.passes;
+        }
+      }
+    }
     return result;
   });
 }
