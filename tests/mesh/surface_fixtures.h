@@ -19,38 +19,33 @@ namespace haystack::testing {
 using tools::mesh::SurfaceMesh;
 using tools::mesh::Tri;
 
-/// An icosahedron subdivided `level` times, projected onto the ellipsoid of semi-axes `axes`
-/// (m) centred at `centre`; normals outward. 20 · 4^level triangles.
-inline SurfaceMesh ellipsoidSurface(int level, std::array<double, 3> axes,
+/// A latitude-longitude triangulation of the ellipsoid of semi-axes `axes` (m) centred at
+/// `centre`: `stacks` bands from pole to pole (along z), `slices` around, fans at the poles (their
+/// thin triangles as a CT surface may have); normals outward. 2 · slices · (stacks - 1)
+/// triangles.
+inline SurfaceMesh ellipsoidSurface(int stacks, int slices, std::array<double, 3> axes,
                                     std::array<double, 3> centre = {0, 0, 0}) {
-  const double g = (1 + std::sqrt(5.0)) / 2;
-  std::vector<Vec3> p = {{-1, g, 0},  {1, g, 0},  {-1, -g, 0}, {1, -g, 0}, {0, -1, g},  {0, 1, g},
-                         {0, -1, -g}, {0, 1, -g}, {g, 0, -1},  {g, 0, 1},  {-g, 0, -1}, {-g, 0, 1}};
-  std::vector<Tri> t = {{0, 11, 5}, {0, 5, 1},  {0, 1, 7},   {0, 7, 10}, {0, 10, 11},
-                        {1, 5, 9},  {5, 11, 4}, {11, 10, 2}, {10, 7, 6}, {7, 1, 8},
-                        {3, 9, 4},  {3, 4, 2},  {3, 2, 6},   {3, 6, 8},  {3, 8, 9},
-                        {4, 9, 5},  {2, 4, 11}, {6, 2, 10},  {8, 6, 7},  {9, 8, 1}};
-  for (int l = 0; l < level; ++l) {
-    std::map<std::pair<std::size_t, std::size_t>, std::size_t> middle;
-    auto mid = [&](std::size_t a, std::size_t b) {
-      auto [it, inserted] = middle.try_emplace({std::min(a, b), std::max(a, b)}, p.size());
-      if (inserted) p.push_back((p[a] + p[b]) / 2);
-      return it->second;
-    };
-    std::vector<Tri> finer;
-    for (const Tri& f : t) {
-      const std::size_t ab = mid(f[0], f[1]), bc = mid(f[1], f[2]), ca = mid(f[2], f[0]);
-      finer.insert(finer.end(), {{f[0], ab, ca}, {f[1], bc, ab}, {f[2], ca, bc}, {ab, bc, ca}});
-    }
-    t = std::move(finer);
-  }
   SurfaceMesh s;
-  for (const Vec3& q : p) {
-    const Vec3 u = q.normalized();
-    s.points.push_back(
-        {centre[0] + axes[0] * u.x(), centre[1] + axes[1] * u.y(), centre[2] + axes[2] * u.z()});
+  auto at = [&](double polar, double azimuth) {
+    s.points.push_back({centre[0] + axes[0] * std::sin(polar) * std::cos(azimuth),
+                        centre[1] + axes[1] * std::sin(polar) * std::sin(azimuth),
+                        centre[2] + axes[2] * std::cos(polar)});
+  };
+  at(0, 0);  // north pole, vertex 0
+  for (int i = 1; i < stacks; ++i)
+    for (int j = 0; j < slices; ++j)
+      at(std::numbers::pi * i / stacks, 2 * std::numbers::pi * j / slices);
+  at(std::numbers::pi, 0);  // south pole, the last vertex
+  const std::size_t south = s.points.size() - 1;
+  auto ring = [&](int i, int j) { return 1 + std::size_t(i - 1) * slices + (j % slices); };
+  for (int j = 0; j < slices; ++j) {
+    s.triangles.push_back({0, ring(1, j), ring(1, j + 1)});
+    s.triangles.push_back({south, ring(stacks - 1, j + 1), ring(stacks - 1, j)});
+    for (int i = 1; i + 1 < stacks; ++i) {
+      s.triangles.push_back({ring(i, j), ring(i + 1, j), ring(i + 1, j + 1)});
+      s.triangles.push_back({ring(i, j), ring(i + 1, j + 1), ring(i, j + 1)});
+    }
   }
-  s.triangles = t;
   return s;
 }
 

@@ -50,7 +50,8 @@ void expectGood(const mesh::GeneratedMesh& m, std::size_t target, double volume,
 }
 
 TEST_F(SurfaceVolumeMesherTest, EllipsoidHasTheTargetCountAndTheSurfacesVolume) {
-  const mesh::SurfaceMesh surface = ellipsoidSurface(4, {0.06, 0.05, 0.04}, {0.01, -0.02, 0.3});
+  const mesh::SurfaceMesh surface =
+      ellipsoidSurface(48, 96, {0.06, 0.05, 0.04}, {0.01, -0.02, 0.3});
   const double volume = mesh::enclosedVolume(surface);
   // The fine polyhedron's volume is close to the ellipsoid's: the test surface is what it says.
   ASSERT_NEAR(volume, 4.0 / 3 * std::numbers::pi * 0.06 * 0.05 * 0.04, 0.01 * volume);
@@ -59,7 +60,7 @@ TEST_F(SurfaceVolumeMesherTest, EllipsoidHasTheTargetCountAndTheSurfacesVolume) 
   printQuality("ellipsoid", m,
                std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count());
   expectGood(m, 6000, volume, 0.01);
-  // Remeshed, not the input's 5,120 triangles kept: about 1,500 at this size.
+  // Remeshed, not the input's 9,024 triangles kept: about 1,500 at this size.
   EXPECT_LT(mesh::boundaryTriangles(m.mesh).size(), surface.triangles.size() / 2);
   // Its nodes stay on or inside the ellipsoid: (x/a)² + ... ≤ 1, within the chords' sag.
   for (const mesh::Point& p : m.mesh.points) {
@@ -70,7 +71,7 @@ TEST_F(SurfaceVolumeMesherTest, EllipsoidHasTheTargetCountAndTheSurfacesVolume) 
 }
 
 TEST_F(SurfaceVolumeMesherTest, SameSurfaceGivesTheSameMesh) {
-  const mesh::SurfaceMesh surface = ellipsoidSurface(3, {0.05, 0.05, 0.05});
+  const mesh::SurfaceMesh surface = ellipsoidSurface(16, 32, {0.05, 0.05, 0.05});
   const mesh::GeneratedMesh a = mesh::meshEnclosedVolume(surface, 800);
   const mesh::GeneratedMesh b = mesh::meshEnclosedVolume(surface, 800);
   EXPECT_EQ(a.mesh.points, b.mesh.points);
@@ -94,7 +95,7 @@ TEST_F(SurfaceVolumeMesherTest, Patient1LiverSurfaceGivesTheShippedLiversVolume)
 }
 
 TEST_F(SurfaceVolumeMesherTest, RefusesOpenInwardAndEmptySurfaces) {
-  mesh::SurfaceMesh open = ellipsoidSurface(1, {1, 1, 1});
+  mesh::SurfaceMesh open = ellipsoidSurface(4, 8, {1, 1, 1});
   open.triangles.pop_back();
   EXPECT_THROW(
       {
@@ -111,7 +112,7 @@ TEST_F(SurfaceVolumeMesherTest, RefusesOpenInwardAndEmptySurfaces) {
   EXPECT_THROW(
       {
         try {
-          mesh::meshEnclosedVolume(testing::reversed(ellipsoidSurface(1, {1, 1, 1})), 100);
+          mesh::meshEnclosedVolume(testing::reversed(ellipsoidSurface(4, 8, {1, 1, 1})), 100);
         } catch (const mesh::MeshGenerationError& e) {
           EXPECT_NE(std::string(e.what()).find("encloses no volume"), std::string::npos)
               << e.what();
@@ -121,7 +122,7 @@ TEST_F(SurfaceVolumeMesherTest, RefusesOpenInwardAndEmptySurfaces) {
       },
       mesh::MeshGenerationError);
   EXPECT_THROW(mesh::meshEnclosedVolume({}, 100), mesh::MeshGenerationError);
-  EXPECT_THROW(mesh::meshEnclosedVolume(ellipsoidSurface(1, {1, 1, 1}), 0),
+  EXPECT_THROW(mesh::meshEnclosedVolume(ellipsoidSurface(4, 8, {1, 1, 1}), 0),
                mesh::MeshGenerationError);
 }
 

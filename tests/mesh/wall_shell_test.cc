@@ -127,6 +127,30 @@ TEST_F(WallShellTest, OffsetThatFoldsIsAnErrorSayingWhere) {
   EXPECT_THROW(mesh::wallShell(tubeSurface(0.1, 0.1, 32, 10), 0, {0, 0, 0}), mesh::WallShellError);
 }
 
+TEST_F(WallShellTest, InconsistentOrBrokenSkinIsAnError) {
+  mesh::SurfaceMesh skin = tubeSurface(0.1, 0.1, 32, 10);
+  std::swap(skin.triangles[40][1], skin.triangles[40][2]);
+  try {
+    mesh::wallShell(skin, 0.01, {0, 0, 0});
+    FAIL() << "no error";
+  } catch (const mesh::WallShellError& e) {
+    EXPECT_TRUE(std::regex_search(e.what(), std::regex("the skin's edge at \\(.+\\) m has more "
+                                                       "than two triangles, or two that are "
+                                                       "oriented inconsistently")))
+        << e.what();
+  }
+  skin = tubeSurface(0.1, 0.1, 32, 10);
+  skin.triangles.back()[2] = skin.points.size();
+  try {
+    mesh::wallShell(skin, 0.01, {0, 0, 0});
+    FAIL() << "no error";
+  } catch (const mesh::WallShellError& e) {
+    EXPECT_EQ(std::string(e.what()),
+              "the skin: a triangle refers to vertex 352 of a surface of 352");
+  }
+  EXPECT_THROW(mesh::meshEnclosedVolume(skin, 100), mesh::MeshGenerationError);
+}
+
 TEST_F(WallShellTest, SkinPatchKeepsTheNearComponentWithinTheRadius) {
   // Two parallel tubes 25 cm apart; a sphere of 20 cm about a point just above the first one
   // reaches the second too, but only the first's triangles are kept.

@@ -23,14 +23,20 @@ double enclosedVolume(const SurfaceMesh& surface) {
   return six_volume / 6;
 }
 
-GeneratedMesh meshEnclosedVolume(const SurfaceMesh& surface, std::size_t target_elements) {
-  if (target_elements == 0) throw MeshGenerationError("the element count must be > 0");
-  if (surface.triangles.empty()) throw MeshGenerationError("the surface has no triangles");
+std::string triangleIndexError(const SurfaceMesh& surface) {
   for (const Tri& t : surface.triangles)
     for (std::size_t v : t)
       if (v >= surface.points.size())
-        throw MeshGenerationError("a triangle refers to vertex " + std::to_string(v) +
-                                  " of a surface of " + std::to_string(surface.points.size()));
+        return "a triangle refers to vertex " + std::to_string(v) + " of a surface of " +
+               std::to_string(surface.points.size());
+  return "";
+}
+
+GeneratedMesh meshEnclosedVolume(const SurfaceMesh& surface, std::size_t target_elements) {
+  if (target_elements == 0) throw MeshGenerationError("the element count must be > 0");
+  if (surface.triangles.empty()) throw MeshGenerationError("the surface has no triangles");
+  if (const std::string error = triangleIndexError(surface); !error.empty())
+    throw MeshGenerationError(error);
   if (const std::size_t open = openEdgeCount(surface.triangles); open > 0)
     throw MeshGenerationError("the surface is not closed: " + std::to_string(open) +
                               " edges are not shared by exactly two triangles");

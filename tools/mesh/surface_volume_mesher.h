@@ -2,6 +2,7 @@
 
 #include <cstddef>
 #include <numbers>
+#include <string>
 
 #include "tools/mesh/mesh_generator.h"
 #include "tools/mesh/rib_mesh.h"
@@ -34,5 +35,9 @@ GeneratedMesh meshEnclosedVolume(const SurfaceMesh& surface, std::size_t target_
 /// Volume enclosed by a closed triangle surface, m³ (divergence theorem: positive for outward
 /// normals, negative for inward ones).
 double enclosedVolume(const SurfaceMesh& surface);
+
+/// What is wrong with `surface`'s triangles' vertex indices ("a triangle refers to vertex 7 of a
+/// surface of 5"), or "" when all are in range.
+std::string triangleIndexError(const SurfaceMesh& surface);
 
 }  // namespace haystack::tools::mesh

@@ -34,11 +34,8 @@ std::string where(const Vec& p) {
 
 void requireValidIndices(const SurfaceMesh& skin) {
   if (skin.triangles.empty()) throw WallShellError("the skin has no triangles");
-  for (const Tri& t : skin.triangles)
-    for (std::size_t v : t)
-      if (v >= skin.points.size())
-        throw WallShellError("a skin triangle refers to vertex " + std::to_string(v) +
-                             " of a skin of " + std::to_string(skin.points.size()));
+  if (const std::string error = triangleIndexError(skin); !error.empty())
+    throw WallShellError("the skin: " + error);
 }
 
 /// The skin's used vertices (in input order) and its triangles renumbered onto them.
