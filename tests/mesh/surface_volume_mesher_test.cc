@@ -94,6 +94,24 @@ TEST_F(SurfaceVolumeMesherTest, Patient1LiverSurfaceGivesTheShippedLiversVolume)
   expectGood(m, 15000, volume, 0.02);
 }
 
+TEST_F(SurfaceVolumeMesherTest, GmshsErrorIsTheMessage) {
+  // Two spheres that cross each other: closed and outward, but Gmsh cannot fill them.
+  mesh::SurfaceMesh surface = ellipsoidSurface(12, 24, {0.05, 0.05, 0.05});
+  const mesh::SurfaceMesh other = ellipsoidSurface(12, 24, {0.05, 0.05, 0.05}, {0.04, 0, 0});
+  const std::size_t offset = surface.points.size();
+  surface.points.insert(surface.points.end(), other.points.begin(), other.points.end());
+  for (mesh::Tri t : other.triangles) {
+    for (std::size_t& v : t) v += offset;
+    surface.triangles.push_back(t);
+  }
+  try {
+    mesh::meshEnclosedVolume(surface, 1000);
+    FAIL() << "no error";
+  } catch (const mesh::MeshGenerationError& e) {
+    EXPECT_EQ(std::string(e.what()).rfind("Gmsh: Error: ", 0), 0u) << e.what();
+  }
+}
+
 TEST_F(SurfaceVolumeMesherTest, RefusesOpenInwardAndEmptySurfaces) {
   mesh::SurfaceMesh open = ellipsoidSurface(4, 8, {1, 1, 1});
   open.triangles.pop_back();

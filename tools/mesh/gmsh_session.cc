@@ -14,7 +14,7 @@ namespace haystack::tools::mesh {
 GmshSession::GmshSession() {
   gmsh::initialize(0, nullptr, false);
   gmsh::option::setNumber("General.Terminal", 0);
-  gmsh::option::setNumber("General.Verbosity", 0);
+  gmsh::option::setNumber("General.Verbosity", 1);  // errors only: the log gets nothing at 0
   gmsh::option::setNumber("General.NumThreads", 1);
   gmsh::option::setNumber("Mesh.MaxNumThreads3D", 1);
   gmsh::option::setNumber("General.AbortOnError", 0);

@@ -89,8 +89,14 @@ std::vector<Vec> smoothedNormals(const CompactSkin& skin, int passes) {
     const Vec area = (skin.points[t[1]] - a).cross(skin.points[t[2]] - a);  // 2 × area × normal
     for (int j = 0; j < 3; ++j) {
       normal[t[j]] += area;
+      // Both others: at the boundary, a vertex is the next one of only one of its neighbours.
       neighbours[t[j]].push_back(t[(j + 1) % 3]);
+      neighbours[t[j]].push_back(t[(j + 2) % 3]);
     }
+  }
+  for (auto& around : neighbours) {
+    std::sort(around.begin(), around.end());
+    around.erase(std::unique(around.begin(), around.end()), around.end());
   }
   auto normalise = [&](std::vector<Vec>& field) {
     for (std::size_t i = 0; i < n; ++i) {

@@ -28,7 +28,9 @@ SurfaceMesh skinPatch(const SurfaceMesh& skin, const Point& centre, double radiu
 /// about as tall as the boundary's edges are long. Normals point out of the wall; points: the
 /// skin's used vertices (in their order), then their copies, then the band's inner layers.
 /// Throws WallShellError when the offset folds (a copied triangle turns over: the thickness
-/// exceeds the skin's radius of curvature there), naming where.
+/// exceeds the skin's radius of curvature there), naming where; also when an edge has more than
+/// two triangles or they are oriented inconsistently, or the result encloses no volume. A copy
+/// that crosses a distant part of the skin (a body thinner than twice the wall) is not detected.
 SurfaceMesh wallShell(const SurfaceMesh& skin, double thickness, const Point& inside);
 
 }  // namespace haystack::tools::mesh
