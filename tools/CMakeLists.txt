@@ -3,15 +3,17 @@
 find_path(GMSH_INCLUDE_DIR gmsh.h REQUIRED)
 find_library(GMSH_LIBRARY gmsh REQUIRED)
 add_library(haystack_mesh STATIC
+  mesh/gmsh_session.cc
   mesh/mesh_generator.cc
   mesh/mesh_report.cc
   mesh/rib_mesh.cc
-  mesh/surface_mesh.cc
+  mesh/surface_volume_mesher.cc
   mesh/tet_mesh.cc
+  mesh/wall_shell.cc
 )
 haystack_target_defaults(haystack_mesh)
 target_include_directories(haystack_mesh SYSTEM PRIVATE ${GMSH_INCLUDE_DIR})
-target_link_libraries(haystack_mesh PRIVATE ${GMSH_LIBRARY} Eigen3::Eigen)
+target_link_libraries(haystack_mesh PUBLIC haystack_surface PRIVATE ${GMSH_LIBRARY} Eigen3::Eigen)
 
 # The XML of needle-insertion scenes (`haystack phantom`, `haystack scene build`).
 add_library(haystack_scene_writer STATIC
@@ -23,6 +25,7 @@ haystack_target_defaults(haystack_scene_writer)
 # the file readers are the scene loaders' (haystack_components).
 add_library(haystack_surface STATIC
   mesh/surface_file.cc
+  mesh/surface_mesh.cc
   mesh/surface_repair.cc
 )
 haystack_target_defaults(haystack_surface)

@@ -553,12 +553,6 @@ double bboxDiagonal(const Work& w) {
 
 double tetVolume(const Point& a, const Point& b, const Point& c) { return dot(a, cross(b, c)) / 6; }
 
-/// Σ p0 · (p1 × p2) / 6, m³ (surface_mesh.h's enclosedVolume, which is in the Gmsh library).
-double volumeOf(const std::vector<Point>& points, const std::vector<Tri>& triangles) {
-  double volume = 0;
-  for (const Tri& t : triangles) volume += tetVolume(points[t[0]], points[t[1]], points[t[2]]);
-  return volume;
-}
 
 /// Reverses the pieces that enclose a negative volume, the open loops capped by fans around their
 /// centroids. Returns {pieces reversed, triangles in them}.
@@ -847,7 +841,7 @@ RepairedSurface repairSurface(const SurfaceMesh& in, SurfaceKind kind,
   if (kind == SurfaceKind::kOpenSkin) {
     result.boundary_loops = open.size();
   } else {
-    result.enclosed_volume = volumeOf(result.surface.points, result.surface.triangles);
+    result.enclosed_volume = enclosedVolume(result.surface);
   }
   return result;
 }
