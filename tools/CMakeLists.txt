@@ -39,6 +39,14 @@ add_library(haystack_phantom STATIC
 haystack_target_defaults(haystack_phantom)
 target_link_libraries(haystack_phantom PUBLIC haystack_mesh PRIVATE haystack_scene_writer Eigen3::Eigen)
 
+# `haystack scene build`: scenes from a user's segmented surfaces.
+add_library(haystack_scene_builder STATIC
+  scene/scene_builder.cc
+)
+haystack_target_defaults(haystack_scene_builder)
+target_link_libraries(haystack_scene_builder PRIVATE haystack_mesh haystack_surface
+                      haystack_scene_writer haystack_components Eigen3::Eigen)
+
 # Pictures (PNG) of scenes: a software rasteriser, libpng, and the scene front end.
 find_package(PNG REQUIRED)
 add_library(haystack_render STATIC
@@ -59,11 +67,13 @@ add_executable(haystack
   haystack/bench_command.cc
   haystack/bench_insertion.cc
   haystack/phantom_command.cc
+  haystack/scene_command.cc
   haystack/picture_command.cc
 )
 haystack_target_defaults(haystack)
 target_include_directories(haystack SYSTEM PRIVATE ${CLI11_INCLUDE_DIR})
 # Default data folders of `haystack bench` (overridable on its command line).
 target_compile_definitions(haystack PRIVATE HAYSTACK_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-target_link_libraries(haystack PRIVATE haystack_render haystack_phantom haystack_mesh haystack_surface
+target_link_libraries(haystack PRIVATE haystack_render haystack_scene_builder haystack_phantom
+                      haystack_mesh haystack_surface
                       haystack_components haystack_framework)

@@ -322,6 +322,31 @@ TEST(SurfaceRepair, BowTieIsRejected) {
   EXPECT_LT(distance(pointIn(message, "first at"), tip), 1e-5);
 }
 
+TEST(SurfaceRepair, GeometryOnlySurfacesMayOverlapTouchAndBeOpen) {
+  // A vessel tree of overlapping tubes, open: used as given, nothing to repair.
+  const SurfaceMesh a = icosphere(2, 0.05);
+  SurfaceMesh s = merged(a, icosphere(2, 0.05, {0.05, 0.01, 0}));
+  s.triangles.pop_back();
+  const RepairedSurface clean = repairSurface(s, SurfaceKind::kGeometryOnly);
+  EXPECT_TRUE(clean.repairs.empty());
+  EXPECT_EQ(clean.surface.points, s.points);
+  EXPECT_EQ(clean.surface.triangles, s.triangles);
+  // A bone touching the first at a vertex and a duplicate triangle: the clean-up still runs
+  // (the shared vertex welded, the duplicate dropped), the bow-tie stays.
+  SurfaceMesh touching = a;
+  for (Point& p : touching.points)
+    for (int k = 0; k < 3; ++k) p[k] = 2 * a.points[0][k] - p[k];
+  for (Tri& t : touching.triangles) std::swap(t[1], t[2]);
+  SurfaceMesh dirty = merged(s, touching);
+  dirty.triangles.push_back(dirty.triangles[5]);
+  const RepairedSurface r = repairSurface(dirty, SurfaceKind::kGeometryOnly);
+  EXPECT_EQ(r.repairs, (std::vector<std::string>{"welded 1 duplicate vertex",
+                                                 "dropped 1 duplicate triangle"}));
+  EXPECT_EQ(r.surface.triangles.size(), dirty.triangles.size() - 1);
+  EXPECT_EQ(r.surface.points.size(), dirty.points.size() - 1);
+  EXPECT_EQ(r.enclosed_volume, 0);
+}
+
 TEST(SurfaceRepair, NothingLeftAndBadIndicesAreRejected) {
   SurfaceMesh flat{{{0, 0, 0}, {1, 0, 0}}, {{0, 0, 1}, {1, 1, 0}}};
   EXPECT_EQ(defectOf(flat, SurfaceKind::kClosed), "no triangle left");

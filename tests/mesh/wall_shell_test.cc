@@ -6,11 +6,13 @@
 
 #include <gtest/gtest.h>
 
+#include <Eigen/Dense>
 #include <nlohmann/json.hpp>
 
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <map>
 #include <numbers>
 #include <regex>
 #include <set>
@@ -151,13 +153,16 @@ TEST_F(WallShellTest, InconsistentOrBrokenSkinIsAnError) {
   EXPECT_THROW(mesh::meshEnclosedVolume(skin, 100), mesh::MeshGenerationError);
 }
 
-TEST_F(WallShellTest, SkinPatchKeepsTheNearComponentWithinTheRadius) {
+double distance(const mesh::Point& a, const mesh::Point& b) {
+  return std::hypot(a[0] - b[0], a[1] - b[1], a[2] - b[2]);
+}
+
+TEST_F(WallShellTest, SkinPatchKeepsTheNearComponentCutSmoothlyByTheSphere) {
   // Two parallel tubes 25 cm apart; a sphere of 20 cm about a point just above the first one
-  // reaches the second too, but only the first's triangles are kept.
+  // reaches the second too, but only the first is kept, cut along the sphere.
   mesh::SurfaceMesh skin = tubeSurface(0.1, 0.4, 48, 20);
   const mesh::SurfaceMesh second = tubeSurface(0.1, 0.4, 48, 20, {0, 0.25, 0});
   const std::size_t first_points = skin.points.size();
-  const std::size_t first_triangles = skin.triangles.size();
   skin.points.insert(skin.points.end(), second.points.begin(), second.points.end());
   for (mesh::Tri t : second.triangles) {
     for (std::size_t& v : t) v += first_points;
@@ -165,31 +170,60 @@ TEST_F(WallShellTest, SkinPatchKeepsTheNearComponentWithinTheRadius) {
   }
   const mesh::Point centre = {0.02, 0, 0.11};
   const double radius = 0.2;
-  std::set<std::array<double, 9>> expected, second_reached;
-  for (std::size_t f = 0; f < skin.triangles.size(); ++f) {
-    const mesh::Tri& t = skin.triangles[f];
-    std::array<double, 9> corners;
-    double distance2 = 0;
-    for (int k = 0; k < 3; ++k) {
-      const double centroid =
-          (skin.points[t[0]][k] + skin.points[t[1]][k] + skin.points[t[2]][k]) / 3;
-      distance2 += std::pow(centroid - centre[k], 2);
-      for (int j = 0; j < 3; ++j) corners[3 * j + k] = skin.points[t[j]][k];
-    }
-    if (distance2 > radius * radius) continue;
-    (f < first_triangles ? expected : second_reached).insert(corners);
-  }
-  ASSERT_FALSE(second_reached.empty()) << "the test's sphere should reach the second tube";
+  bool reaches_second = false;
+  for (std::size_t v = first_points; v < skin.points.size(); ++v)
+    reaches_second |= distance(skin.points[v], centre) < radius;
+  ASSERT_TRUE(reaches_second) << "the test's sphere should reach the second tube";
+
   const mesh::SurfaceMesh patch = mesh::skinPatch(skin, centre, radius);
-  std::set<std::array<double, 9>> kept;
+  auto normal = [](const mesh::SurfaceMesh& m, const mesh::Tri& t) {
+    const Eigen::Vector3d a(m.points[t[0]].data()), b(m.points[t[1]].data()),
+        c(m.points[t[2]].data());
+    return Eigen::Vector3d((b - a).cross(c - a));
+  };
+  // The tube's orientation (which way its normals point, radially) is kept everywhere.
+  const auto& p0 = skin.points[skin.triangles[0][0]];
+  const double side = normal(skin, skin.triangles[0]).dot(Eigen::Vector3d(0, p0[1], p0[2]));
+  const double edge = 0.4 / 20;  // the tube's longest edge, m
+  double area = 0;
   for (const mesh::Tri& t : patch.triangles) {
-    std::array<double, 9> corners;
-    for (int j = 0; j < 3; ++j)
-      for (int k = 0; k < 3; ++k) corners[3 * j + k] = patch.points[t[j]][k];
-    kept.insert(corners);
+    const Eigen::Vector3d n = normal(patch, t);
+    area += n.norm() / 2;
+    const auto& q = patch.points[t[0]];
+    EXPECT_GT(n.dot(Eigen::Vector3d(0, q[1], q[2])) * side, 0);
   }
-  EXPECT_EQ(kept, expected);  // same triangles, same orientation (corner order)
-  EXPECT_EQ(patch.triangles.size(), expected.size());
+  for (const mesh::Point& q : patch.points) {
+    EXPECT_NEAR(std::hypot(q[1], q[2]), 0.1, 1e-3);  // on the first tube (chords sag 0.2 mm)
+    EXPECT_LE(distance(q, centre), radius + 0.2 * edge);
+  }
+  // The rim: on the sphere (within the snap of a fifth of an edge) or on the tube's own end.
+  std::map<std::pair<std::size_t, std::size_t>, int> uses;
+  for (const mesh::Tri& t : patch.triangles)
+    for (int j = 0; j < 3; ++j) ++uses[std::minmax(t[j], t[(j + 1) % 3])];
+  std::size_t rim = 0;
+  for (const auto& [e, n] : uses) {
+    if (n != 1) continue;
+    for (std::size_t v : {e.first, e.second}) {
+      const mesh::Point& q = patch.points[v];
+      if (std::abs(std::abs(q[0]) - 0.2) < 1e-12) continue;
+      EXPECT_NEAR(distance(q, centre), radius, 0.2 * edge);
+      ++rim;
+    }
+  }
+  EXPECT_GT(rim, 40u);
+  // Its area: the tube's inside the ball, x from -0.18 to the end at 0.2; the strip of each
+  // x is the arc where (y² + (z - 0.11)²) <= r² - (x - 0.02)², measured numerically.
+  double exact = 0;
+  const int nx = 2000, na = 2000;
+  for (int i = 0; i < nx; ++i) {
+    const double x = -0.2 + 0.4 * (i + 0.5) / nx;
+    for (int k = 0; k < na; ++k) {
+      const double angle = 2 * std::numbers::pi * (k + 0.5) / na;
+      const mesh::Point q = {x, 0.1 * std::cos(angle), 0.1 * std::sin(angle)};
+      if (distance(q, centre) <= radius) exact += (0.4 / nx) * (2 * std::numbers::pi * 0.1 / na);
+    }
+  }
+  EXPECT_NEAR(area, exact, 0.02 * exact);
   // Only used vertices.
   std::set<std::size_t> used;
   for (const mesh::Tri& t : patch.triangles) used.insert(t.begin(), t.end());

@@ -19,6 +19,7 @@ int main(int argc, char** argv) {
   commands.push_back(haystack::tools::addBenchCommand(app));
   commands.push_back(haystack::tools::addPhantomCommand(app));
   commands.push_back(haystack::tools::addPictureCommand(app));
+  commands.push_back(haystack::tools::addSceneCommand(app));
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

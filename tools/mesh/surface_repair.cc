@@ -553,7 +553,6 @@ double bboxDiagonal(const Work& w) {
 
 double tetVolume(const Point& a, const Point& b, const Point& c) { return dot(a, cross(b, c)) / 6; }
 
-
 /// Reverses the pieces that enclose a negative volume, the open loops capped by fans around their
 /// centroids. Returns {pieces reversed, triangles in them}.
 std::pair<std::size_t, std::size_t> turnOutward(Work& w,
@@ -777,6 +776,16 @@ RepairedSurface repairSurface(const SurfaceMesh& in, SurfaceKind kind,
   nothingLeft();
   if (std::size_t n = dropDuplicates(w); n > 0)
     repairs.push_back("dropped " + counted(n, "duplicate triangle", "duplicate triangles"));
+  if (kind == SurfaceKind::kGeometryOnly) {  // pieces may overlap, touch, be open: as given
+    dropUnusedPoints(w);
+    if (repairs.empty()) {
+      result.surface = in;
+    } else {
+      result.surface.points = std::move(w.points);
+      result.surface.triangles = std::move(w.triangles);
+    }
+    return result;
+  }
   if (auto [pieces_dropped, triangles] = dropFragments(w, options.max_fragment_fraction);
       pieces_dropped > 0)
     repairs.push_back("dropped " +

@@ -11,11 +11,17 @@ namespace haystack::tools::mesh {
 
 /// What a surface must become.
 enum class SurfaceKind {
-  /// An organ, vessel, bone or tumour: closed and manifold, normals outward. Several closed
-  /// pieces are allowed (the branches of a vessel tree, the bones of a spine).
+  /// A surface meshed into tetrahedra or tested for inside (the liver, the tumour): closed and
+  /// manifold, normals outward. Several closed pieces are allowed.
   kClosed,
   /// A skin: may stay open where the CT volume was cut (boundary loops larger than a small hole).
   kOpenSkin,
+  /// A surface the scene uses as it is, never meshed into tetrahedra: a vessel tree (mapped to
+  /// the liver) or a bone or organ (an obstacle to the needle). Only the clean-up of the first
+  /// steps (unused and duplicate vertices, repeated-vertex, zero-area and duplicate triangles):
+  /// its pieces may overlap and touch (a tree of overlapping tubes), be open or mixed in
+  /// orientation, and small pieces are kept (a vessel's thin branch).
+  kGeometryOnly,
 };
 
 /// A defect that repairSurface() does not repair. what() names the problem and where it is, in
@@ -58,13 +64,13 @@ struct RepairedSurface {
 /// pieces under max_fragment_fraction (every piece above it is kept, for vessel trees and bones);
 /// makes the orientation consistent, flipping the fewest triangles; fills small holes with a fan
 /// around the loop's centroid (one triangle for a loop of 3 edges); turns inside-out pieces
-/// outward.
+/// outward. kGeometryOnly stops after the duplicate triangles.
 /// Throws SurfaceDefect for what it does not repair: an index out of range or a non-finite
-/// coordinate; edges of more than two triangles (non-manifold); vertices where separate fans of
-/// triangles meet (bow-tie); a non-orientable piece (Möbius-like); a hole too large to fill
-/// (kClosed); triangles that cross (self-intersection: neighbours sharing an edge are not tested,
-/// those sharing a vertex only away from it, and coplanar overlaps are not detected); no triangle
-/// left.
+/// coordinate (any kind); for kClosed and kOpenSkin also edges of more than two triangles
+/// (non-manifold); vertices where separate fans of triangles meet (bow-tie); a non-orientable piece
+/// (Möbius-like); a hole too large to fill (kClosed); triangles that cross (self-intersection:
+/// neighbours sharing an edge are not tested, those sharing a vertex only away from it, and
+/// coplanar overlaps are not detected); no triangle left.
 RepairedSurface repairSurface(const SurfaceMesh& in, SurfaceKind kind,
                               const RepairOptions& options = {});
 

@@ -148,46 +148,86 @@ SurfaceMesh skinPatch(const SurfaceMesh& skin, const Point& centre, double radiu
   for (const Tri& t : skin.triangles)
     for (std::size_t v : t)
       if (const double d = (vec(skin.points[v]) - c).squaredNorm(); d < best) best = d, nearest = v;
-  std::vector<bool> kept(skin.triangles.size(), false);
+
+  // Cut along the sphere |x - c| = radius through the triangles, not along their edges: a rim
+  // of edges is jagged, and the wall's band along it would be full of slivers. phi < 0 inside;
+  // a vertex within a fifth of its shortest edge of the sphere counts as on it (phi = 0), so no
+  // cut lands near a vertex and makes a sliver.
+  std::vector<double> phi(skin.points.size(), 0);
+  std::vector<double> shortest(skin.points.size(), std::numeric_limits<double>::infinity());
+  for (const Tri& t : skin.triangles)
+    for (int j = 0; j < 3; ++j) {
+      const double l = (vec(skin.points[t[j]]) - vec(skin.points[t[(j + 1) % 3]])).norm();
+      shortest[t[j]] = std::min(shortest[t[j]], l);
+      shortest[t[(j + 1) % 3]] = std::min(shortest[t[(j + 1) % 3]], l);
+    }
+  for (std::size_t v = 0; v < skin.points.size(); ++v) {
+    phi[v] = (vec(skin.points[v]) - c).norm() - radius;
+    if (std::abs(phi[v]) < 0.2 * shortest[v]) phi[v] = 0;
+  }
+  SurfaceMesh cut;
+  cut.points = skin.points;
+  std::map<std::pair<std::size_t, std::size_t>, std::size_t> crossing;  // edge → new point
+  auto crossingOf = [&](std::size_t a, std::size_t b) {
+    const auto key = std::minmax(a, b);
+    auto [it, added] = crossing.emplace(key, cut.points.size());
+    if (added) {
+      const double s = phi[a] / (phi[a] - phi[b]);
+      cut.points.push_back({skin.points[a][0] + s * (skin.points[b][0] - skin.points[a][0]),
+                            skin.points[a][1] + s * (skin.points[b][1] - skin.points[a][1]),
+                            skin.points[a][2] + s * (skin.points[b][2] - skin.points[a][2])});
+    }
+    return it->second;
+  };
+  for (const Tri& t : skin.triangles) {
+    // The part of the triangle inside: its inside and on vertices and the crossings of its
+    // edges, in order round the triangle (so with its orientation), fanned.
+    std::vector<std::size_t> polygon;
+    for (int j = 0; j < 3; ++j) {
+      const std::size_t a = t[j], b = t[(j + 1) % 3];
+      if (phi[a] <= 0) polygon.push_back(a);
+      if ((phi[a] < 0 && phi[b] > 0) || (phi[a] > 0 && phi[b] < 0))
+        polygon.push_back(crossingOf(a, b));
+    }
+    bool strictly_inside = false;
+    for (std::size_t v : t) strictly_inside |= phi[v] < 0;
+    if (!strictly_inside || polygon.size() < 3) continue;
+    for (std::size_t k = 1; k + 1 < polygon.size(); ++k)
+      cut.triangles.push_back({polygon[0], polygon[k], polygon[k + 1]});
+  }
+
   std::map<std::pair<std::size_t, std::size_t>, std::vector<std::size_t>> edge_triangles;
   std::vector<std::size_t> seeds;
-  for (std::size_t f = 0; f < skin.triangles.size(); ++f) {
-    const Tri& t = skin.triangles[f];
-    const Vec centroid =
-        (vec(skin.points[t[0]]) + vec(skin.points[t[1]]) + vec(skin.points[t[2]])) / 3;
-    if ((centroid - c).norm() > radius) continue;
-    kept[f] = true;
+  for (std::size_t f = 0; f < cut.triangles.size(); ++f) {
+    const Tri& t = cut.triangles[f];
     if (t[0] == nearest || t[1] == nearest || t[2] == nearest) seeds.push_back(f);
-    for (int j = 0; j < 3; ++j)
-      edge_triangles[{std::min(t[j], t[(j + 1) % 3]), std::max(t[j], t[(j + 1) % 3])}].push_back(f);
+    for (int j = 0; j < 3; ++j) edge_triangles[std::minmax(t[j], t[(j + 1) % 3])].push_back(f);
   }
   if (seeds.empty())
-    throw WallShellError("no skin triangle has its centroid within " + number(radius) + " m of " +
-                         where(c) + " around the skin's nearest vertex " +
-                         where(vec(skin.points[nearest])));
+    throw WallShellError("no skin lies within " + number(radius) + " m of " + where(c) +
+                         " around the skin's nearest vertex " + where(vec(skin.points[nearest])));
   // Flood over shared edges from the triangles at the nearest vertex.
-  std::vector<bool> in_patch(skin.triangles.size(), false);
+  std::vector<bool> in_patch(cut.triangles.size(), false);
   std::vector<std::size_t> stack = seeds;
   for (std::size_t f : seeds) in_patch[f] = true;
   while (!stack.empty()) {
-    const Tri& t = skin.triangles[stack.back()];
+    const Tri& t = cut.triangles[stack.back()];
     stack.pop_back();
     for (int j = 0; j < 3; ++j)
-      for (std::size_t g :
-           edge_triangles.at({std::min(t[j], t[(j + 1) % 3]), std::max(t[j], t[(j + 1) % 3])}))
+      for (std::size_t g : edge_triangles.at(std::minmax(t[j], t[(j + 1) % 3])))
         if (!in_patch[g]) in_patch[g] = true, stack.push_back(g);
   }
   SurfaceMesh patch;
-  for (std::size_t f = 0; f < skin.triangles.size(); ++f)
-    if (in_patch[f]) patch.triangles.push_back(skin.triangles[f]);
-  // Renumber onto the used vertices, in their input order.
-  std::vector<std::size_t> index(skin.points.size(), kNone);
+  for (std::size_t f = 0; f < cut.triangles.size(); ++f)
+    if (in_patch[f]) patch.triangles.push_back(cut.triangles[f]);
+  // Renumber onto the used vertices, in their order (the skin's, then the cut's new points).
+  std::vector<std::size_t> index(cut.points.size(), kNone);
   for (const Tri& t : patch.triangles)
     for (std::size_t v : t) index[v] = 0;
-  for (std::size_t i = 0; i < skin.points.size(); ++i)
+  for (std::size_t i = 0; i < cut.points.size(); ++i)
     if (index[i] != kNone) {
       index[i] = patch.points.size();
-      patch.points.push_back(skin.points[i]);
+      patch.points.push_back(cut.points[i]);
     }
   for (Tri& t : patch.triangles)
     for (std::size_t& v : t) v = index[v];

@@ -13,10 +13,12 @@ struct WallShellError : std::invalid_argument {
   using std::invalid_argument::invalid_argument;
 };
 
-/// The connected piece of an open `skin` (metres) kept for the abdominal wall: of the triangles
-/// whose centroids lie within `radius` (m, > 0) of `centre` (m), the edge-connected component
-/// holding the skin vertex nearest `centre`. Vertices renumbered in their input order, triangles
-/// kept in theirs (orientation unchanged). Throws WallShellError when nothing is kept.
+/// The connected piece of an open `skin` (metres) kept for the abdominal wall: the skin cut by
+/// the sphere of `radius` (m, > 0) about `centre` (m), through its triangles (a smooth rim: the
+/// triangles crossing the sphere are split at their edges' crossings, a vertex within a fifth of
+/// its shortest edge of the sphere taken as on it), the edge-connected component holding the skin
+/// vertex nearest `centre`. Points: the used skin vertices in their input order, then the
+/// crossings; orientation unchanged. Throws WallShellError when nothing is kept.
 SurfaceMesh skinPatch(const SurfaceMesh& skin, const Point& centre, double radius);
 
 /// The closed surface of a wall `thickness` (m, > 0) thick under an open, consistently oriented

@@ -1,0 +1,211 @@
+// `haystack scene build`: the round trip of issue 5 (a phantom patient's surfaces exported in
+// millimetres as STL, OBJ, PLY and VTK, rebuilt: the same volumes within 2%, a scene that loads
+// and inserts), defects repaired and reported or rejected with the file named, and bad
+// arguments.
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <filesystem>
+#include <nlohmann/json.hpp>
+#include <string>
+
+#include "components/controller/needle_insertion_controller.h"
+#include "framework/scene_loader.h"
+#include "tests/mesh/mesh_checks.h"
+#include "tests/test_support.h"
+#include "tools/mesh/surface_file.h"
+#include "tools/mesh/surface_mesh.h"
+
+namespace haystack {
+namespace {
+
+namespace fs = std::filesystem;
+namespace mesh = tools::mesh;
+using nlohmann::json;
+using testing::runCommand;
+
+const std::string kDatasets = std::string(HAYSTACK_SCENES_DIR) + "/datasets";
+const std::string kPatient = kDatasets + "/patient1/";
+
+class SceneBuildTest : public testing::DiagnosticsTest {
+ protected:
+  static testing::CommandResult build(const std::string& args) {
+    return runCommand(testing::haystackBinary() + " scene build " + args);
+  }
+  /// patient 1's `name`.msh rewritten as `file` in millimetres; returns its path.
+  std::string exported(const std::string& msh, const std::string& file) const {
+    const mesh::SurfaceMesh s = mesh::readSurfaceFile(msh, 1.0);
+    mesh::writeSurfaceFile(dir_ + "/" + file, s, 1e-3);
+    return dir_ + "/" + file;
+  }
+  /// The arguments of a build of patient 1's DS1 from its exported surfaces.
+  std::string patientArguments() const {
+    return "--skin " + exported(kPatient + "skin.msh", "skin.stl") + " --liver " +
+           exported(kPatient + "liver_surface.msh", "liver.obj") + " --vessels " +
+           exported(kPatient + "portal_vein.msh", "portal_vein.ply") + "," +
+           exported(kPatient + "hepatic_veins.msh", "hepatic_veins.stl") + "," +
+           exported(kPatient + "vena_cava.msh", "vena_cava.vtk") + " --bones " +
+           exported(kPatient + "ribs.msh", "ribs.obj") + " --tumor " +
+           exported(kDatasets + "/DS1/tumour.msh", "tumour.vtk") + " --units mm";
+  }
+  std::string dir_ = testing::scratchDir("scene_build");
+};
+
+double volumeOf(const json& meshes, const std::string& name) {
+  return meshes[name]["volume_m3"].get<double>();
+}
+
+TEST_F(SceneBuildTest, RoundTripOfAPhantomPatientKeepsTheVolumes) {
+  const json patient = json::parse(testing::readFile(kPatient + "patient.json"));
+  const double thickness_mm = patient["wall"]["thickness"].get<double>() * 1e3;
+  const std::string out = dir_ + "/built";
+  // The whole skin (a 30 x 20 cm patch) makes the wall, as the phantom's.
+  const auto r = build(patientArguments() + " --wall-thickness " + std::to_string(thickness_mm) +
+                       " --wall-radius 500 --out " + out);
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  const json built = json::parse(testing::readFile(out + "/build.json"));
+  const json& original = patient["meshes"];
+  for (const std::string name : {"liver", "abdominal_wall"}) {
+    SCOPED_TRACE(name);
+    EXPECT_NEAR(volumeOf(built["meshes"], name), volumeOf(original, name),
+                0.02 * volumeOf(original, name));
+  }
+  const json ds1 = json::parse(testing::readFile(kDatasets + "/DS1/dataset.json"));
+  const double tumour = ds1["tumour"]["volume"];
+  EXPECT_NEAR(built["tumour"]["volume"].get<double>(), tumour, 0.02 * tumour);
+  EXPECT_NEAR(built["meshes"]["liver"]["tetrahedra"].get<double>(), 15000, 0.2 * 15000);
+  EXPECT_NEAR(built["meshes"]["abdominal_wall"]["tetrahedra"].get<double>(), 25000, 0.2 * 25000);
+  EXPECT_GE(built["meshes"]["liver"]["min_radius_ratio"].get<double>(), 0.1);
+  EXPECT_GE(built["meshes"]["abdominal_wall"]["min_radius_ratio"].get<double>(), 0.1);
+  // The phantom's default entry is above the tumour along the skin's normal: the skin point
+  // nearest the tumour's centre is the same point.
+  for (int k = 0; k < 3; ++k)
+    EXPECT_NEAR(built["needle"]["entry"][k].get<double>(), ds1["needle"]["entry"][k].get<double>(),
+                0.003);
+  EXPECT_GT(built["fixed_regions"].size(), 0u);
+
+  // The scene loads, and the needle goes in.
+  auto scene = loadScene(out + "/scene.scn", components::defaultFactory());
+  auto& controller = *scene->root().get<components::NeedleInsertionController>(Search::kDown);
+  for (int step = 0; step < 3; ++step) scene->step();
+  EXPECT_NEAR(controller.depth(), 3 * 0.01 * 0.04, 1e-9);
+  EXPECT_EQ(controller.status(), components::InsertionStatus::kInserting);
+}
+
+/// A CT-like skin around patient 1: an elliptic cylinder along y (the body's long axis), 40 x 30
+/// cm, cut at y = ±15 cm (open there), `around` x `along` quads: tens of thousands of triangles.
+mesh::SurfaceMesh ctSkin(int around, int along) {
+  mesh::SurfaceMesh s;
+  const double a = 0.20, b = 0.15, half = 0.15, pi = 3.14159265358979323846;
+  for (int j = 0; j <= along; ++j)
+    for (int i = 0; i < around; ++i) {
+      const double t = 2 * pi * i / around;
+      s.points.push_back({a * std::sin(t), -half + 2 * half * j / along, b * std::cos(t) - b});
+    }
+  auto at = [&](int i, int j) { return std::size_t(j * around + (i % around)); };
+  for (int j = 0; j < along; ++j)
+    for (int i = 0; i < around; ++i) {
+      s.triangles.push_back({at(i, j), at(i, j + 1), at(i + 1, j + 1)});
+      s.triangles.push_back({at(i, j), at(i + 1, j + 1), at(i + 1, j)});
+    }
+  return s;
+}
+
+TEST_F(SceneBuildTest, CopesWithACtLikeSkinOpenAtTheCutPlanesWithHolesAndDuplicates) {
+  mesh::SurfaceMesh skin = ctSkin(256, 120);  // 61,440 triangles
+  ASSERT_GT(skin.triangles.size(), 60000u);
+  // Two small holes (segmentation drop-outs) on the back, far from the liver.
+  const std::size_t back = std::size_t(60 * 256 + 128) * 2;
+  skin.triangles.erase(skin.triangles.begin() + back, skin.triangles.begin() + back + 4);
+  skin.triangles.erase(skin.triangles.begin() + back + 2000, skin.triangles.begin() + back + 2002);
+  const std::string skin_file = dir_ + "/ct_skin.stl";  // STL: every triangle's own vertices
+  mesh::writeSurfaceFile(skin_file, skin, 1e-3);
+  const auto r = build(
+      "--skin " + skin_file + " --liver " + exported(kPatient + "liver_surface.msh", "liver.obj") +
+      " --vessels " + exported(kPatient + "portal_vein.msh", "portal_vein.ply") + "," +
+      exported(kPatient + "vena_cava.msh", "vena_cava.vtk") + " --tumor " +
+      exported(kDatasets + "/DS1/tumour.msh", "tumour.vtk") +
+      " --wall-elements 6000 --liver-elements 4000 --units mm --out " + dir_ + "/ct");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_NE(r.output.find("filled 2 holes"), std::string::npos) << r.output;
+  const json built = json::parse(testing::readFile(dir_ + "/ct/build.json"));
+  EXPECT_EQ(built["inputs"][0]["role"], "skin");
+  EXPECT_FALSE(built["inputs"][0]["repairs"].empty());
+  EXPECT_NEAR(built["meshes"]["abdominal_wall"]["tetrahedra"].get<double>(), 6000, 0.2 * 6000);
+  // The wall is the skin within 15 cm of the entry, 25 mm thick: about that disc's volume.
+  const double wall = volumeOf(built["meshes"], "abdominal_wall");
+  EXPECT_LT(wall, 1.2 * 3.1416 * 0.15 * 0.15 * 0.025);
+  EXPECT_GT(wall, 0.5 * 3.1416 * 0.15 * 0.15 * 0.025);
+  auto scene = loadScene(dir_ + "/ct/scene.scn", components::defaultFactory());
+  for (int step = 0; step < 2; ++step) scene->step();
+}
+
+TEST_F(SceneBuildTest, ATumourOutsideTheLiverIsRejected) {
+  const auto r =
+      build("--skin " + exported(kPatient + "skin.msh", "skin.stl") + " --liver " +
+            exported(kPatient + "liver_surface.msh", "liver.obj") +
+            " --tumor-center 0,0,100 --tumor-radii 10,10,10 --units mm --out " + dir_ + "/outside");
+  EXPECT_EQ(r.exit_code, 1) << r.output;
+  EXPECT_NE(r.output.find("--tumor-center/--tumor-radii: the tumour is not inside the liver"),
+            std::string::npos)
+      << r.output;
+  EXPECT_FALSE(fs::exists(dir_ + "/outside/scene.scn"));
+}
+
+TEST_F(SceneBuildTest, ALiverInTheWrongUnitIsRejected) {
+  // Metres read as millimetres: a liver 0.3 mm across.
+  const std::string liver = dir_ + "/liver_in_m.obj";
+  mesh::writeSurfaceFile(liver, mesh::readSurfaceFile(kPatient + "liver_surface.msh", 1.0), 1.0);
+  const auto r = build("--skin " + exported(kPatient + "skin.msh", "skin.stl") + " --liver " +
+                       liver + " --tumor-center 0,0,0 --tumor-radii 1,1,1 --out " + dir_ + "/unit");
+  EXPECT_EQ(r.exit_code, 1) << r.output;
+  EXPECT_NE(r.output.find(liver + ": the liver is 0."), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("are the files in another unit?"), std::string::npos) << r.output;
+}
+
+TEST_F(SceneBuildTest, ANonManifoldLiverIsRejectedWithItsFileNamed) {
+  mesh::SurfaceMesh s = mesh::readSurfaceFile(kPatient + "liver_surface.msh", 1.0);
+  // A fin: a third triangle on the first triangle's first edge.
+  const mesh::Tri& t = s.triangles[0];
+  mesh::Point tip = s.points[t[0]];
+  tip[2] += 0.02;
+  s.points.push_back(tip);
+  s.triangles.push_back({t[0], t[1], s.points.size() - 1});
+  const std::string liver = dir_ + "/finned_liver.stl";
+  mesh::writeSurfaceFile(liver, s, 1e-3);
+  const auto r =
+      build("--skin " + exported(kPatient + "skin.msh", "skin.stl") + " --liver " + liver +
+            " --tumor-center 0,0,-60 --tumor-radii 5,5,5 --out " + dir_ + "/fin");
+  EXPECT_EQ(r.exit_code, 1) << r.output;
+  EXPECT_NE(r.output.find(liver + " (liver): "), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("non-manifold"), std::string::npos) << r.output;
+}
+
+TEST_F(SceneBuildTest, BadArgumentsAreUsageErrors) {
+  const std::string skin = exported(kPatient + "skin.msh", "skin.stl");
+  const std::string liver = exported(kPatient + "liver_surface.msh", "liver.obj");
+  const std::string base = "--skin " + skin + " --liver " + liver + " --out " + dir_ + "/bad ";
+  struct Case {
+    std::string args, message;
+  };
+  for (const Case& c : {Case{"--tumor-center 0,0,0 --tumor-radii 1,1,1 --units inch",
+                             "--units must be mm, cm or m"},
+                        Case{"", "give either --tumor FILE or --tumor-center"},
+                        Case{"--tumor-center 0,0 --tumor-radii 1,1,1", "three numbers X,Y,Z"},
+                        Case{"--tumor-center 0,0,0 --tumor-radii 1,0,1", "must be > 0"},
+                        Case{"--tumor-center 0,0,0 --tumor-radii 1,1,1 --wall-thickness -3",
+                             "--wall-thickness must be > 0"}}) {
+    SCOPED_TRACE(c.args);
+    const auto r = build(base + c.args);
+    EXPECT_EQ(r.exit_code, 2) << r.output;
+    EXPECT_NE(r.output.find(c.message), std::string::npos) << r.output;
+  }
+  const auto missing = build("--skin " + dir_ + "/none.stl --liver " + liver +
+                             " --tumor-center 0,0,0 --tumor-radii 1,1,1 --out " + dir_ + "/bad");
+  EXPECT_EQ(missing.exit_code, 2) << missing.output;
+  EXPECT_NE(missing.output.find("none.stl"), std::string::npos) << missing.output;
+}
+
+}  // namespace
+}  // namespace haystack
