@@ -98,7 +98,7 @@ std::unique_ptr<Command> addSceneCommand(CLI::App& app) {
       "Build a needle-insertion scene from segmented surface meshes (OBJ, STL, PLY, VTK, MSH; "
       "e.g. exported from 3D-IRCADb): the surfaces are checked and repaired, the liver and an "
       "abdominal wall under the skin are meshed into tetrahedra, the liver is fixed where the "
-      "vessels enter it. Lengths are in the files' unit (--units).");
+      "vessels reach its surface. Lengths are in the files' unit (--units).");
   command->build = b;
   auto& o = command->options;
   b->add_option("--skin", o.skin, "the skin's surface (may be open at the CT's cut planes)")

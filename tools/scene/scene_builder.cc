@@ -304,7 +304,7 @@ void buildScene(const SceneBuildOptions& o, std::ostream& log) {
                           std::to_string(fixed_nodes) +
                           " of its nodes: too few to hold it (raise --fixed-radius)");
   meshes["liver"]["fixed_nodes"] = fixed_nodes;
-  log << "  liver fixed where the vessels enter it: " << balls.size() << " balls of "
+  log << "  liver fixed where the vessels reach its surface: " << balls.size() << " balls of "
       << millimetres(o.fixed_radius) << ", " << fixed_nodes << " of " << liver_mesh.points.size()
       << " nodes\n";
 
@@ -343,7 +343,7 @@ void buildScene(const SceneBuildOptions& o, std::ostream& log) {
   s.liver_mesh = "liver.msh";
   s.tumour_mesh = "tumour.msh";
   s.fixed_balls = balls;
-  s.fixed_comment = "where the vessels enter the liver";
+  s.fixed_comment = "where the vessels reach the liver's surface (enter it or run along it)";
   std::set<std::string> taken = {"AbdominalWall", "Liver", "Tumour", "Needle"};
   json inputs = json::array();
   auto record = [&](const Input& in, const std::string& written) {
@@ -380,8 +380,9 @@ void buildScene(const SceneBuildOptions& o, std::ostream& log) {
       "on this anatomy: the needle enters the skin at the point nearest the tumour's centre (a "
       "default straight approach, for the planner to improve); the abdominal wall is a layer " +
       millimetres(o.wall_thickness) + " thick under the skin within " + millimetres(o.wall_radius) +
-      " of the entry, fixed farther than 10 cm from it; the liver is fixed where the vessels enter "
-      "it; the tumour and the vessels follow the liver; bones and other organs are obstacles.";
+      " of the entry, fixed farther than 10 cm from it; the liver is fixed where the vessels reach "
+      "its surface; the tumour and the vessels follow the liver; bones and other organs are "
+      "obstacles.";
   writeText(out / "scene.scn", insertionSceneXml(s));
 
   const json report = {{"units", {{"metres_per_unit", unit}, {"written", "m"}}},

@@ -5,7 +5,7 @@
 // organs, and the tumour (a mesh or an ellipsoid). The surfaces are checked and repaired
 // (tools/mesh/surface_repair.h), the liver and the abdominal wall (a layer under the skin, over
 // the liver) are meshed into tetrahedra with Gmsh, and the liver is fixed where the vessels
-// enter it.
+// reach its surface (enter it or run along it).
 
 #include <array>
 #include <cstddef>
@@ -36,7 +36,7 @@ struct SceneBuildOptions {
                                  // mark where it enters the liver or runs along it
 };
 
-/// Bad input (a file's defect, a tumour outside the liver, no vessel entering the liver, ...):
+/// Bad input (a file's defect, a tumour outside the liver, no vessel reaching the liver, ...):
 /// the message names the file or option and the problem.
 struct SceneBuildError : std::runtime_error {
   using std::runtime_error::runtime_error;
