@@ -13,6 +13,8 @@
 #include "components/controller/needle_insertion_controller.h"
 #include "framework/scene_loader.h"
 #include "tests/mesh/mesh_checks.h"
+#include "tests/mesh/surface_builders.h"
+#include "tests/mesh/surface_fixtures.h"
 #include "tests/test_support.h"
 #include "tools/mesh/surface_file.h"
 #include "tools/mesh/surface_mesh.h"
@@ -94,21 +96,11 @@ TEST_F(SceneBuildTest, RoundTripOfAPhantomPatientKeepsTheVolumes) {
 }
 
 /// A CT-like skin around patient 1: an elliptic cylinder along y (the body's long axis), 40 x 30
-/// cm, cut at y = ±15 cm (open there), `around` x `along` quads: tens of thousands of triangles.
+/// cm, cut at y = ±15 cm (open there), `around` x `along` quads: tens of thousands of triangles;
+/// the band of surface_builders.h stretched onto it, normals inward (as a segmentation may give).
 mesh::SurfaceMesh ctSkin(int around, int along) {
-  mesh::SurfaceMesh s;
-  const double a = 0.20, b = 0.15, half = 0.15, pi = 3.14159265358979323846;
-  for (int j = 0; j <= along; ++j)
-    for (int i = 0; i < around; ++i) {
-      const double t = 2 * pi * i / around;
-      s.points.push_back({a * std::sin(t), -half + 2 * half * j / along, b * std::cos(t) - b});
-    }
-  auto at = [&](int i, int j) { return std::size_t(j * around + (i % around)); };
-  for (int j = 0; j < along; ++j)
-    for (int i = 0; i < around; ++i) {
-      s.triangles.push_back({at(i, j), at(i, j + 1), at(i + 1, j + 1)});
-      s.triangles.push_back({at(i, j), at(i + 1, j + 1), at(i + 1, j)});
-    }
+  mesh::SurfaceMesh s = testing::reversed(testing::openBand(around, along, 1.0, 0.30));
+  for (mesh::Point& p : s.points) p = {0.20 * p[1], -0.15 + p[2], 0.15 * p[0] - 0.15};
   return s;
 }
 

@@ -776,7 +776,8 @@ RepairedSurface repairSurface(const SurfaceMesh& in, SurfaceKind kind,
   nothingLeft();
   if (std::size_t n = dropDuplicates(w); n > 0)
     repairs.push_back("dropped " + counted(n, "duplicate triangle", "duplicate triangles"));
-  if (kind == SurfaceKind::kGeometryOnly) {  // pieces may overlap, touch, be open: as given
+  // The result: the input itself when clean (exactly as given), else the repaired work copy.
+  auto takeResult = [&] {
     dropUnusedPoints(w);
     if (repairs.empty()) {
       result.surface = in;
@@ -784,6 +785,9 @@ RepairedSurface repairSurface(const SurfaceMesh& in, SurfaceKind kind,
       result.surface.points = std::move(w.points);
       result.surface.triangles = std::move(w.triangles);
     }
+  };
+  if (kind == SurfaceKind::kGeometryOnly) {  // pieces may overlap, touch, be open: as given
+    takeResult();
     return result;
   }
   if (auto [pieces_dropped, triangles] = dropFragments(w, options.max_fragment_fraction);
@@ -840,13 +844,7 @@ RepairedSurface repairSurface(const SurfaceMesh& in, SurfaceKind kind,
                       " (" + counted(triangles, "triangle", "triangles") + ") outward");
 
   rejectSelfIntersections(w);
-  dropUnusedPoints(w);
-  if (repairs.empty()) {
-    result.surface = in;  // clean: exactly as given
-  } else {
-    result.surface.points = std::move(w.points);
-    result.surface.triangles = std::move(w.triangles);
-  }
+  takeResult();
   if (kind == SurfaceKind::kOpenSkin) {
     result.boundary_loops = open.size();
   } else {

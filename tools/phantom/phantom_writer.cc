@@ -196,17 +196,11 @@ void writePatient(const Anatomy& a, const PhantomOptions& options, std::ostream&
     const mesh::SurfaceMesh surface = tumourSurface(t);
     writeSurface(ds / "tumour.msh", surface);
     writeText(ds / ("DS" + std::to_string(t.dataset) + ".scn"), datasetScene(a, t));
-    double diameter = 0, volume = 0;
+    double diameter = 0;
     for (const Point& p : surface.points)
       for (const Point& q : surface.points)
         diameter = std::max(diameter, std::hypot(p[0] - q[0], p[1] - q[1], p[2] - q[2]));
-    for (const mesh::Tri& tri : surface.triangles) {
-      const Point &p = surface.points[tri[0]], &q = surface.points[tri[1]],
-                  &r = surface.points[tri[2]];
-      volume += (p[0] * (q[1] * r[2] - q[2] * r[1]) - p[1] * (q[0] * r[2] - q[2] * r[0]) +
-                 p[2] * (q[0] * r[1] - q[1] * r[0])) /
-                6;
-    }
+    const double volume = mesh::enclosedVolume(surface);
     json axes = json::array();
     for (const Point& axis : t.axes) axes.push_back(jpoint(axis));
     const json dataset = {{"dataset", "DS" + std::to_string(t.dataset)},
