@@ -61,6 +61,7 @@ endfunction()
 
 add_subdirectory(framework)
 add_subdirectory(components)
+add_subdirectory(plugins)
 add_subdirectory(tools)
 
 if(HAYSTACK_BUILD_TESTS)

@@ -13,7 +13,7 @@ PACKAGES=(
   build-essential cmake ninja-build ccache pkg-config clang-format
   libeigen3-dev libsuitesparse-dev libtinyxml2-dev libassimp-dev liburdfdom-dev
   liblcm-dev liblcm-bin libglib2.0-dev libgtest-dev libgmock-dev
-  libcli11-dev nlohmann-json3-dev libgmsh-dev libpng-dev
+  libcli11-dev nlohmann-json3-dev libgmsh-dev libpng-dev libnlopt-dev
   # CHOLMOD's BLAS: OpenBLAS (2.5x faster factorisations than the reference BLAS), the threaded
   # build: it is safe to call from parallel scene instances (Debian's serial build is not);
   # SparseLDLSolver sets it to one thread per call.

@@ -25,13 +25,4 @@ void registerAllComponents(Factory& factory) {
   factory.addTemplateAlias("Rigid", "Rigid3d");
 }
 
-const Factory& defaultFactory() {
-  static const Factory factory = [] {
-    Factory f;
-    registerAllComponents(f);
-    return f;
-  }();
-  return factory;
-}
-
 }  // namespace haystack::components

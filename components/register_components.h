@@ -27,7 +27,4 @@ void registerSofaCompatibility(Factory& factory);
 /// Every category above, in one call.
 void registerAllComponents(Factory& factory);
 
-/// A factory with every component registered, made once per process (read-only after).
-const Factory& defaultFactory();
-
 }  // namespace haystack::components

@@ -14,6 +14,7 @@ add_library(haystack_framework STATIC
   scene.cc
   scene_loader.cc
   string_distance.cc
+  thread_pool.cc
 )
 haystack_target_defaults(haystack_framework)
-target_link_libraries(haystack_framework PUBLIC Eigen3::Eigen PRIVATE tinyxml2::tinyxml2)
+target_link_libraries(haystack_framework PUBLIC Eigen3::Eigen Threads::Threads PRIVATE tinyxml2::tinyxml2)

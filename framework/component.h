@@ -6,6 +6,7 @@
 #include "framework/data_owner.h"
 #include "framework/diagnostics.h"
 #include "framework/link.h"
+#include "framework/state_archive.h"
 
 namespace haystack {
 
@@ -50,6 +51,12 @@ class Component : public DataOwner {
   virtual void reinit() { init(); }
   /// Returns the mutable state to what it was right after init().
   virtual void reset() {}
+  /// Copies the mutable state (what stepping changes and reset() returns to; not the Data
+  /// parameters) into `out`, so that restoreState() brings it back later, in this object or in
+  /// the same component of another instance of the scene. Stateless components write nothing.
+  virtual void saveState(StateArchive& /*out*/) const {}
+  /// Takes back a state written by saveState(), reading in the order it was written.
+  virtual void restoreState(const StateArchive& /*in*/) {}
   /// Called by the animation loop at the start and at the end of each time step.
   virtual void onBeginStep(double /*time*/, double /*dt*/) {}
   virtual void onEndStep(double /*time*/, double /*dt*/) {}

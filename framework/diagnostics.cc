@@ -92,11 +92,15 @@ int Diagnostics::count(Severity severity) const {
   return n;
 }
 
-std::string Diagnostics::formatErrors() const {
+std::string Diagnostics::formatErrors(int skip) const {
   std::lock_guard<std::mutex> lock(mutex_);
   std::string out;
   for (const auto& m : messages_) {
     if (m.severity != Severity::kError) continue;
+    if (skip > 0) {
+      --skip;
+      continue;
+    }
     out += m.format();
     out += '\n';
   }

@@ -44,8 +44,8 @@ class Diagnostics {
   std::vector<Diagnostic> messages() const;
   int count(Severity severity) const;
   int errorCount() const { return count(Severity::kError); }
-  /// All error messages, formatted, one per line.
-  std::string formatErrors() const;
+  /// All error messages, formatted, one per line; with `skip`, all but the first `skip` errors.
+  std::string formatErrors(int skip = 0) const;
 
   /// Called for each report as it arrives (e.g. to print it); may be empty.
   void setEcho(std::function<void(const Diagnostic&)> echo);

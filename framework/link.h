@@ -40,6 +40,11 @@ class BaseLink {
   virtual void clearTargets() = 0;
   /// The target (a MultiLink: the first one), or nullptr.
   virtual Component* target() const = 0;
+  /// Every target (a Link: its one target, if any).
+  virtual std::vector<Component*> targets() const {
+    Component* t = target();
+    return t ? std::vector<Component*>{t} : std::vector<Component*>{};
+  }
 
  private:
   std::string name_;
@@ -94,6 +99,7 @@ class MultiLink : public BaseLink {
   }
   void clearTargets() override { targets_.clear(); }
   Component* target() const override;
+  std::vector<Component*> targets() const override;
 
   std::size_t size() const { return targets_.size(); }
   bool empty() const { return targets_.empty(); }
@@ -118,6 +124,19 @@ haystack::Component* haystack::Link<T>::target() const {
   } else {
     return dynamic_cast<haystack::Component*>(target_);
   }
+}
+
+template <class T>
+std::vector<haystack::Component*> haystack::MultiLink<T>::targets() const {
+  std::vector<haystack::Component*> out;
+  for (T* t : targets_) {
+    if constexpr (std::is_base_of_v<haystack::Component, T>) {
+      out.push_back(t);
+    } else {
+      out.push_back(dynamic_cast<haystack::Component*>(t));
+    }
+  }
+  return out;
 }
 
 template <class T>

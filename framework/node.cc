@@ -127,6 +127,8 @@ TimingStats& Node::timing() const {
   return r.environment_ && r.environment_->timing ? *r.environment_->timing : r.own_timing_;
 }
 
+ThreadPool* Node::threadPool() const { return environment_ ? environment_->pool.get() : nullptr; }
+
 const std::string& Node::sceneFile() const {
   static const std::string kNone;
   const Node& r = root();

@@ -11,6 +11,7 @@
 #include "framework/data_owner.h"
 #include "framework/diagnostics.h"
 #include "framework/resource_cache.h"
+#include "framework/thread_pool.h"
 #include "framework/timing.h"
 
 namespace haystack {
@@ -22,6 +23,8 @@ struct SceneEnvironment {
   std::shared_ptr<ResourceCache> resources;
   std::string scene_file;
   TimingStats* timing = nullptr;
+  /// Threads for work inside a step (may be null: then such work runs on the stepping thread).
+  std::shared_ptr<ThreadPool> pool;
 };
 
 /// Where a node looks for an object of some type.
@@ -101,6 +104,10 @@ class Node : public DataOwner {
   ResourceCache& resources() const;
   /// Where components record the time of their phases (assembly, factorisation, ...).
   TimingStats& timing() const;
+  /// The threads the scene's owner gave for work inside a step (a FreeMotionAnimationLoop's
+  /// parallelODESolving); null when it gave none (the work then runs on the stepping thread,
+  /// with the same result).
+  ThreadPool* threadPool() const;
   /// The scene file this graph was read from ("" when built in code).
   const std::string& sceneFile() const;
   /// Makes a file name from the scene absolute: relative to the scene file's folder when it exists

@@ -1,5 +1,7 @@
 #include "framework/scene.h"
 
+#include <algorithm>
+#include <map>
 #include <sstream>
 
 #include "framework/base_animation_loop.h"
@@ -50,11 +52,13 @@ Node* nodeOf(DataOwner& owner) {
 
 }  // namespace
 
-Scene::Scene(std::shared_ptr<ResourceCache> resources, std::string scene_file) {
+Scene::Scene(std::shared_ptr<ResourceCache> resources, std::string scene_file,
+             std::shared_ptr<ThreadPool> pool) {
   environment_.diagnostics = &diagnostics_;
   environment_.timing = &timing_;
   environment_.resources = resources ? std::move(resources) : std::make_shared<ResourceCache>();
   environment_.scene_file = std::move(scene_file);
+  environment_.pool = std::move(pool);
   root_ = std::make_unique<Node>("root");
   root_->setEnvironment(&environment_);
 }
@@ -216,6 +220,8 @@ void Scene::init() {
   for (auto it = all.rbegin(); it != all.rend(); ++it) (*it)->bwdInit();
   throwIfErrors(errors_before);
   root_->setTime(0.0);
+  order_ = all;
+  dependents_.clear();
   initialized_ = true;
 }
 
@@ -223,7 +229,11 @@ void Scene::step() {
   HAYSTACK_ASSERT(initialized_, "Scene::step() before init()");
   auto* loop = root_->get<BaseAnimationLoop>();
   HAYSTACK_ASSERT(loop != nullptr, "no animation loop at the root (init() adds one)");
+  const int errors_before = diagnostics_.errorCount();
   loop->step(*root_, root_->dt());
+  if (diagnostics_.errorCount() > errors_before)
+    throw SimulationError("the step at t = " + std::to_string(root_->time()) + " s failed:\n" +
+                          diagnostics_.formatErrors(errors_before));
 }
 
 void Scene::step(int count) {
@@ -233,6 +243,100 @@ void Scene::step(int count) {
 void Scene::reset() {
   root_->forEachComponent([](Component& c) { c.reset(); });
   root_->setTime(0.0);
+}
+
+Component& Scene::findComponentOrThrow(const std::string& path, const char* wanted) {
+  Component* found = root_->findComponent(path);
+  if (!found)
+    throw InputError(file() + ": no component \"" + path + "\" (expected " + wanted + ")");
+  return *found;
+}
+
+const std::vector<std::vector<Component*>>& Scene::dependents() {
+  if (!dependents_.empty() || order_.empty()) return dependents_;
+  std::map<const Component*, std::size_t> position;
+  for (std::size_t i = 0; i < order_.size(); ++i) position[order_[i]] = i;
+  dependents_.assign(order_.size(), {});
+  auto depends = [&](const Component* on, Component* dependent) {
+    auto it = position.find(on);
+    if (it == position.end() || on == dependent) return;
+    auto& list = dependents_[it->second];
+    if (std::find(list.begin(), list.end(), dependent) == list.end()) list.push_back(dependent);
+  };
+  for (Component* c : order_) {
+    for (BaseData* data : c->fields())
+      if (data->parent()) depends(dynamic_cast<const Component*>(data->parent()->owner()), c);
+    for (BaseLink* link : c->links())
+      for (Component* target : link->targets()) depends(target, c);
+  }
+  return dependents_;
+}
+
+int Scene::reinit(const std::vector<Component*>& edited) {
+  HAYSTACK_ASSERT(initialized_, "Scene::reinit(edited) before init()");
+  const auto& graph = dependents();
+  std::map<const Component*, std::size_t> position;
+  for (std::size_t i = 0; i < order_.size(); ++i) position[order_[i]] = i;
+  // The edited components and everything downstream of them, by position in scene order.
+  std::vector<char> touched(order_.size(), 0);
+  std::vector<std::size_t> pending;
+  for (Component* c : edited) {
+    auto it = position.find(c);
+    HAYSTACK_ASSERT(it != position.end(), "Scene::reinit: a component of another scene");
+    if (!touched[it->second]) pending.push_back(it->second);
+    touched[it->second] = 1;
+  }
+  while (!pending.empty()) {
+    const std::size_t i = pending.back();
+    pending.pop_back();
+    for (Component* d : graph[i]) {
+      const std::size_t j = position.at(d);
+      if (!touched[j]) {
+        touched[j] = 1;
+        pending.push_back(j);
+      }
+    }
+  }
+  const int errors_before = diagnostics_.errorCount();
+  int count = 0;
+  for (std::size_t i = 0; i < order_.size(); ++i) {
+    if (!touched[i]) continue;
+    Component& c = *order_[i];
+    pullAndValidate(c);
+    std::string error;
+    for (BaseData* data : c.fields())
+      if (!data->validate(error)) c.error(*data, error);
+    c.reinit();
+    ++count;
+  }
+  for (auto it = order_.rbegin(); it != order_.rend(); ++it) (*it)->bwdInit();
+  throwIfErrors(errors_before);
+  root_->setTime(0.0);
+  return count;
+}
+
+SceneState Scene::saveState() const {
+  SceneState state;
+  root_->forEachComponent([&](Component& c) {
+    state.components.emplace_back();
+    c.saveState(state.components.back());
+    state.paths.push_back(c.path());
+  });
+  state.time = root_->time();
+  return state;
+}
+
+void Scene::restoreState(const SceneState& state) {
+  std::size_t i = 0;
+  root_->forEachComponent([&](Component& c) {
+    HAYSTACK_ASSERT(i < state.paths.size() && state.paths[i] == c.path(),
+                    "restoring a state saved from another scene (at " + c.path() + ")");
+    state.components[i].rewind();
+    c.restoreState(state.components[i]);
+    ++i;
+  });
+  HAYSTACK_ASSERT(i == state.paths.size(), "restoring a state saved from another scene");
+  root_->setTime(state.time);
 }
 
 void Scene::reinit() {

@@ -254,7 +254,7 @@ SceneDescription parseSceneFile(const std::string& path) {
 
 std::unique_ptr<Scene> instantiateScene(const SceneDescription& description, const Factory& factory,
                                         const SceneOptions& options) {
-  auto scene = std::make_unique<Scene>(options.resources, description.file);
+  auto scene = std::make_unique<Scene>(options.resources, description.file, options.pool);
   scene->root().setSource({description.file, description.root.line});
   Builder builder(description, factory, *scene);
   builder.build();

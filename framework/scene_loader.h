@@ -41,6 +41,9 @@ struct SceneOptions {
   std::shared_ptr<ResourceCache> resources;
   /// Whether to call Scene::init() (false lets a caller edit the graph first).
   bool init = true;
+  /// Threads for the work inside a step, shared with whatever else the caller runs on them
+  /// (Node::threadPool()); null: that work runs on the stepping thread.
+  std::shared_ptr<ThreadPool> pool;
 };
 
 /// Builds a Scene from a description: nodes, components, attributes, then init().

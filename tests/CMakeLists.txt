@@ -3,7 +3,7 @@
 file(GLOB_RECURSE HAYSTACK_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cc)
 add_executable(haystack_tests ${HAYSTACK_TEST_SOURCES})
 haystack_target_defaults(haystack_tests)
-target_link_libraries(haystack_tests PRIVATE haystack_render haystack_phantom haystack_surface
+target_link_libraries(haystack_tests PRIVATE haystack_planning haystack_render haystack_phantom haystack_surface
                       haystack_components haystack_framework
                       GTest::gtest GTest::gtest_main Threads::Threads)
 target_compile_definitions(haystack_tests PRIVATE

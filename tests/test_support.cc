@@ -9,7 +9,20 @@
 #include <fstream>
 #include <sstream>
 
+#include "components/register_components.h"
+#include "plugins/planning/register_planning.h"
+
 namespace haystack::testing {
+
+const Factory& testFactory() {
+  static const Factory factory = [] {
+    Factory f;
+    components::registerAllComponents(f);
+    planning::registerPlanningComponents(f);
+    return f;
+  }();
+  return factory;
+}
 
 void DiagnosticsTest::SetUp() {
   observer_ = addDiagnosticObserver([this](const Diagnostic& d) {
@@ -49,7 +62,7 @@ std::vector<Diagnostic> DiagnosticsTest::seen() const {
 }
 
 std::unique_ptr<Scene> DiagnosticsTest::loadText(const std::string& xml, const std::string& label) {
-  return instantiateScene(parseSceneText(xml, label), components::defaultFactory());
+  return instantiateScene(parseSceneText(xml, label), testFactory());
 }
 
 namespace {
@@ -74,7 +87,7 @@ std::string DiagnosticsTest::loadError(const std::string& xml, const std::string
     expecting_errors_ = true;
   }
   const std::string text =
-      errorOf([&] { instantiateScene(parseSceneText(xml, label), components::defaultFactory()); });
+      errorOf([&] { instantiateScene(parseSceneText(xml, label), testFactory()); });
   std::lock_guard<std::mutex> lock(mutex_);
   expecting_errors_ = false;
   return text;
@@ -85,7 +98,7 @@ std::string DiagnosticsTest::loadFileError(const std::string& path) {
     std::lock_guard<std::mutex> lock(mutex_);
     expecting_errors_ = true;
   }
-  const std::string text = errorOf([&] { loadScene(path, components::defaultFactory()); });
+  const std::string text = errorOf([&] { loadScene(path, testFactory()); });
   std::lock_guard<std::mutex> lock(mutex_);
   expecting_errors_ = false;
   return text;

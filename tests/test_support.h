@@ -44,6 +44,10 @@ class DiagnosticsTest : public ::testing::Test {
   bool expecting_errors_ = false;
 };
 
+/// The factory tests load scenes with, as the `haystack` program builds its own: the core
+/// components and the planning plugin's (made once, read-only after).
+const Factory& testFactory();
+
 /// Reads a whole file.
 std::string readFile(const std::string& path);
 

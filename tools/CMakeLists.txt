@@ -74,6 +74,7 @@ haystack_target_defaults(haystack)
 target_include_directories(haystack SYSTEM PRIVATE ${CLI11_INCLUDE_DIR})
 # Default data folders of `haystack bench` (overridable on its command line).
 target_compile_definitions(haystack PRIVATE HAYSTACK_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-target_link_libraries(haystack PRIVATE haystack_render haystack_scene_builder haystack_phantom
+target_link_libraries(haystack PRIVATE haystack_planning haystack_render haystack_scene_builder
+                      haystack_phantom
                       haystack_mesh haystack_surface
                       haystack_components haystack_framework)

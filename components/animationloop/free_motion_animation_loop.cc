@@ -7,7 +7,7 @@
 #include "components/animationloop/default_animation_loop.h"
 #include "framework/base_ode_solver.h"
 #include "framework/node.h"
-#include "framework/parallel_tasks.h"
+#include "framework/thread_pool.h"
 #include "framework/timing.h"
 
 namespace haystack::components {
@@ -47,8 +47,8 @@ FreeMotionAnimationLoop::FreeMotionAnimationLoop()
                             check::nonNegativeNumber),
       parallel_ode_solving_(
           this, "parallelODESolving", false, "",
-          "solve each object's free motion, compliance and correction on a thread of its own "
-          "(the results are the same, bit for bit, as one after the other)"),
+          "solve each object's free motion, compliance and correction as tasks on the scene's "
+          "thread pool (the results are the same, bit for bit, as one after the other)"),
       constraint_solver_(this, "constraintSolver", "constraint solver",
                          "the solver of the constraint forces (default: the one in this node)") {}
 
@@ -71,7 +71,7 @@ void FreeMotionAnimationLoop::step(Node& root, double dt) {
     if (solvers.size() > 1) {
       std::vector<std::function<void()>> tasks;
       for (auto* solver : solvers) tasks.emplace_back([solver, dt] { solver->solve(dt); });
-      runTasks(tasks, true);
+      runTasks(root.threadPool(), tasks);
       last_parallel_tasks_ = std::max(last_parallel_tasks_, static_cast<int>(tasks.size()));
     } else {
       DefaultAnimationLoop::integrateActive(root, dt);
@@ -125,7 +125,7 @@ void FreeMotionAnimationLoop::step(Node& root, double dt) {
           zero(parts[k]);
           add(k, parts[k]);
         });
-      runTasks(tasks, true);
+      runTasks(root.threadPool(), tasks);
       last_parallel_tasks_ = std::max(last_parallel_tasks_, static_cast<int>(tasks.size()));
       for (const auto& part : parts) total += part;
     };

@@ -27,8 +27,10 @@ namespace haystack::components {
 /// the response to the change of λ, until the rows' motion agrees with W λ to
 /// `refinementTolerance`.
 /// With `parallelODESolving` (SOFA's attribute), (1), the compliances of (2) and the motions of
-/// (4) run object by object on threads of their own (the wall and the liver side by side); each
-/// object's share is summed in the sequential order, so the result is the same to the bit.
+/// (4) run object by object as tasks on the scene's thread pool (Node::threadPool(): the wall
+/// and the liver side by side; on the stepping thread when the scene has no pool or the pool's
+/// threads are busy with other instances); each object's share is summed in the sequential
+/// order, so the result is the same to the bit however the tasks ran.
 class FreeMotionAnimationLoop : public BaseAnimationLoop {
  public:
   FreeMotionAnimationLoop();
@@ -41,7 +43,7 @@ class FreeMotionAnimationLoop : public BaseAnimationLoop {
   const Eigen::VectorXd& lastLambda() const { return lambda_; }
   /// Refinement passes made in the last step.
   int lastRefinements() const { return last_refinements_; }
-  /// The most tasks run side by side in the last step (parallelODESolving), 0 if none.
+  /// The most tasks issued at once in the last step (parallelODESolving), 0 if none.
   int lastParallelTasks() const { return last_parallel_tasks_; }
 
  private:

@@ -660,7 +660,7 @@ TEST_F(BeamFemTest, ShippedNeedleSceneSettlesOnTimoshenkosDeflection) {
   // point carried by the tip frame.
   auto scene =
       instantiateScene(parseSceneFile(HAYSTACK_SCENES_DIR "/examples/needle_cantilever.scn"),
-                       components::defaultFactory());
+                       testing::testFactory());
   scene->step(40);
   auto* tip = dynamic_cast<Vec3State*>(scene->root().findComponent("/Needle/Tip/tip"));
   ASSERT_NE(tip, nullptr);

@@ -179,7 +179,7 @@ TEST_F(FreeMotionTest, ObjectsWithoutForceOnTheirRowsSolveNothing) {
   // The needle starts 2 mm before the block: for the first steps the puncture row is there (W is
   // built), its force is 0, and neither object is corrected.
   auto scene = loadScene(std::string(HAYSTACK_SCENES_DIR) + "/examples/needle_insertion_block.scn",
-                         components::defaultFactory());
+                         testing::testFactory());
   auto* tissue = dynamic_cast<Vec3State*>(scene->root().findComponent("/Tissue/dofs"));
   ASSERT_NE(tissue, nullptr);
   const std::vector<Vec3> rest = tissue->x();
@@ -208,8 +208,10 @@ TEST_F(FreeMotionTest, ParallelObjectsGiveTheSequentialRunBitForBit) {
   // the puncture and the cutting.
   const std::string path =
       std::string(HAYSTACK_SCENES_DIR) + "/examples/needle_insertion_block.scn";
-  auto sequential = loadScene(path, components::defaultFactory());
-  auto parallel = loadScene(path, components::defaultFactory());
+  auto sequential = loadScene(path, testing::testFactory());
+  SceneOptions threaded;
+  threaded.pool = std::make_shared<ThreadPool>(2);
+  auto parallel = loadScene(path, testing::testFactory(), threaded);
   auto* loop = parallel->root().get<components::FreeMotionAnimationLoop>();
   ASSERT_NE(loop, nullptr);
   static_cast<Data<bool>*>(loop->findField("parallelODESolving"))->setValue(true);

@@ -26,7 +26,7 @@ class NeedleInsertionSceneTest : public testing::DiagnosticsTest {};
 
 TEST_F(NeedleInsertionSceneTest, ForceAgainstDepthShowsPunctureCuttingAndFriction) {
   auto scene = loadScene(std::string(HAYSTACK_SCENES_DIR) + "/examples/needle_insertion_block.scn",
-                         components::defaultFactory());
+                         testing::testFactory());
   // Gauss-Seidel may stop unconverged on a few steps (redundant lateral rows): reported once.
   expectDiagnostic("Gauss-Seidel stopped unconverged");
   auto& insertion = *scene->root().get<NeedleInsertionConstraint>(Search::kDown);
@@ -69,7 +69,7 @@ TEST_F(NeedleInsertionSceneTest, ForceAgainstDepthShowsPunctureCuttingAndFrictio
 
 TEST_F(NeedleInsertionSceneTest, ThroughTheWallAndTheLiverToTheTumour) {
   auto scene = loadScene(std::string(HAYSTACK_SCENES_DIR) + "/insertion/needle_wall_liver.scn",
-                         components::defaultFactory());
+                         testing::testFactory());
   // Gauss-Seidel stops unconverged in some solves (about 50 of 450, errors up to 1e-5 m: the
   // lateral rows of neighbouring points nearly repeat each other): reported once.
   expectDiagnostic("Gauss-Seidel stopped unconverged");

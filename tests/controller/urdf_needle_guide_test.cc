@@ -238,8 +238,8 @@ TEST_F(URDFNeedleGuideTest, InstancesShareTheParsedChain) {
   const auto description = parseSceneText(guidedScene(""), "guide.scn");
   SceneOptions options;
   options.resources = std::make_shared<ResourceCache>();
-  auto a = instantiateScene(description, components::defaultFactory(), options);
-  auto b = instantiateScene(description, components::defaultFactory(), options);
+  auto a = instantiateScene(description, testing::testFactory(), options);
+  auto b = instantiateScene(description, testing::testFactory(), options);
   EXPECT_EQ(guide(*a).model(), guide(*b).model());
 }
 
@@ -247,7 +247,7 @@ TEST_F(URDFNeedleGuideTest, InstancesShareTheParsedChain) {
 // 5 mm before the entry point), then 5 cm along that axis.
 TEST_F(URDFNeedleGuideTest, TheExampleSceneInsertsAlongTheGuidesAxis) {
   auto scene = loadScene(std::string(HAYSTACK_SCENES_DIR) + "/examples/needle_guide.scn",
-                         components::defaultFactory());
+                         testing::testFactory());
   const double azimuth = M_PI / 6, tilt = M_PI / 12;
   const Vec3 v = insertionDirection(azimuth, tilt);
   const Vec3 tip = Vec3(0.0021, 0.0017, 0) - 0.005 * v;

@@ -54,11 +54,11 @@ TEST_P(ResetAndInstancesTest, TwoInstancesOnTwoThreadsMatchOneThread) {
       parseSceneText(testing::springBlockScene(4, GetParam()), "block.scn");
   SceneOptions options;
   options.resources = std::make_shared<ResourceCache>();
-  auto reference_scene = instantiateScene(description, components::defaultFactory(), options);
+  auto reference_scene = instantiateScene(description, testing::testFactory(), options);
   const auto reference = trajectory(*reference_scene, 40);
 
-  auto a = instantiateScene(description, components::defaultFactory(), options);
-  auto b = instantiateScene(description, components::defaultFactory(), options);
+  auto a = instantiateScene(description, testing::testFactory(), options);
+  auto b = instantiateScene(description, testing::testFactory(), options);
   std::vector<std::vector<double>> ta, tb;
   std::thread thread_a([&] { ta = trajectory(*a, 40); });
   std::thread thread_b([&] { tb = trajectory(*b, 40); });
@@ -71,8 +71,8 @@ TEST_P(ResetAndInstancesTest, TwoInstancesOnTwoThreadsMatchOneThread) {
 TEST_P(ResetAndInstancesTest, InstancesDoNotShareMutableState) {
   const SceneDescription description =
       parseSceneText(testing::springBlockScene(3, GetParam()), "block.scn");
-  auto a = instantiateScene(description, components::defaultFactory());
-  auto b = instantiateScene(description, components::defaultFactory());
+  auto a = instantiateScene(description, testing::testFactory());
+  auto b = instantiateScene(description, testing::testFactory());
   const auto initial = snapshot(*b);
   a->step(5);
   EXPECT_EQ(snapshot(*b), initial) << "stepping one instance leaves the other untouched";

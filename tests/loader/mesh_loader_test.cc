@@ -248,8 +248,8 @@ TEST_F(MeshLoaderTest, InstancesShareTheParsedMesh) {
       kMeshDir + "/scene.xml");
   SceneOptions options;
   options.resources = std::make_shared<ResourceCache>();
-  auto a = instantiateScene(description, components::defaultFactory(), options);
-  auto b = instantiateScene(description, components::defaultFactory(), options);
+  auto a = instantiateScene(description, testing::testFactory(), options);
+  auto b = instantiateScene(description, testing::testFactory(), options);
   EXPECT_GT(options.resources->hits(), 0u);
   MeshLoader& la = loaderOf(*a);
   MeshLoader& lb = loaderOf(*b);

@@ -161,9 +161,9 @@ TEST_F(TopologyTest, InstancesShareDerivedData) {
                      kMeshDir + "/scene.xml");
   SceneOptions options;
   options.resources = std::make_shared<ResourceCache>();
-  auto a = instantiateScene(description, components::defaultFactory(), options);
+  auto a = instantiateScene(description, testing::testFactory(), options);
   const std::size_t hits = options.resources->hits();
-  auto b = instantiateScene(description, components::defaultFactory(), options);
+  auto b = instantiateScene(description, testing::testFactory(), options);
   EXPECT_GE(options.resources->hits(), hits + 2) << "the mesh and the derived data";
   EXPECT_EQ(&topologyOf(*a).boundaryTriangles(), &topologyOf(*b).boundaryTriangles());
   EXPECT_EQ(&topologyOf(*a).edges(), &topologyOf(*b).edges());

@@ -212,8 +212,8 @@ TEST_F(MappingTest, InstancesAndReinitShareTheBinding) {
                      "shared.scn");
   SceneOptions options;
   options.resources = std::make_shared<ResourceCache>();
-  auto a = instantiateScene(description, components::defaultFactory(), options);
-  auto b = instantiateScene(description, components::defaultFactory(), options);
+  auto a = instantiateScene(description, testing::testFactory(), options);
+  auto b = instantiateScene(description, testing::testFactory(), options);
   auto* map_a = find<BarycentricMapping>(*a, "/Block/Points/map");
   auto* map_b = find<BarycentricMapping>(*b, "/Block/Points/map");
   EXPECT_EQ(&map_a->embeddings(), &map_b->embeddings()) << "one binding for both instances";

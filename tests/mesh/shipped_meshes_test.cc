@@ -79,14 +79,14 @@ std::size_t roiCount(Scene& scene, const std::string& path) {
 // second or more), and their ROIs select what the boxes hold.
 TEST_F(ShippedMeshesTest, LiverSceneLoads) {
   auto scene = loadScene(std::string(HAYSTACK_SCENES_DIR) + "/liver/liver_corotational.scn",
-                         components::defaultFactory());
+                         testing::testFactory());
   check("liver", 15000);
   EXPECT_EQ(roiCount(*scene, "Liver/roi"), pointsInBoxes("liver/liver_corotational.scn", "roi"));
 }
 
 TEST_F(ShippedMeshesTest, AbdominalWallSceneLoads) {
   auto scene = loadScene(std::string(HAYSTACK_SCENES_DIR) + "/wall/abdominal_wall_linear.scn",
-                         components::defaultFactory());
+                         testing::testFactory());
   check("abdominal_wall", 25000);
   EXPECT_EQ(roiCount(*scene, "AbdominalWall/rim"),
             pointsInBoxes("wall/abdominal_wall_linear.scn", "rim"));

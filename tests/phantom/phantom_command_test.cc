@@ -87,7 +87,7 @@ TEST_F(PhantomCommandTest, DatasetSceneLoadsAndSteps) {
   ASSERT_EQ(result.exit_code, 0) << result.output;
   for (int k = 1; k <= 3; ++k) {
     auto scene = loadScene(dir_ + "/DS" + std::to_string(k) + "/DS" + std::to_string(k) + ".scn",
-                           components::defaultFactory());
+                           testing::testFactory());
     auto& controller = *scene->root().get<components::NeedleInsertionController>(Search::kDown);
     for (int step = 0; step < 3; ++step) scene->step();
     EXPECT_NEAR(controller.depth(), 3 * 0.01 * 0.04, 1e-9);

@@ -63,7 +63,7 @@ TEST_F(ShippedDatasetsTest, PatientMeshesHaveThePapersSizesAndQuality) {
 }
 
 TEST_F(ShippedDatasetsTest, DS1SceneLoadsAndSteps) {
-  auto scene = loadScene(kDatasets + "/DS1/DS1.scn", components::defaultFactory());
+  auto scene = loadScene(kDatasets + "/DS1/DS1.scn", testing::testFactory());
   auto& controller = *scene->root().get<components::NeedleInsertionController>(Search::kDown);
   for (int step = 0; step < 3; ++step) scene->step();
   EXPECT_NEAR(controller.depth(), 3 * 0.01 * 0.04, 1e-9);

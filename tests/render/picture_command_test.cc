@@ -41,7 +41,7 @@ TEST_F(PictureCommandTest, Ds1ShowsItsTumourWhereItIs) {
   ASSERT_EQ(image.height(), 320);
 
   // Where the tumour's centre projects, with the cameras the command used.
-  auto scene = loadScene(kDs1 + "DS1.scn", components::defaultFactory());
+  auto scene = loadScene(kDs1 + "DS1.scn", testing::testFactory());
   tools::render::RenderScene geometry = tools::render::sceneGeometry(scene->root());
   geometry.title = "DS1";
   const auto options = tools::render::scenePictureOptions(geometry, 640, 320);

@@ -88,7 +88,7 @@ TEST_F(SceneBuildTest, RoundTripOfAPhantomPatientKeepsTheVolumes) {
   EXPECT_GT(built["fixed_regions"].size(), 0u);
 
   // The scene loads, and the needle goes in.
-  auto scene = loadScene(out + "/scene.scn", components::defaultFactory());
+  auto scene = loadScene(out + "/scene.scn", testing::testFactory());
   auto& controller = *scene->root().get<components::NeedleInsertionController>(Search::kDown);
   for (int step = 0; step < 3; ++step) scene->step();
   EXPECT_NEAR(controller.depth(), 3 * 0.01 * 0.04, 1e-9);
@@ -129,7 +129,7 @@ TEST_F(SceneBuildTest, CopesWithACtLikeSkinOpenAtTheCutPlanesWithHolesAndDuplica
   const double wall = volumeOf(built["meshes"], "abdominal_wall");
   EXPECT_LT(wall, 1.2 * 3.1416 * 0.15 * 0.15 * 0.025);
   EXPECT_GT(wall, 0.5 * 3.1416 * 0.15 * 0.15 * 0.025);
-  auto scene = loadScene(dir_ + "/ct/scene.scn", components::defaultFactory());
+  auto scene = loadScene(dir_ + "/ct/scene.scn", testing::testFactory());
   for (int step = 0; step < 2; ++step) scene->step();
 }
 

@@ -10,7 +10,6 @@
 #include <string>
 #include <vector>
 
-#include "components/register_components.h"
 #include "framework/base_mechanical_state.h"
 #include "framework/scene_loader.h"
 #include "tools/haystack/bench_insertion.h"
@@ -88,8 +87,8 @@ struct Result {
   double max_displacement = 0;  // m, from the initial positions
 };
 
-Result runSteps(const std::string& xml, int steps) {
-  auto scene = instantiateScene(parseSceneText(xml, "bench"), components::defaultFactory());
+Result runSteps(const std::string& xml, int steps, const Factory& factory) {
+  auto scene = instantiateScene(parseSceneText(xml, "bench"), factory);
   auto* dofs = dynamic_cast<BaseMechanicalState*>(scene->root().findComponent("body/dofs"));
   const std::vector<Vec3> initial = dofs ? dofs->points() : std::vector<Vec3>{};
   scene->step();  // first step: symbolic analysis, allocations
@@ -135,7 +134,7 @@ struct BenchCommand : Command {
   InsertionBenchOptions insertion{HAYSTACK_SOURCE_DIR "/scenes/insertion/needle_wall_liver.scn"};
 
   int run() override {
-    if (insertion_app && insertion_app->parsed()) return benchInsertion(insertion);
+    if (insertion_app && insertion_app->parsed()) return benchInsertion(insertion, *factory);
     std::printf(
         "haystack bench fem: %d implicit steps of 0.01 s after one warm-up step\n"
         "  PCG stops at |r|/|b| <= 1e-3; 'vs LDL' is the largest node distance from the\n"
@@ -179,7 +178,8 @@ struct BenchCommand : Command {
         for (const auto& s : kSolvers) {
           try {
             const Result r =
-                runSteps(bodyScene(topology, fixed, load, c.load, m.method, m.young, s.xml), steps);
+                runSteps(bodyScene(topology, fixed, load, c.load, m.method, m.young, s.xml), steps,
+                         *factory);
             std::printf("    %-28s %9.2f ms/step  (%zu DoFs, moved up to %.1f mm", s.name,
                         r.ms_per_step, r.dofs, r.max_displacement * 1e3);
             if (reference.empty()) {
@@ -207,7 +207,7 @@ struct BenchCommand : Command {
     auto scene = instantiateScene(parseSceneText("<Node name=\"root\">" + topology +
                                                      "<MechanicalObject name=\"dofs\"/></Node>",
                                                  "bench"),
-                                  components::defaultFactory());
+                                  *factory);
     auto* dofs = dynamic_cast<BaseMechanicalState*>(scene->root().findComponent("dofs"));
     const auto points = dofs->points();
     Vec3 low = points.front(), high = points.front();
@@ -261,7 +261,7 @@ struct BenchCommand : Command {
       for (std::size_t s = 0; s < std::size(kSolvers); ++s) {
         const Result r =
             runSteps(bodyScene(topology, fixed, "", Load::kSag, "large", 1000, kSolvers[s].xml),
-                     std::max(3, steps / 4));
+                     std::max(3, steps / 4), *factory);
         times[s].push_back(r.ms_per_step);
         std::printf(" %28.2f", r.ms_per_step);
       }
@@ -316,6 +316,11 @@ std::unique_ptr<Command> addBenchCommand(CLI::App& app) {
   insertion->add_option("--trace", command->insertion.trace_every,
                         "print the tip and the constraints every N steps");
   insertion->add_flag("!--no-half-step", command->insertion.convergence, "skip the rerun at dt/2");
+  insertion
+      ->add_option("--threads", command->insertion.threads,
+                   "threads for the work inside a step (parallelODESolving); 0: one per core")
+      ->capture_default_str()
+      ->check(CLI::Range(0, 256));
   return command;
 }
 

@@ -13,7 +13,6 @@
 #include "components/constraint/needle_insertion_constraint.h"
 #include "components/constraintsolver/generic_constraint_solver.h"
 #include "components/controller/needle_insertion_controller.h"
-#include "components/register_components.h"
 #include "framework/base_mechanical_state.h"
 #include "framework/scene_loader.h"
 #include "tools/haystack/bench_insertion.h"
@@ -55,8 +54,11 @@ Vec3 centroid(const std::vector<Vec3>& points) {
   return points.empty() ? c : Vec3(c / static_cast<double>(points.size()));
 }
 
-Run insert(const std::string& path, double dt, int max_steps, int trace_every) {
-  auto scene = loadScene(path, components::defaultFactory());
+Run insert(const std::string& path, double dt, int max_steps, int trace_every, int threads,
+           const Factory& factory) {
+  SceneOptions options;
+  options.pool = std::make_shared<ThreadPool>(threads);
+  auto scene = loadScene(path, factory, options);
   if (dt > 0) static_cast<Data<double>*>(scene->root().findField("dt"))->setValue(dt);
   auto* controller = scene->root().get<NeedleInsertionController>(Search::kDown);
   if (!controller) throw std::runtime_error(path + ": no NeedleInsertionController in the scene");
@@ -103,10 +105,11 @@ Run insert(const std::string& path, double dt, int max_steps, int trace_every) {
 
 }  // namespace
 
-int benchInsertion(const InsertionBenchOptions& options) {
+int benchInsertion(const InsertionBenchOptions& options, const Factory& factory) {
   try {
     std::printf("haystack bench insertion: %s\n", options.scene.c_str());
-    const Run run = insert(options.scene, 0, options.max_steps, options.trace_every);
+    const Run run =
+        insert(options.scene, 0, options.max_steps, options.trace_every, options.threads, factory);
     std::printf("  %d steps, %.2f s wall time, %.1f ms per step; ended: %s\n", run.steps,
                 run.seconds, 1e3 * run.seconds / std::max(run.steps, 1), statusName(run.status));
     if (run.hit)
@@ -128,7 +131,8 @@ int benchInsertion(const InsertionBenchOptions& options) {
                   entry.seconds * 1e3 / std::max(run.steps, 1), entry.calls);
     if (options.convergence) {
       const double dt = run.dt;
-      const Run half = insert(options.scene, dt / 2, 2 * options.max_steps, 0);
+      const Run half =
+          insert(options.scene, dt / 2, 2 * options.max_steps, 0, options.threads, factory);
       std::printf(
           "  at dt/2 = %g s: %d steps, %.2f s; tip at (%.2f, %.2f, %.2f) mm, %.3f mm from "
           "the dt run; ended: %s\n",

@@ -4,6 +4,8 @@
 
 #include <CLI/CLI.hpp>
 
+#include "framework/factory.h"
+
 namespace haystack::tools {
 
 /// A subcommand: it declares its options on `app` when added, and runs when chosen, returning
@@ -12,6 +14,8 @@ struct Command {
   virtual ~Command() = default;
   virtual int run() = 0;
   CLI::App* app = nullptr;
+  /// The components scenes can use: the core components and the plugins', built by main().
+  const Factory* factory = nullptr;
 };
 
 std::unique_ptr<Command> addRunCommand(CLI::App& app);

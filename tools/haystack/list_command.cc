@@ -2,7 +2,6 @@
 #include <iostream>
 #include <string>
 
-#include "components/register_components.h"
 #include "framework/data.h"
 #include "framework/link.h"
 #include "tools/haystack/commands.h"
@@ -13,9 +12,8 @@ namespace {
 
 struct ListCommand : Command {
   int run() override {
-    const Factory& factory = components::defaultFactory();
     std::cout << "Components (class [templates]: description)\n";
-    for (const auto& [name, entry] : factory.entries()) {
+    for (const auto& [name, entry] : factory->entries()) {
       std::string templates;
       for (const auto& [t, creator] : entry.creators)
         if (!t.empty()) templates += (templates.empty() ? "" : ", ") + t;
@@ -24,7 +22,7 @@ struct ListCommand : Command {
       std::cout << ": " << entry.description << "\n";
     }
     std::cout << "Aliases\n";
-    for (const auto& [alias, target] : factory.aliases())
+    for (const auto& [alias, target] : factory->aliases())
       std::cout << "  " << alias << " -> " << target << "\n";
     return 0;
   }
@@ -34,14 +32,13 @@ struct DescribeCommand : Command {
   std::string class_name;
   std::string template_name;
   int run() override {
-    const Factory& factory = components::defaultFactory();
     std::string error;
-    auto component = factory.create(class_name, template_name, "", error);
+    auto component = factory->create(class_name, template_name, "", error);
     if (!component) {
       std::cerr << "haystack describe: error: " << error << "\n";
       return 1;
     }
-    const auto* entry = factory.find(class_name);
+    const auto* entry = factory->find(class_name);
     std::cout << class_name;
     if (!component->templateName().empty()) std::cout << " <" << component->templateName() << ">";
     std::cout << ": " << entry->description << "\n\nAttributes (name, unit, default: help)\n";

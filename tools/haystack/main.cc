@@ -3,6 +3,8 @@
 #include <memory>
 #include <vector>
 
+#include "components/register_components.h"
+#include "plugins/planning/register_planning.h"
 #include "tools/haystack/commands.h"
 
 int main(int argc, char** argv) {
@@ -20,6 +22,11 @@ int main(int argc, char** argv) {
   commands.push_back(haystack::tools::addPhantomCommand(app));
   commands.push_back(haystack::tools::addPictureCommand(app));
   commands.push_back(haystack::tools::addSceneCommand(app));
+  // The components scenes can use: the core ones and the planning plugin's.
+  haystack::Factory factory;
+  haystack::components::registerAllComponents(factory);
+  haystack::planning::registerPlanningComponents(factory);
+  for (auto& command : commands) command->factory = &factory;
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

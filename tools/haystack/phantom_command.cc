@@ -76,7 +76,7 @@ struct PhantomCommand : Command {
           const std::filesystem::path dataset = folder / name;
           render::writeScenePicture((dataset / (name + ".scn")).string(),
                                     (dataset / (name + ".png")).string(), render::kPictureWidth,
-                                    render::kPictureHeight);
+                                    render::kPictureHeight, *factory);
         }
       }
     } catch (const phantom::AnatomyError& e) {

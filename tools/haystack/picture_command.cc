@@ -20,7 +20,7 @@ struct PictureCommand : Command {
 
   int run() override {
     try {
-      render::writeScenePicture(scene_file, out, width, height, [](const Diagnostic& d) {
+      render::writeScenePicture(scene_file, out, width, height, *factory, [](const Diagnostic& d) {
         if (d.severity != Severity::kInfo) std::cerr << d.format() << "\n";
       });
     } catch (const render::PngError& e) {

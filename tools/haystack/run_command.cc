@@ -9,7 +9,6 @@
 #include <string>
 #include <vector>
 
-#include "components/register_components.h"
 #include "framework/base_mechanical_state.h"
 #include "framework/data.h"
 #include "framework/scene_loader.h"
@@ -74,6 +73,7 @@ struct RunCommand : Command {
   std::string state_file;
   bool quiet = false;
   bool verbose = false;
+  int threads = 0;
 
   int run() override {
     const auto start = Clock::now();
@@ -82,7 +82,8 @@ struct RunCommand : Command {
       const SceneDescription description = parseSceneFile(scene_file);
       SceneOptions options;
       options.init = false;
-      scene = instantiateScene(description, components::defaultFactory(), options);
+      options.pool = std::make_shared<ThreadPool>(threads);
+      scene = instantiateScene(description, *factory, options);
     } catch (const InputError& e) {
       std::cerr << e.what();
       if (std::string(e.what()).back() != '\n') std::cerr << "\n";
@@ -141,7 +142,7 @@ struct RunCommand : Command {
       auto* state = node.get<BaseMechanicalState>();
       if (!state) return;
       std::string problem;
-      auto exporter = components::defaultFactory().create("VTKExporter", "", "", problem);
+      auto exporter = factory->create("VTKExporter", "", "", problem);
       if (!exporter) {
         ok = false;
         return;
@@ -231,6 +232,10 @@ std::unique_ptr<Command> addRunCommand(CLI::App& app) {
   sub->add_option("--print-state", command->state_file,
                   "write the final positions and velocities of every mechanical object to FILE "
                   "(SOFA's WriteState syntax, 17 digits)");
+  sub->add_option("--threads", command->threads,
+                  "threads for the work inside a step (parallelODESolving); 0: one per core")
+      ->capture_default_str()
+      ->check(CLI::Range(0, 256));
   sub->add_flag("--quiet,-q", command->quiet, "no progress bar and no timing summary");
   sub->add_flag("--verbose,-v", command->verbose, "also print information messages");
   return command;

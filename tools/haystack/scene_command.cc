@@ -73,7 +73,7 @@ struct SceneCommand : Command {
       scene::buildScene(o, std::cout);
       // What the user gets, at a glance (the datasets' pictures are drawn the same way).
       render::writeScenePicture((out / "scene.scn").string(), (out / "scene.png").string(),
-                                render::kPictureWidth, render::kPictureHeight);
+                                render::kPictureWidth, render::kPictureHeight, *factory);
       std::cout << "drew " << (out / "scene.png").string() << "\n";
     } catch (const scene::SceneBuildError& e) {
       std::cerr << "haystack scene build: error: " << e.what() << "\n";

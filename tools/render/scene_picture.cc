@@ -4,7 +4,6 @@
 #include <cctype>
 #include <filesystem>
 
-#include "components/register_components.h"
 #include "components/topology/topology_container.h"
 #include "framework/base_mechanical_state.h"
 #include "framework/base_topology.h"
@@ -151,11 +150,12 @@ RenderOptions scenePictureOptions(const RenderScene& geometry, int width, int he
 }
 
 void writeScenePicture(const std::string& scene_file, const std::string& png_file, int width,
-                       int height, const std::function<void(const Diagnostic&)>& on_diagnostic) {
+                       int height, const Factory& factory,
+                       const std::function<void(const Diagnostic&)>& on_diagnostic) {
   const SceneDescription description = parseSceneFile(scene_file);
   SceneOptions load;
   load.init = false;
-  auto scene = instantiateScene(description, components::defaultFactory(), load);
+  auto scene = instantiateScene(description, factory, load);
   if (on_diagnostic) {
     for (const auto& d : scene->diagnostics().messages()) on_diagnostic(d);
     scene->diagnostics().setEcho(on_diagnostic);

@@ -8,6 +8,7 @@
 #include <string_view>
 
 #include "framework/diagnostics.h"
+#include "framework/factory.h"
 #include "framework/node.h"
 #include "tools/render/surface_renderer.h"
 
@@ -49,12 +50,12 @@ RenderScene sceneGeometry(Node& root);
 /// needle's shaft beyond them is cut), with a legend and a scale bar.
 RenderOptions scenePictureOptions(const RenderScene& geometry, int width, int height);
 
-/// Loads `scene_file` (initialised, not stepped), draws it with scenePictureOptions() titled
-/// with the file's stem, and writes the PNG `png_file`. Diagnostics of the load are passed to
-/// `on_diagnostic` when given. Throws InputError when the scene cannot be loaded (the message
-/// names its file and lines) and PngError when the picture cannot be written.
+/// Loads `scene_file` with `factory` (initialised, not stepped), draws it with
+/// scenePictureOptions() titled with the file's stem, and writes the PNG `png_file`. Diagnostics of
+/// the load are passed to `on_diagnostic` when given. Throws InputError when the scene cannot be
+/// loaded (the message names its file and lines) and PngError when the picture cannot be written.
 void writeScenePicture(const std::string& scene_file, const std::string& png_file, int width,
-                       int height,
+                       int height, const Factory& factory,
                        const std::function<void(const Diagnostic&)>& on_diagnostic = {});
 
 }  // namespace haystack::tools::render
