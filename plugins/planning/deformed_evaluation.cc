@@ -53,17 +53,28 @@ struct ObstacleScan {
   std::string name;
 };
 
+/// An index of a deformed surface: the static one's moved when it has the same triangles (the
+/// scene's surfaces are mapped, so they keep them), else a new one.
+SurfaceIndex deformedIndex(const TriangleSurface& surface, const SurfaceIndex* static_index) {
+  if (static_index && static_index->triangles() == surface.triangles &&
+      static_index->points().size() == surface.points.size())
+    return static_index->moved(surface.points);
+  return SurfaceIndex(surface);
+}
+
 /// Scans one surface: its distance from the needle within `reach`, and whether it comes within
-/// the needle's radius. `index` may be null: the surface is then indexed here, if its box comes
-/// within reach of the needle's.
+/// the needle's radius. `index`: the surface's own (static) index, or null: the surface is then
+/// indexed here (from `static_index` when it has the same triangles), if its box comes within
+/// reach of the needle's.
 void scan(const TriangleSurface& surface, const SurfaceIndex* index,
-          const std::vector<Vec3>& needle, const Eigen::AlignedBox3d& needle_box, double reach,
-          double radius, ObstacleScan& result) {
+          const SurfaceIndex* static_index, const std::vector<Vec3>& needle,
+          const Eigen::AlignedBox3d& needle_box, double reach, double radius,
+          ObstacleScan& result) {
   if (surface.triangles.empty()) return;
   SurfaceIndex built;
   if (!index) {
     if (boxOf(surface.points).exteriorDistance(needle_box) > reach) return;
-    built = SurfaceIndex(surface);
+    built = deformedIndex(surface, static_index);
     index = &built;
   }
   const SegmentSurfaceDistance d = index->polylineDistance(needle, reach);
@@ -142,13 +153,20 @@ Evaluation evaluateDeformed(const SimulatedInsertion& insertion,
     // The bones are static: reuse the static index when the surface is the static one.
     const bool same = i < environment.geometry().bones.size() &&
                       samePoints(deformed_bones[i], environment.geometry().bones[i]);
-    scan(deformed_bones[i], same ? &environment.boneIndexes()[i] : nullptr, needle, needle_box,
+    const SurfaceIndex* static_index =
+        i < environment.boneIndexes().size() ? &environment.boneIndexes()[i] : nullptr;
+    scan(deformed_bones[i], same ? static_index : nullptr, static_index, needle, needle_box,
          p.bone_distance + r, r, bones);
   }
-  for (const TriangleSurface& s : insertion.deformed.vessels)
-    scan(s, nullptr, needle, needle_box, p.vessel_distance + r, r, vessels);
-  for (const TriangleSurface& s : insertion.deformed.organs)
-    scan(s, nullptr, needle, needle_box, r, r, organs);
+  auto staticIndex = [](const std::vector<SurfaceIndex>& indexes, std::size_t i) {
+    return i < indexes.size() ? &indexes[i] : nullptr;
+  };
+  for (std::size_t i = 0; i < insertion.deformed.vessels.size(); ++i)
+    scan(insertion.deformed.vessels[i], nullptr, staticIndex(environment.vesselIndexes(), i),
+         needle, needle_box, p.vessel_distance + r, r, vessels);
+  for (std::size_t i = 0; i < insertion.deformed.organs.size(); ++i)
+    scan(insertion.deformed.organs[i], nullptr, staticIndex(environment.organIndexes(), i), needle,
+         needle_box, r, r, organs);
 
   // The terms on G_D.
   e.terms.vessels =
@@ -180,7 +198,7 @@ Evaluation evaluateDeformed(const SimulatedInsertion& insertion,
     e.reason = "crossed " + hit->name + " at " + pointMm(hit->where);
     return e;
   }
-  const SurfaceIndex target_index(target);
+  const SurfaceIndex target_index = deformedIndex(target, &environment.targetIndex());
   if (target_index.contains(e.tip)) {
     e.outcome = Outcome::kReachedTarget;
     e.reason.clear();

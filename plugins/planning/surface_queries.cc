@@ -5,6 +5,8 @@
 #include <cmath>
 #include <numbers>
 #include <numeric>
+#include <stdexcept>
+#include <string>
 #include <utility>
 
 #include "components/controller/obstacle_geometry.h"
@@ -196,6 +198,32 @@ std::uint32_t SurfaceIndex::buildNode(std::uint32_t begin, std::uint32_t end,
   const std::uint32_t right = buildNode(mid, end, centroids);
   nodes_[index].first = right;
   nodes_[index].count = 0;
+  return index;
+}
+
+SurfaceIndex SurfaceIndex::moved(std::vector<Vec3> points) const {
+  if (points.size() != points_.size())
+    throw std::invalid_argument("SurfaceIndex::moved: the surface has " +
+                                std::to_string(points_.size()) + " points, not " +
+                                std::to_string(points.size()));
+  SurfaceIndex index;
+  index.points_ = std::move(points);
+  index.triangles_ = triangles_;
+  index.nodes_ = nodes_;
+  index.order_ = order_;
+  index.bounds_.setEmpty();
+  // Children come after their parent: recompute the boxes from the last node back.
+  for (std::size_t n = index.nodes_.size(); n-- > 0;) {
+    Node& node = index.nodes_[n];
+    node.box.setEmpty();
+    if (node.count > 0) {
+      for (std::uint32_t i = node.first; i < node.first + node.count; ++i)
+        for (Index v : index.triangles_[index.order_[i]]) node.box.extend(index.points_[v]);
+    } else {
+      node.box.extend(index.nodes_[n + 1].box).extend(index.nodes_[node.first].box);
+    }
+  }
+  if (!index.nodes_.empty()) index.bounds_ = index.nodes_.front().box;
   return index;
 }
 

@@ -62,6 +62,11 @@ class SurfaceIndex {
   explicit SurfaceIndex(const TriangleSurface& surface);
   SurfaceIndex(std::vector<Vec3> points, std::vector<Triangle> triangles);
 
+  /// The same surface with its points moved (as many, same triangles): the tree's structure is
+  /// kept and its boxes recomputed, O(n) instead of a new build (a deformed surface's index from
+  /// the static one's; queries stay exact, only less tight if the motion is large).
+  SurfaceIndex moved(std::vector<Vec3> points) const;
+
   bool empty() const { return triangles_.empty(); }
   std::size_t triangleCount() const { return triangles_.size(); }
   const std::vector<Vec3>& points() const { return points_; }

@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <chrono>
+#include <ctime>
 #include <iostream>
 
 #include "tests/planning/planning_shapes.h"
@@ -211,14 +212,16 @@ TEST(PlanningDeformedEvaluation, FastOnDatasetDS1) {
   for (const TriangleSurface& v : in.deformed.vessels) vessel_triangles += int(v.triangles.size());
   const int n = 50;
   const auto t0 = std::chrono::steady_clock::now();
+  const std::clock_t c0 = std::clock();
   Evaluation e;
   for (int i = 0; i < n; ++i) e = evaluateDeformed(in, env);
   const double each =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count() / n;
+  const double cpu = double(std::clock() - c0) / CLOCKS_PER_SEC / n;
   std::cout << "evaluateDeformed on DS1 (" << vessel_triangles << " vessel triangles, "
-            << g.target.triangles.size() << " target triangles): " << each * 1e3 << " ms; "
-            << outcomeName(e.outcome) << ", f " << e.f() << ", |E_D - C_D| "
-            << e.distance_to_centre * 1e3 << " mm\n";
+            << g.target.triangles.size() << " target triangles): " << each * 1e3 << " ms wall, "
+            << cpu * 1e3 << " ms processor; " << outcomeName(e.outcome) << ", f " << e.f()
+            << ", |E_D - C_D| " << e.distance_to_centre * 1e3 << " mm\n";
   EXPECT_EQ(e.outcome, Outcome::kReachedTarget) << e.reason;
   EXPECT_LT(e.distance_to_centre, 0.001);
   EXPECT_LT(each, 0.010);

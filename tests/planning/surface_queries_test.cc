@@ -120,6 +120,25 @@ TEST(PlanningSurfaceIndex, ContactsMatchBruteForce) {
   EXPECT_GT(met, 50);
 }
 
+TEST(PlanningSurfaceIndex, MovedIndexAnswersLikeANewOne) {
+  const TriangleSurface soup = triangleSoup(1000, 0.05, 19);
+  const SurfaceIndex index(soup);
+  std::mt19937 random(37);
+  for (double amplitude : {0.002, 0.2}) {  // a small deformation, and a scramble
+    TriangleSurface moved = soup;
+    for (Vec3& p : moved.points) p += randomPoint(random, -amplitude, amplitude);
+    const SurfaceIndex refit = index.moved(moved.points);
+    EXPECT_TRUE(refit.bounds().contains(moved.points[0]));
+    for (int q = 0; q < 200; ++q) {
+      const Vec3 a = randomPoint(random, -0.2, 1.2);
+      const Vec3 b = a + randomPoint(random, -0.3, 0.3);
+      EXPECT_NEAR(refit.closestPoint(a).distance, bruteClosest(moved, a), 1e-12);
+      EXPECT_NEAR(refit.segmentDistance(a, b).distance, bruteSegment(moved, a, b), 1e-12);
+    }
+  }
+  EXPECT_THROW(index.moved({Vec3::Zero()}), std::invalid_argument);
+}
+
 TEST(PlanningSurfaceIndex, SegmentDistanceExactCases) {
   // The unit square in z = 0.
   const SurfaceIndex square(rectangle(Vec3::Zero(), Vec3::UnitX(), Vec3::UnitY(), "square"));
