@@ -45,8 +45,9 @@ struct AblationZone {
 /// The smallest ablation ellipsoid along the line origin + t · direction (unit) that contains
 /// every point q: s(t)² = max_q ((q - origin)·v - t)² / k² + r_q², r_q the distance of q from the
 /// line, minimised over t. s(t)² is the max of parabolas with one curvature 1/k², so convex;
-/// t* is found by bisection on the sign of its derivative 2 (t - a_q) / k² (q the active point)
-/// to 1e-10 m, then the exact minimiser of the active pair is taken. No points: a zero zone.
+/// t* is found exactly by a cutting-plane method on the parabolas active at the ends of a
+/// shrinking bracket (docs/planning-static.md), a few passes over the points. Thread-safe
+/// (per-thread scratch). No points: a zero zone.
 AblationZone fitAblationZone(const std::vector<Vec3>& points, const Vec3& origin,
                              const Vec3& direction, double aspect);
 /// The smallest ablation ellipsoid centred at origin + depth · direction containing the points.

@@ -312,6 +312,10 @@ TEST(PlanningStaticPlanner, OptimumAlongTheTumoursLongAxis) {
   const Vec3 entry = c - kDepth / std::cos(tilt) * axis;
   EXPECT_LT((s.entry - entry).norm(), 5e-4);
   const double known = env.evaluate(entry, axis).f();
+  std::cout << "long axis: " << plan.optima.size() << " optima, direction "
+            << std::acos(std::min(1.0, s.direction.dot(axis))) * 180 / std::numbers::pi
+            << " deg off the axis, entry " << (s.entry - entry).norm() * 1e3 << " mm off, f "
+            << best.optimum.f() << " (on the axis " << known << ")\n";
   EXPECT_NEAR(best.optimum.f(), known, 1e-4);
   for (const ZoneSample& z : plan.zone.samples)
     if (z.feasible()) {
@@ -390,7 +394,7 @@ TEST(PlanningStaticPlanner, PlansOnDatasetDS1) {
     }
   EXPECT_GE(plan.selection.components.size(), 1u);
   EXPECT_LE(plan.selection.components.size(), 5u);
-  EXPECT_LT(plan.seconds, 5.0);  // measured: see the figures printed below
+  EXPECT_LT(plan.cpu_seconds, 2.0);  // processor time; the figures are printed below
 
   const double incidence = std::acos(-s.direction.dot(env.skinNormal(s.entry)));
   std::cout << "DS1: environment " << setup * 1e3 << " ms; zone " << plan.zone.samples.size()

@@ -4,6 +4,7 @@
 
 #include <chrono>
 #include <cmath>
+#include <ctime>
 #include <iostream>
 #include <random>
 
@@ -248,8 +249,10 @@ TEST(PlanningSurfaceIndex, ThousandsOfQueriesASecondOnLargeMeshes) {
   const TriangleSurface sphere =
       ellipsoid(Vec3::Zero(), Mat3::Identity(), Vec3(0.1, 0.07, 0.05), 6, "large");
   const auto t0 = std::chrono::steady_clock::now();
+  const std::clock_t c0 = std::clock();
   const SurfaceIndex index(sphere);
   const auto t1 = std::chrono::steady_clock::now();
+  const std::clock_t c1 = std::clock();
   std::mt19937 random(29);
   const int n = 2000;
   double sum = 0;
@@ -262,15 +265,17 @@ TEST(PlanningSurfaceIndex, ThousandsOfQueriesASecondOnLargeMeshes) {
     sum += index.segmentMeets(a, b, 0.001) ? 1 : 0;
   }
   const auto t2 = std::chrono::steady_clock::now();
+  const std::clock_t c2 = std::clock();
   const double build = std::chrono::duration<double>(t1 - t0).count();
   const double queries = std::chrono::duration<double>(t2 - t1).count();
   std::cout << "SurfaceIndex on " << sphere.triangles.size() << " triangles: built in "
             << build * 1e3 << " ms; " << 4 * n / queries << " queries/s (segment distance, "
             << "closest point, inside, segment meets)\n";
   EXPECT_GT(sum, 0);
-  // Brute force would take about 10^5 triangle tests a query, some 30 s for these 8,000.
-  EXPECT_LT(queries, 2.0);
-  EXPECT_LT(build, 1.0);
+  // Brute force would take about 10^5 triangle tests a query, some 30 s for these 8,000
+  // (processor time: the machine may be shared).
+  EXPECT_LT(double(c2 - c1) / CLOCKS_PER_SEC, 2.0);
+  EXPECT_LT(double(c1 - c0) / CLOCKS_PER_SEC, 1.0);
 }
 
 }  // namespace
