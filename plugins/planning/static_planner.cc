@@ -127,6 +127,15 @@ void subdivide(Mesh& mesh, double spacing) {
   }
 }
 
+/// A tally phrase ("cross a bone ...", "pass within ...") with its verb in the singular.
+std::string singular(const std::string& phrase) {
+  const std::size_t space = phrase.find(' ');
+  const std::string verb = phrase.substr(0, space);
+  if (verb == "would") return phrase;
+  const std::string rest = space == std::string::npos ? "" : phrase.substr(space);
+  return verb + (verb.back() == 's' ? "es" : "s") + rest;
+}
+
 /// "A", "A and B", "A, B and C".
 std::string joinPhrases(const std::vector<std::string>& parts) {
   std::string out;
@@ -255,9 +264,12 @@ InsertionZone computeInsertionZone(const StaticEnvironment& environment,
   }
   if (zone.feasible == 0) {
     std::vector<std::string> parts;
-    for (std::size_t i = 0; i < zone.removed.size(); ++i)
-      parts.push_back(withThousands(zone.removed[i].samples) + (i == 0 ? " paths " : " ") +
-                      zone.removed[i].tally);
+    for (std::size_t i = 0; i < zone.removed.size(); ++i) {
+      const int count = zone.removed[i].samples;
+      const std::string noun = i > 0 ? " " : count == 1 ? " path " : " paths ";
+      parts.push_back(withThousands(count) + noun +
+                      (count == 1 ? singular(zone.removed[i].tally) : zone.removed[i].tally));
+    }
     throw PlanningError("the insertion zone is empty: of " +
                         withThousands(static_cast<long long>(zone.samples.size())) +
                         " skin points within reach, " + joinPhrases(parts));

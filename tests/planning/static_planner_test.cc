@@ -129,10 +129,11 @@ TEST(PlanningStaticPlanner, EmptyZoneSaysWhichConstraintsEmptiedIt) {
     FAIL() << "no error";
   } catch (const PlanningError& e) {
     const std::string m = e.what();
+    std::cout << "PlanningError: " << m << "\n";
     EXPECT_EQ(m.rfind("the insertion zone is empty: of 1,681 skin points within reach, ", 0), 0u)
         << m;
     EXPECT_NE(m.find(" paths cross a bone (/Ribs/surface)"), std::string::npos) << m;
-    EXPECT_NE(m.find(" pass within 0.6"), std::string::npos) << m;
+    EXPECT_NE(m.find(" within 0.6"), std::string::npos) << m;
     EXPECT_NE(m.find(" mm of a bone (/Ribs/surface)"), std::string::npos) << m;
     EXPECT_NE(m.find(" enter more than 60.0° from the skin's normal"), std::string::npos) << m;
   }
