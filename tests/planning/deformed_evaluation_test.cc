@@ -224,7 +224,7 @@ TEST(PlanningDeformedEvaluation, FastOnDatasetDS1) {
             << ", |E_D - C_D| " << e.distance_to_centre * 1e3 << " mm\n";
   EXPECT_EQ(e.outcome, Outcome::kReachedTarget) << e.reason;
   EXPECT_LT(e.distance_to_centre, 0.001);
-  EXPECT_LT(cpu, 0.010);  // processor time: the machine may be shared
+  EXPECT_LT(cpu, 0.010 * testing::kSlowdown);  // processor time: the machine may be shared
 }
 
 }  // namespace

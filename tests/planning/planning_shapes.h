@@ -17,6 +17,16 @@
 
 namespace haystack::planning::testing {
 
+/// How much slower than the release build this one runs, for the tests' timing bounds: the
+/// sanitizers (about 5x) and unoptimised builds (Eigen at -O0, about 20x).
+#if defined(__SANITIZE_ADDRESS__)
+inline constexpr double kSlowdown = 10;
+#elif !defined(__OPTIMIZE__)
+inline constexpr double kSlowdown = 30;
+#else
+inline constexpr double kSlowdown = 1;
+#endif
+
 /// A flat square grid skin in the plane z = height over [-half, half]², `cells` squares a side,
 /// each split in two; normals +z (`up`) or -z.
 inline TriangleSurface gridSkin(double half, int cells, double height = 0, bool up = true) {

@@ -395,7 +395,8 @@ TEST(PlanningStaticPlanner, PlansOnDatasetDS1) {
     }
   EXPECT_GE(plan.selection.components.size(), 1u);
   EXPECT_LE(plan.selection.components.size(), 5u);
-  EXPECT_LT(plan.cpu_seconds, 2.0);  // processor time; the figures are printed below
+  EXPECT_LT(plan.cpu_seconds,
+            2.0 * testing::kSlowdown);  // processor time; the figures are printed below
 
   const double incidence = std::acos(-s.direction.dot(env.skinNormal(s.entry)));
   std::cout << "DS1: environment " << setup * 1e3 << " ms; zone " << plan.zone.samples.size()

@@ -274,8 +274,8 @@ TEST(PlanningSurfaceIndex, ThousandsOfQueriesASecondOnLargeMeshes) {
   EXPECT_GT(sum, 0);
   // Brute force would take about 10^5 triangle tests a query, some 30 s for these 8,000
   // (processor time: the machine may be shared).
-  EXPECT_LT(double(c2 - c1) / CLOCKS_PER_SEC, 2.0);
-  EXPECT_LT(double(c1 - c0) / CLOCKS_PER_SEC, 1.0);
+  EXPECT_LT(double(c2 - c1) / CLOCKS_PER_SEC, 2.0 * testing::kSlowdown);
+  EXPECT_LT(double(c1 - c0) / CLOCKS_PER_SEC, 1.0 * testing::kSlowdown);
 }
 
 }  // namespace
