@@ -92,6 +92,11 @@ int Diagnostics::count(Severity severity) const {
   return n;
 }
 
+void Diagnostics::clear() {
+  std::lock_guard<std::mutex> lock(mutex_);
+  messages_.clear();
+}
+
 std::string Diagnostics::formatErrors(int skip) const {
   std::lock_guard<std::mutex> lock(mutex_);
   std::string out;

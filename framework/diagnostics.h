@@ -42,6 +42,9 @@ class Diagnostics {
   void error(const std::string& message, SourceLocation where = {});
 
   std::vector<Diagnostic> messages() const;
+  /// Forgets the messages kept so far (a scene instance reused for many runs); observers and
+  /// the echo have seen them already.
+  void clear();
   int count(Severity severity) const;
   int errorCount() const { return count(Severity::kError); }
   /// All error messages, formatted, one per line; with `skip`, all but the first `skip` errors.

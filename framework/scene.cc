@@ -298,7 +298,7 @@ int Scene::reinit(const std::vector<Component*>& edited) {
     }
   }
   const int errors_before = diagnostics_.errorCount();
-  int count = 0;
+  last_reinitialized_.clear();
   for (std::size_t i = 0; i < order_.size(); ++i) {
     if (!touched[i]) continue;
     Component& c = *order_[i];
@@ -307,8 +307,9 @@ int Scene::reinit(const std::vector<Component*>& edited) {
     for (BaseData* data : c.fields())
       if (!data->validate(error)) c.error(*data, error);
     c.reinit();
-    ++count;
+    last_reinitialized_.push_back(&c);
   }
+  const int count = static_cast<int>(last_reinitialized_.size());
   for (auto it = order_.rbegin(); it != order_.rend(); ++it) (*it)->bwdInit();
   throwIfErrors(errors_before);
   root_->setTime(0.0);

@@ -87,6 +87,8 @@ class Scene {
   /// analyses of the linear solvers. Then, as reinit(), the time is 0 and the state after this
   /// call is what reset() returns to. Returns how many components were re-initialised.
   int reinit(const std::vector<Component*>& edited);
+  /// The components the last reinit(edited) re-initialised, in scene order.
+  const std::vector<Component*>& lastReinitialized() const { return last_reinitialized_; }
 
   /// The field `path` ("/Needle/controller.maxDepth": a component's absolute path, a dot, the
   /// field's name) as a typed handle. Throws InputError naming the scene file when there is no
@@ -119,6 +121,7 @@ class Scene {
   bool initialized_ = false;
   std::vector<Component*> order_;                    // every component, scene order (after init)
   std::vector<std::vector<Component*>> dependents_;  // by position in order_
+  std::vector<Component*> last_reinitialized_;
 };
 
 template <class T>
@@ -135,8 +138,8 @@ FieldHandle<T> Scene::field(const std::string& path) {
                      "'");
   auto* typed = dynamic_cast<Data<T>*>(base);
   if (!typed)
-    throw InputError(file() + ": " + owner.describe() + "'s field '" + base->name() + "' is a " +
-                     base->typeName() + ", not a " + DataTraits<T>::kTypeName);
+    throw InputError(file() + ": " + owner.describe() + ": field '" + base->name() +
+                     "' is of type " + base->typeName() + ", not " + DataTraits<T>::kTypeName);
   return FieldHandle<T>(*typed, owner);
 }
 

@@ -241,7 +241,14 @@ TEST_F(FreeMotionTest, RowsOnAnObjectWithoutACorrectionAreAnError) {
       "<BilateralLagrangianConstraint object1=\"@a/p\" object2=\"@b/q\" first_point=\"0\" "
       "second_point=\"0\"/></Node>");
   expectDiagnostic("FreeMotionAnimationLoop");
-  scene->step();
+  // The error of the step reaches the caller, naming the object without a correction.
+  try {
+    scene->step();
+    ADD_FAILURE() << "no error";
+  } catch (const SimulationError& e) {
+    EXPECT_NE(std::string(e.what()).find("has no constraint correction"), std::string::npos)
+        << e.what();
+  }
 }
 
 }  // namespace
