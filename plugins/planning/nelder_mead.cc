@@ -2,6 +2,7 @@
 
 #include <nlopt.h>
 
+#include <cmath>
 #include <limits>
 #include <stdexcept>
 
@@ -56,6 +57,20 @@ NelderMeadResult minimizeNelderMead(const std::function<double(const std::vector
     throw std::invalid_argument("Nelder-Mead: one initial step per variable");
   if (options.max_evaluations <= 0)
     throw std::invalid_argument("Nelder-Mead: the evaluation budget must be positive");
+  // NLopt would ignore a zero step (keeping its own) and read bounds of the wrong size past
+  // their end.
+  for (double step : options.initial_step)
+    if (!(step != 0 && std::isfinite(step)))
+      throw std::invalid_argument("Nelder-Mead: every initial step must be finite and non-zero");
+  for (const auto* bounds : {&options.lower, &options.upper})
+    if (!bounds->empty() && bounds->size() != n)
+      throw std::invalid_argument("Nelder-Mead: bounds must be empty or one per variable");
+  for (unsigned i = 0; i < n; ++i)
+    if ((!options.lower.empty() && !(options.lower[i] <= x0[i])) ||
+        (!options.upper.empty() && !(x0[i] <= options.upper[i])))
+      throw std::invalid_argument("Nelder-Mead: x0 must lie within the bounds");
+  if (!(options.f_tolerance >= 0) || !(options.x_tolerance >= 0))
+    throw std::invalid_argument("Nelder-Mead: tolerances must be >= 0");
   nlopt_opt opt = nlopt_create(NLOPT_LN_NELDERMEAD, n);
   if (!opt) throw std::runtime_error("Nelder-Mead: NLopt could not create the optimiser");
   Objective objective{&f, {}, 0};
