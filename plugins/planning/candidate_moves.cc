@@ -101,19 +101,19 @@ SearchRanges searchRanges(const Evaluation& initial, double lambda, double min_t
   return r;
 }
 
-SkinChart::SkinChart(const PlanningSpace& space, const InsertionSettings& origin,
-                     double depth_offset)
-    : space_(space),
-      origin_(origin),
-      depth_offset_(depth_offset),
-      frame_(tangentFrame(space.skinNormal(origin.entry))) {}
+SkinChart skinChart(const PlanningSpace& space, const InsertionSettings& origin,
+                    double depth_offset) {
+  return {origin, tangentFrame(space.skinNormal(origin.entry)), depth_offset};
+}
 
-InsertionSettings SkinChart::at(double u, double w, double alpha, double beta) const {
+InsertionSettings chartPoint(const PlanningSpace& space, const SkinChart& chart, double u, double w,
+                             double alpha, double beta) {
+  const TangentFrame& f = chart.frame;
   InsertionSettings s;
-  s.entry = space_.projectOnSkin(origin_.entry + u * frame_.e1 + w * frame_.e2);
+  s.entry = space.projectOnSkin(chart.origin.entry + u * f.e1 + w * f.e2);
   s.direction =
-      rotateAbout(rotateAbout(origin_.direction, frame_.e1, alpha), frame_.e2, beta).normalized();
-  s.depth = candidateDepth(space_, s.entry, s.direction, depth_offset_);
+      rotateAbout(rotateAbout(chart.origin.direction, f.e1, alpha), f.e2, beta).normalized();
+  s.depth = candidateDepth(space, s.entry, s.direction, chart.depth_offset);
   return s;
 }
 

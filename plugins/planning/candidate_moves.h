@@ -75,22 +75,19 @@ struct SearchRanges {
 SearchRanges searchRanges(const Evaluation& initial, double lambda, double min_translation,
                           double min_angle);
 
-/// Insertion settings as a function of (u, w, α, β) around a static plan (x_S, v_S): entry =
+/// The (u, w, α, β) chart of EX and DH around a static plan (x_S, v_S): entry =
 /// projectOnSkin(x_S + u e1 + w e2), (e1, e2) the tangent frame of the skin at x_S; direction =
 /// v_S turned by α about e1, then by β about e2; depth by the depth rule with a fixed offset.
-class SkinChart {
- public:
-  SkinChart(const PlanningSpace& space, const InsertionSettings& origin, double depth_offset);
-  /// u, w in m; α, β in rad.
-  InsertionSettings at(double u, double w, double alpha, double beta) const;
-  const TangentFrame& frame() const { return frame_; }
-
- private:
-  const PlanningSpace& space_;
-  InsertionSettings origin_;
-  double depth_offset_;  // m
-  TangentFrame frame_;
+struct SkinChart {
+  InsertionSettings origin;  // IS_Sopt
+  TangentFrame frame;        // at origin.entry
+  double depth_offset = 0;   // m
 };
+SkinChart skinChart(const PlanningSpace& space, const InsertionSettings& origin,
+                    double depth_offset);
+/// The chart's insertion settings at u, w (m), α, β (rad).
+InsertionSettings chartPoint(const PlanningSpace& space, const SkinChart& chart, double u, double w,
+                             double alpha, double beta);
 
 /// The index in `evaluations` of the best one: the reached candidate of least f (the earliest of
 /// equals), else the one of least distance_to_centre among those that neither failed nor hit an

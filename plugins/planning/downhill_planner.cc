@@ -48,7 +48,7 @@ DeformablePlan planDownhill(CandidateEvaluator& evaluator, const PlanningSpace& 
   const double offset = static_plan.depth -
                         space.plannedDepth(static_plan.entry, static_plan.direction) +
                         axialMiss(initial);
-  const SkinChart chart(space, static_plan, offset);
+  const SkinChart chart = skinChart(space, static_plan, offset);
 
   // NLopt calls back through C: an exception must not cross it. The first one is kept, the
   // remaining calls return the worst value without simulating, and it is thrown afterwards.
@@ -57,8 +57,9 @@ DeformablePlan planDownhill(CandidateEvaluator& evaluator, const PlanningSpace& 
   const auto objective = [&](const std::vector<double>& x) -> double {
     if (error) return 3;
     try {
-      recorder.record(evaluateChecked(evaluator, {chart.at(x[0], x[1], x[2], x[3])}), "simplex",
-                      ++iteration);
+      recorder.record(
+          evaluateChecked(evaluator, {chartPoint(space, chart, x[0], x[1], x[2], x[3])}), "simplex",
+          ++iteration);
       return downhillObjective(recorder.evaluations().back(), options.miss_scale);
     } catch (...) {
       error = std::current_exception();

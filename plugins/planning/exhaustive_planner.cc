@@ -44,7 +44,7 @@ DeformablePlan planExhaustive(CandidateEvaluator& evaluator, const PlanningSpace
   const double offset = static_plan.depth -
                         space.plannedDepth(static_plan.entry, static_plan.direction) +
                         axialMiss(initial);
-  const SkinChart chart(space, static_plan, offset);
+  const SkinChart chart = skinChart(space, static_plan, offset);
 
   // Drawn before any simulation, so that the sequence depends only on the seed.
   std::mt19937_64 generator(options.seed);
@@ -53,8 +53,8 @@ DeformablePlan planExhaustive(CandidateEvaluator& evaluator, const PlanningSpace
   for (int k = 1; k < options.budget; ++k) {
     std::array<double, 4> s;
     for (double& value : s) value = symmetricUniform(generator);
-    samples.push_back(chart.at(s[0] * ranges.translation, s[1] * ranges.translation,
-                               s[2] * ranges.angle, s[3] * ranges.angle));
+    samples.push_back(chartPoint(space, chart, s[0] * ranges.translation, s[1] * ranges.translation,
+                                 s[2] * ranges.angle, s[3] * ranges.angle));
   }
 
   const std::size_t batch =

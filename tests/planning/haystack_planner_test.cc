@@ -9,6 +9,8 @@
 
 #include <Eigen/Geometry>
 #include <cmath>
+#include <iostream>
+#include <numbers>
 #include <set>
 #include <stdexcept>
 
@@ -60,6 +62,23 @@ TEST(PlanningHaystack, ReachesTheMovingTargetNearItsOptimumWithFewerSimulationsT
   std::cout << "HST: " << plan.simulations << " simulations, f " << plan.best.f() << " ("
             << plan.stop_reason << "); DH: " << dh.simulations << " simulations, f " << dh.best.f()
             << "; optimum " << optimum << "\n";
+}
+
+TEST(PlanningHaystack, ReachesTheOptimumForTargetsMovedInEveryDirection) {
+  for (int direction = 0; direction < 8; ++direction) {
+    for (double shift : {0.006, 0.012}) {
+      Parameters parameters;
+      const double angle = direction * std::numbers::pi / 4;
+      parameters.shift = shift * Vec3(std::cos(angle), std::sin(angle), 0);
+      const FlatSkin space(parameters.centre);
+      AnalyticInsertion evaluator(parameters);
+      const DeformablePlan plan = planHaystack(evaluator, space, staticPlan(parameters), {});
+      SCOPED_TRACE(::testing::Message() << shift * 1000 << " mm at " << direction * 45 << " deg");
+      EXPECT_TRUE(plan.best.reached());
+      EXPECT_LT(plan.best.f() - parameters.f0, 0.01);
+      EXPECT_LE(plan.simulations, 61);  // iter_max = 30 iterations of two
+    }
+  }
 }
 
 TEST(PlanningHaystack, FirstTrackingCandidatesAreThePapersTranslationAndRotation) {
