@@ -52,7 +52,8 @@ void expectSamplesWithinRanges(const DeformablePlan& plan, const FlatSkin& space
   const Evaluation& initial = plan.evaluations.front();
   const double a0 = (initial.target_centre_after - initial.closest_on_path)
                         .dot((initial.needle.end()[-1] - initial.needle.end()[-2]).normalized());
-  double largest_u = 0, largest_alpha = 0, largest_beta = 0;
+  // Signed extremes of u, w, α, β over the samples.
+  double low[4] = {0, 0, 0, 0}, high[4] = {0, 0, 0, 0};
   for (std::size_t k = 1; k < plan.evaluations.size(); ++k) {
     const InsertionSettings& s = plan.evaluations[k].settings;
     EXPECT_EQ(plan.evaluations[k].phase, "sample");
@@ -63,14 +64,18 @@ void expectSamplesWithinRanges(const DeformablePlan& plan, const FlatSkin& space
     EXPECT_LE(std::abs(q.alpha), ranges.angle * (1 + 1e-12)) << "sample " << k;
     EXPECT_LE(std::abs(q.beta), ranges.angle * (1 + 1e-12)) << "sample " << k;
     EXPECT_NEAR(s.depth, space.plannedDepth(s.entry, s.direction) + a0, 1e-12);
-    largest_u = std::max(largest_u, std::abs(q.u));
-    largest_alpha = std::max(largest_alpha, std::abs(q.alpha));
-    largest_beta = std::max(largest_beta, std::abs(q.beta));
+    const double values[4] = {q.u, q.w, q.alpha, q.beta};
+    for (int i = 0; i < 4; ++i) {
+      low[i] = std::min(low[i], values[i]);
+      high[i] = std::max(high[i], values[i]);
+    }
   }
-  // And they fill the ranges.
-  EXPECT_GT(largest_u, 0.95 * ranges.translation);
-  EXPECT_GT(largest_alpha, 0.95 * ranges.angle);
-  EXPECT_GT(largest_beta, 0.95 * ranges.angle);
+  // And they fill the ranges on both sides.
+  const double range[4] = {ranges.translation, ranges.translation, ranges.angle, ranges.angle};
+  for (int i = 0; i < 4; ++i) {
+    EXPECT_LT(low[i], -0.95 * range[i]) << "variable " << i;
+    EXPECT_GT(high[i], 0.95 * range[i]) << "variable " << i;
+  }
 }
 
 TEST(PlanningExhaustive, SamplesStayWithinTheRanges) {
