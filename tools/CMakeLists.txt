@@ -47,10 +47,13 @@ haystack_target_defaults(haystack_scene_builder)
 target_link_libraries(haystack_scene_builder PRIVATE haystack_mesh haystack_surface
                       haystack_scene_writer haystack_components Eigen3::Eigen)
 
-# Pictures (PNG) of scenes: a software rasteriser, libpng, and the scene front end.
+# Pictures (PNG) of scenes: a software rasteriser, libpng, and the scene front end; the
+# planner's pictures (cost map, trajectories) and the benchmark's charts.
 find_package(PNG REQUIRED)
 add_library(haystack_render STATIC
   render/bitmap_font.cc
+  render/chart.cc
+  render/plan_pictures.cc
   render/png_image.cc
   render/scene_picture.cc
   render/surface_renderer.cc

@@ -54,10 +54,7 @@ struct Layout {
   std::vector<PixelRect> panels;
 };
 
-struct LegendEntry {
-  std::string label;
-  Rgb colour;
-};
+using LegendEntry = LegendItem;
 
 std::vector<LegendEntry> legendEntries(const RenderScene& scene) {
   std::vector<LegendEntry> entries;
@@ -69,6 +66,7 @@ std::vector<LegendEntry> legendEntries(const RenderScene& scene) {
   };
   for (const auto& m : scene.meshes) add(m.label, m.colour);
   for (const auto& p : scene.polylines) add(p.label, p.colour);
+  for (const auto& item : scene.legend_items) add(item.label, item.colour);
   return entries;
 }
 
@@ -224,7 +222,12 @@ void drawMesh(const SurfaceMesh& mesh, const OrthographicCamera& camera, const P
                 Vec3 n = l0 * normals[t[0]] + l1 * normals[t[1]] + l2 * normals[t[2]];
                 // A vertex normal averaged to nothing (a folded or inconsistent surface).
                 n = n.norm() > 1e-6 ? Vec3(n.normalized()) : face;
-                const Colour c = shader.shade(base, n);
+                const Colour c = shader.shade(
+                    mesh.vertex_colours.empty() ? base
+                                                : Colour(l0 * toColour(mesh.vertex_colours[t[0]]) +
+                                                         l1 * toColour(mesh.vertex_colours[t[1]]) +
+                                                         l2 * toColour(mesh.vertex_colours[t[2]])),
+                    n);
                 if (!layer) {
                   frame.depth[i] = depth;
                   frame.colour[i] = c;
@@ -240,9 +243,11 @@ void drawMesh(const SurfaceMesh& mesh, const OrthographicCamera& camera, const P
   }
 }
 
-/// Draws a polyline as round-capped segments into the opaque buffers.
+/// Draws a polyline as round-capped segments into the opaque buffers (or, for lines on top, into
+/// the composited colours with a depth buffer of their own).
 void drawPolyline(const Polyline& line, const OrthographicCamera& camera, const PixelRect& rect,
-                  Frame& frame) {
+                  std::vector<double>& depth_buffer, std::vector<Colour>& colour_buffer,
+                  int frame_width) {
   const double radius = line.width / 2;
   const Colour base = toColour(line.colour);
   double travelled = 0;  // pixels along the line, for the dashes
@@ -264,12 +269,12 @@ void drawPolyline(const Polyline& line, const OrthographicCamera& camera, const 
             std::fmod(travelled + t * std::sqrt(length2), 2 * line.dash) >= line.dash)
           continue;
         const double depth = a.z() + t * (b.z() - a.z());
-        const std::size_t i = frame.index(x, y);
-        if (!(depth < frame.depth[i])) continue;
-        frame.depth[i] = depth;
+        const std::size_t i = std::size_t(y) * frame_width + x;
+        if (!(depth < depth_buffer[i])) continue;
+        depth_buffer[i] = depth;
         // Darker towards the sides, so the line reads as a round rod.
         const double r = distance / radius;
-        frame.colour[i] = base * (1.0 - 0.35 * r * r);
+        colour_buffer[i] = base * (1.0 - 0.35 * r * r);
       }
     travelled += std::sqrt(length2);
   }
@@ -411,8 +416,9 @@ std::vector<OrthographicCamera> panelCameras(const RenderScene& scene,
   std::vector<OrthographicCamera> cameras;
   for (std::size_t p = 0; p < options.views.size(); ++p) {
     const auto& r = layout.panels[p];
-    cameras.emplace_back(options.views[p], box, r.x0, r.y0, r.x1 - r.x0, r.y1 - r.y0,
-                         options.margin);
+    const auto& view = options.views[p];
+    cameras.emplace_back(view, view.fit_box.isEmpty() ? box : view.fit_box, r.x0, r.y0, r.x1 - r.x0,
+                         r.y1 - r.y0, options.margin);
   }
   return cameras;
 }
@@ -422,6 +428,8 @@ Image renderImage(const RenderScene& scene, const RenderOptions& options) {
   HAYSTACK_ASSERT(!options.views.empty(), "a picture needs at least one view");
   for (const auto& m : scene.meshes) {
     HAYSTACK_ASSERT(m.opacity > 0 && m.opacity <= 1, "a mesh's opacity is in (0, 1]");
+    HAYSTACK_ASSERT(m.vertex_colours.empty() || m.vertex_colours.size() == m.positions.size(),
+                    "'" + m.label + "' needs one vertex colour per point");
     for (const auto& t : m.triangles)
       for (Index i : t)
         HAYSTACK_ASSERT(i < m.positions.size(), "a triangle of '" + m.label + "' has no point");
@@ -442,12 +450,22 @@ Image renderImage(const RenderScene& scene, const RenderOptions& options) {
         -camera.direction()};
     for (const auto& m : scene.meshes)
       if (m.opacity == 1) drawMesh(m, camera, rect, shader, frame, nullptr);
-    for (const auto& l : scene.polylines) drawPolyline(l, camera, rect, frame);
+    for (const auto& l : scene.polylines)
+      if (!l.on_top) drawPolyline(l, camera, rect, frame.depth, frame.colour, frame.width);
     std::size_t k = 0;
     for (const auto& m : scene.meshes)
       if (m.opacity < 1) drawMesh(m, camera, rect, shader, frame, &frame.layers[k++]);
   }
   composite(frame);
+  bool on_top = false;
+  for (const auto& l : scene.polylines) on_top |= l.on_top;
+  if (on_top) {
+    std::vector<double> depth(frame.depth.size(), kInfinity);
+    for (std::size_t p = 0; p < cameras.size(); ++p)
+      for (const auto& l : scene.polylines)
+        if (l.on_top)
+          drawPolyline(l, cameras[p], layout.panels[p], depth, frame.colour, frame.width);
+  }
 
   Image image(options.width, options.height, 3, options.background);
   for (int y = 0; y < options.height; ++y)

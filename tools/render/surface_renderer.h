@@ -2,8 +2,8 @@
 
 // A deterministic software rasteriser for pictures of scenes: orthographic panels side by side,
 // a z-buffer, Lambert + ambient shading with a fixed light, opaque meshes first and translucent
-// ones blended over them, thick polylines, a legend. No GUI, no OpenGL: the same input gives the
-// same bytes.
+// ones blended over them, thick polylines (optionally drawn over everything, for annotations),
+// per-vertex colours, a legend. No GUI, no OpenGL: the same input gives the same bytes.
 
 #include <string>
 #include <vector>
@@ -24,6 +24,9 @@ struct SurfaceMesh {
   /// 1: opaque; in (0, 1): translucent, blended over what lies behind (more opaque where the
   /// surface is seen edge-on, so its outline shows).
   double opacity = 1.0;
+  /// Empty: `colour` everywhere. Else one colour per position, interpolated linearly over each
+  /// triangle (in sRGB values) and shaded like `colour` would be (a cost map).
+  std::vector<Rgb> vertex_colours = {};
 };
 
 /// A line through points, drawn as segments of constant width in pixels (a needle, a path).
@@ -33,6 +36,15 @@ struct Polyline {
   Rgb colour;
   double width = 3.0;  // pixels, > 0
   double dash = 0.0;   // pixels of each dash and of each gap; 0: a solid line
+  /// Drawn after every surface, over them whatever their depth (an outline, an annotation),
+  /// in scene order among such lines.
+  bool on_top = false;
+};
+
+/// A legend entry: a colour swatch and its text.
+struct LegendItem {
+  std::string label;
+  Rgb colour;
 };
 
 /// What to draw.
@@ -40,6 +52,9 @@ struct RenderScene {
   std::string title;  // drawn at the image's top left ("" for none)
   std::vector<SurfaceMesh> meshes;
   std::vector<Polyline> polylines;
+  /// Legend entries after those of the meshes and polylines (a colour nothing in the scene has
+  /// alone: an infeasible region, a marker).
+  std::vector<LegendItem> legend_items = {};
 };
 
 /// One panel's camera direction.
@@ -47,6 +62,9 @@ struct View {
   Vec3 direction = -Vec3::UnitZ();  // the direction the camera looks along, world frame
   Vec3 up = Vec3::UnitY();          // the image's up, world frame; not parallel to direction
   std::string title;                // drawn at the panel's top ("" for none)
+  /// The box this panel fits (metres, world frame); empty: RenderOptions::fit_box (a zoom next to
+  /// an overview).
+  Eigen::AlignedBox3d fit_box = Eigen::AlignedBox3d();
 };
 
 /// An orthographic camera mapping the world to the pixels of one panel: x to the right, y
@@ -77,7 +95,8 @@ struct RenderOptions {
   int width = 960, height = 480;   // the whole image, pixels
   std::vector<View> views = {{}};  // one panel per view, side by side, equal widths
   double margin = 0.04;            // of each panel's drawing area, in [0, 0.5)
-  /// The box each panel fits; empty (the default): the box of everything drawn.
+  /// The box each panel fits unless its view has its own; empty (the default): the box of
+  /// everything drawn.
   Eigen::AlignedBox3d fit_box;
   Rgb background{255, 255, 255};
   Rgb text_colour{20, 20, 20};
