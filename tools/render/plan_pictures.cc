@@ -58,12 +58,12 @@ Vec3 upAcross(const Vec3& d) {
   return (axis - axis.dot(d) * d).normalized();
 }
 
-/// "along -x" for a direction near a world axis, else "oblique".
-std::string alongText(const Vec3& d) {
+/// "along -x" for a direction near a world axis, else `otherwise`.
+std::string alongText(const Vec3& d, const std::string& otherwise) {
   for (int a = 0; a < 3; ++a)
     if (std::abs(d[a]) > 0.95)
       return std::string("along ") + (d[a] > 0 ? "+" : "-") + char('x' + a);
-  return "oblique";
+  return otherwise;
 }
 
 SurfaceMesh meshOf(const NamedSurface& s, const std::string& label, Rgb colour, double opacity) {
@@ -324,10 +324,10 @@ Rgb costColour(double t) {
 Rgb componentColour(int k) {
   constexpr std::array<Rgb, 6> palette = {{{235, 40, 235},
                                            {0, 215, 230},
-                                           {250, 225, 0},
+                                           {250, 250, 250},
                                            {255, 150, 200},
-                                           {135, 80, 35},
-                                           {250, 250, 250}}};
+                                           {125, 40, 165},
+                                           {250, 230, 0}}};
   return palette[std::size_t(std::max(0, k)) % palette.size()];
 }
 
@@ -488,7 +488,7 @@ RenderScene trajectoryScene(const TrajectoryPicture& picture) {
   }
   for (const auto& l : picture.lines)
     scene.polylines.push_back({l.outcome.empty() ? l.name : l.name + ": " + l.outcome, l.points,
-                               l.colour, l.width, l.dashed ? 10.0 : 0.0});
+                               l.colour, l.width, l.dashed ? 10.0 : 0.0, true});
   return scene;
 }
 
@@ -505,8 +505,8 @@ RenderOptions trajectoryOptions(const TrajectoryPicture& picture, int width, int
   const Vec3 up = upAcross(d);
   const Vec3 side = up.cross(d);
   const Eigen::AlignedBox3d zoom = picture.zoom_box.isEmpty() ? zoomBox(picture) : picture.zoom_box;
-  options.views = {{side, -d, "zoom, " + alongText(side), zoom},
-                   {-up, -d, "zoom, " + alongText(-up), zoom},
+  options.views = {{side, -d, "zoom, " + alongText(side, "side 1"), zoom},
+                   {-up, -d, "zoom, " + alongText(-up, "side 2"), zoom},
                    {side, -d, "overview", Eigen::AlignedBox3d()}};
   for (const auto& s : picture.surfaces)
     if (s.kind != AnatomyKind::kSkin) {

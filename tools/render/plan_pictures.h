@@ -29,7 +29,7 @@ struct NamedSurface {
 inline constexpr Rgb kCostBest{30, 70, 235};
 inline constexpr Rgb kCostGood{40, 190, 70};
 inline constexpr Rgb kCostPoor{250, 150, 30};
-inline constexpr Rgb kCostWorst{215, 25, 30};
+inline constexpr Rgb kCostWorst{215, 30, 25};
 inline constexpr Rgb kInfeasible{150, 150, 150};
 
 /// The gradient's colour at t in [0, 1] (clamped): kCostBest at 0, kCostGood at 1/3, kCostPoor
@@ -37,7 +37,7 @@ inline constexpr Rgb kInfeasible{150, 150, 150};
 Rgb costColour(double t);
 
 /// The colour of connected component k (0-based) of a cost map: a palette (magenta, cyan,
-/// yellow, pink, brown, white) far from the gradient's colours, repeated after 6.
+/// white, pink, violet, yellow) far from the gradient's colours, repeated after 6.
 Rgb componentColour(int k);
 
 /// A locally optimal insertion of phase 3: a straight needle from its entry to its tip.
@@ -59,8 +59,10 @@ struct CostMapPicture {
   /// One per zone point: the connected component it belongs to (0-based), -1: none; empty: no
   /// components.
   std::vector<int> component;
-  double zone_opacity = 0.85;  // in (0, 1]: below 1 the target behind the zone shows through
-  NamedSurface skin;           // the whole skin, drawn translucent around the zone
+  /// In (0, 1]. 1: the map's colours as they are (the anatomy under the zone shows in the side
+  /// panel only); below 1 the target and vessels under the zone tint it in the first panel.
+  double zone_opacity = 1.0;
+  NamedSurface skin;  // the whole skin, drawn translucent around the zone
   NamedSurface target;
   std::vector<NamedSurface> bones;
   std::vector<NamedSurface> vessels;
@@ -128,10 +130,11 @@ struct TrajectoryPicture {
   Eigen::AlignedBox3d zoom_box = Eigen::AlignedBox3d();
 };
 
-/// The trajectory picture's scene: the static target, vessels and organs grey and translucent;
-/// the deformed ones in colour (the target translucent green so that the paths inside it show,
-/// vessels opaque, organs faint); the skin faint; the bones; the lines with their outcomes in the
-/// legend (dashed ones 10 px dashes).
+/// The trajectory picture's scene: the static target and vessels grey and translucent; the
+/// deformed ones in colour (the target translucent green, vessels opaque, organs faint); the skin
+/// faint; the bones; the lines drawn over the surfaces (a bone or a vessel in front does not hide
+/// them; among themselves the nearer one shows), their outcomes in the legend, dashed ones in
+/// 10 px dashes.
 RenderScene trajectoryScene(const TrajectoryPicture& picture);
 /// Three panels of a width x height picture: two zooms looking across the insertion direction
 /// from two perpendicular sides (the needle pointing down) and an overview (the first side,

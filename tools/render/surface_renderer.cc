@@ -341,14 +341,15 @@ void drawLabels(Image& image, const RenderScene& scene, const RenderOptions& opt
       drawScaleBar(image, cameras[p], layout.panels[p], box, options.text_colour);
   if (layout.top > 0) {
     drawText(image, box.pad, box.pad, scene.title, options.text_colour, box.scale);
-    // A long title pushes the first panel's to its right.
-    const int free_from =
+    // A long title pushes the first panel's to its right, and a pushed panel title the next.
+    int free_from =
         scene.title.empty() ? 0 : box.pad + textWidth(scene.title, box.scale) + 3 * box.pad;
     for (std::size_t p = 0; p < options.views.size(); ++p) {
       const auto& rect = layout.panels[p];
       const std::string& title = options.views[p].title;
       const int x = std::max(free_from, (rect.x0 + rect.x1 - textWidth(title, box.scale)) / 2);
       drawText(image, x, box.pad, title, options.text_colour, box.scale);
+      if (!title.empty()) free_from = x + textWidth(title, box.scale) + 3 * box.pad;
     }
   }
   if (layout.bottom == 0) return;
