@@ -272,6 +272,9 @@ TEST(PlanPicturesTest, CostMapShowsTheRampTheInfeasiblePointsAndTheComponents) {
   EXPECT_LT(gap_dark, 0.2 * gap);
   EXPECT_TRUE(pixelAt(image, best) == (Rgb{15, 15, 15}) || pixelAt(image, best).r < 30);
 
+  // The oblique optimum runs under the (opaque) zone, drawn over it in component 2's colour.
+  const Vec3 under = front.project(0.5 * (picture.optima[1].entry + picture.optima[1].tip));
+  EXPECT_TRUE(cyanish(pixelAt(image, under)));
   // The side panel: the oblique optimum (component 2's colour) drawn over everything half-way.
   const auto& side = cameras[1];
   EXPECT_NEAR(side.direction().dot(front.direction()), 0, 1e-12);
@@ -403,6 +406,12 @@ TEST(PlanPicturesTest, TrajectoryLinesAppearWhereTheyProject) {
       EXPECT_LT(b.b, 60) << depth;
     }
   }
+  // The rib in front of the paths 2 cm deep (seen along -y) does not hide them.
+  const auto& along_y = cameras[1];
+  const Rgb rib = pixelAt(image, along_y.project(Vec3(0.02, 0.04, -0.02)));
+  EXPECT_TRUE(rib.r > 150 && rib.g > 140 && rib.b > 100) << int(rib.r) << " " << int(rib.g);
+  const Rgb over = pixelAt(image, along_y.project(Vec3(0, 0, -0.02)));
+  EXPECT_TRUE(over.r > 180 && over.g < 60 && over.b < 60) << int(over.r) << " " << int(over.g);
   // Looking along -x (the first zoom, the overview), the paths lie one behind the other: the
   // nearer ones (larger x: the static plan, or its simulated path, red or orange) hide the
   // planned one (black) behind them.

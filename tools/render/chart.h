@@ -6,6 +6,7 @@
 // same chart gives the same bytes. Bad input throws std::invalid_argument naming the problem.
 
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "tools/render/png_image.h"

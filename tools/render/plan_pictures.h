@@ -9,6 +9,7 @@
 // Lengths in m, world frame. Bad input throws std::invalid_argument naming the problem.
 
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "framework/types.h"
