@@ -76,7 +76,9 @@ std::string datasetScene(const Anatomy& a, const Tumour& t) {
           << "straight approach, for the planner to improve); the wall is fixed farther than 10 "
           << "cm from the entry, the liver where the large vessels enter and at the right "
           << "triangular ligament; the tumour and the vessels follow the liver; the ribs are "
-          << "obstacles.";
+          << "obstacles. The needle is placed by the URDF guide ../" << scene::kNeedleGuideFile
+          << " (a copy of scenes/needle/needle_guide.urdf); the PlanningProblem at the end says "
+          << "what the planner needs.";
   scene::InsertionScene s;
   s.comment = comment.str();
   s.wall_mesh = patient + "abdominal_wall.msh";
@@ -87,7 +89,9 @@ std::string datasetScene(const Anatomy& a, const Tumour& t) {
   s.mapped = {{"PortalVein", patient + "portal_vein.msh"},
               {"HepaticVeins", patient + "hepatic_veins.msh"},
               {"VenaCava", patient + "vena_cava.msh"}};
-  s.obstacles = {{"Ribs", patient + "ribs.msh"}};
+  s.skin_mesh = patient + "skin.msh";
+  s.bones = {{"Ribs", patient + "ribs.msh"}};
+  s.guide_file = std::string("../") + scene::kNeedleGuideFile;
   s.entry = t.entry;
   s.direction = t.direction;
   s.max_depth = std::min(0.16, t.depth + t.radii[0] + 0.02);
@@ -162,6 +166,9 @@ void writePatient(const Anatomy& a, const PhantomOptions& options, std::ostream&
     writeSurface(dir / (tree.name + ".msh"), s);
     vessels[tree.name] = {{"branches", tree.branches.size()}, {"triangles", s.triangles.size()}};
   }
+
+  // The needle guide the scenes name (../needle_guide.urdf): one copy for all the datasets.
+  writeText(root / scene::kNeedleGuideFile, std::string(scene::needleGuideUrdf()));
 
   json patient = {{"patient", a.patient},
                   {"seed", a.seed},

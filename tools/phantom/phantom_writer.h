@@ -30,6 +30,7 @@ struct PhantomError : std::runtime_error {
 ///   patientN/ribs.msh, portal_vein.msh, hepatic_veins.msh, vena_cava.msh  (closed surfaces)
 ///   patientN/patient.json        parameters, fixed regions, mesh statistics
 ///   DSk/tumour.msh, DSk/DSk.scn, DSk/dataset.json    for its three datasets k
+///   needle_guide.urdf            the needle guide the scenes name (../needle_guide.urdf)
 /// and prints each volume mesh's size and element quality to `log`. Throws PhantomError (a
 /// mesh with inverted tetrahedra or an open boundary, a file that cannot be written).
 void writePatient(const Anatomy& anatomy, const PhantomOptions& options, std::ostream& log);

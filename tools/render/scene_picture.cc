@@ -67,15 +67,22 @@ std::vector<std::vector<Vec3>> chains(const std::vector<Edge>& edges,
   return lines;
 }
 
-/// The dashed path of a needle driven by a NeedleInsertionController, or nothing.
-std::optional<Polyline> insertionPath(const Node& node, const Vec3& tip, const RoleStyle& style) {
+/// The dashed path of a needle (`shaft`, base to tip) driven by a NeedleInsertionController, or
+/// nothing. Without a direction written, the controller pushes along the shaft's last segment.
+std::optional<Polyline> insertionPath(const Node& node, const std::vector<Vec3>& shaft,
+                                      const RoleStyle& style) {
   for (const auto& c : node.components()) {
     if (c->className() != "NeedleInsertionController") continue;
     const auto* direction = dynamic_cast<const Data<Vec3>*>(c->findField("direction"));
     const auto* depth = dynamic_cast<const Data<double>*>(c->findField("maxDepth"));
-    if (!direction || !depth || direction->value().norm() == 0) return std::nullopt;
+    if (!direction || !depth) return std::nullopt;
+    const Vec3& tip = shaft.back();
+    const Vec3 axis = direction->value().norm() > 0 || shaft.size() < 2
+                          ? direction->value()
+                          : Vec3(tip - shaft[shaft.size() - 2]);
+    if (axis.norm() == 0) return std::nullopt;
     Polyline path{labelOf(node.name()) + " path",
-                  {tip, tip + depth->value() * direction->value().normalized()},
+                  {tip, tip + depth->value() * axis.normalized()},
                   style.colour,
                   2.0,
                   5.0};
@@ -115,7 +122,7 @@ void addNode(Node& node, RenderScene& scene) {
   if (topology->edges().empty()) return;
   for (auto& line : chains(topology->edges(), points))
     scene.polylines.push_back({labelOf(node.name()), std::move(line), style.colour, 3.0, 0.0});
-  if (auto path = insertionPath(node, scene.polylines.back().points.back(), style))
+  if (auto path = insertionPath(node, scene.polylines.back().points, style))
     scene.polylines.push_back(std::move(*path));
 }
 

@@ -41,7 +41,8 @@ RoleStyle roleStyle(std::string_view node_name);
 /// - a topology with triangles (or quads, split in two): those;
 /// - a topology with edges only (a needle: Rigid3d frames with lines): a polyline through the
 ///   points, 3 px wide; with a NeedleInsertionController in the node, also its path, dashed:
-///   the tip moved maxDepth along the controller's direction.
+///   the tip moved maxDepth along the controller's direction (without one, along the needle's
+///   last segment, as the controller pushes).
 /// Points are those of the node's mechanical state (current positions), else the topology's.
 RenderScene sceneGeometry(Node& root);
 

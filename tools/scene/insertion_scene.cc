@@ -5,6 +5,8 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "needle_guide_urdf.h"  // generated: kNeedleGuideUrdfBytes
+
 namespace haystack::tools::scene {
 
 namespace {
@@ -39,6 +41,8 @@ void check(const InsertionScene& s) {
   if (!(std::abs(n - 1) < 1e-9))
     throw std::invalid_argument("insertion scene: the direction is not a unit vector");
   if (!(s.max_depth > 0)) throw std::invalid_argument("insertion scene: max_depth <= 0");
+  if (s.skin_mesh.empty()) throw std::invalid_argument("insertion scene: no skin mesh");
+  if (s.guide_file.empty()) throw std::invalid_argument("insertion scene: no needle guide file");
   for (const std::string* text : {&s.comment, &s.fixed_comment})
     if (text->find("--") != std::string::npos)
       throw std::invalid_argument("insertion scene: \"--\" in an XML comment");
@@ -65,30 +69,43 @@ std::string sceneNumber(double v) {
   return text;
 }
 
-std::string needleFrames(const Point& entry, const Point& d) {
-  const double w = 1 + d[0];  // quaternion turning +x onto d: (1 + x·d, x × d)
-  double q[4] = {0, -d[2], d[1], w};
-  const double n = std::sqrt(q[0] * q[0] + q[1] * q[1] + q[2] * q[2] + q[3] * q[3]);
-  std::string out;
-  for (int i = 0; i <= 20; ++i) {
-    const double back = 0.005 + 0.0085 * (20 - i);
-    Point p;
-    for (int k = 0; k < 3; ++k) p[k] = entry[k] - back * d[k];
-    if (i) out += " ";
-    out += triple(p) + " " + sceneNumber(q[0] / n) + " " + sceneNumber(q[1] / n) + " " +
-           sceneNumber(q[2] / n) + " " + sceneNumber(q[3] / n);
-  }
-  return out;
+std::string_view needleGuideUrdf() {
+  return {reinterpret_cast<const char*>(kNeedleGuideUrdfBytes), sizeof kNeedleGuideUrdfBytes};
+}
+
+std::array<GuideSetting, 5> guideSettings(const Point& entry, const Point& d) {
+  // tilt from atan2 rather than acos(-d_z): accurate near the vertical, where most needles are.
+  const double across = std::hypot(d[0], d[1]);
+  const double tilt = std::atan2(across, -d[2]);
+  const double azimuth = across > 0 ? std::atan2(d[1], d[0]) + 0.0 : 0.0;  // + 0.0: no "-0"
+  return {{{"entry_x", entry[0]},
+           {"entry_y", entry[1]},
+           {"entry_z", entry[2]},
+           {"azimuth", azimuth},
+           {"tilt", tilt}}};
 }
 
 std::string insertionSceneXml(const InsertionScene& scene) {
   check(scene);
-  std::string lines;
-  for (int i = 0; i < 20; ++i)
-    lines += (i ? " " : "") + std::to_string(i) + " " + std::to_string(i + 1);
-  std::string obstacles;
-  for (const SceneSurface& o : scene.obstacles)
-    obstacles += (obstacles.empty() ? "@../" : " @../") + o.name + "/surface";
+  std::string joint_names, joint_values;
+  for (const GuideSetting& g : guideSettings(scene.entry, scene.direction)) {
+    joint_names += (joint_names.empty() ? "" : " ") + std::string(g.joint);
+    joint_values += (joint_values.empty() ? "" : " ") + sceneNumber(g.value);
+  }
+  // Links to the surfaces' states: from the Needle node (the controller) and from the root (the
+  // planning problem).
+  auto links = [](const std::vector<const std::vector<SceneSurface>*>& lists,
+                  const std::string& prefix) {
+    std::string out;
+    for (const auto* list : lists)
+      for (const SceneSurface& o : *list)
+        out += (out.empty() ? "@" : " @") + prefix + o.name + "/surface";
+    return out;
+  };
+  const std::string obstacles = links({&scene.bones, &scene.organs}, "../");
+  const std::string bones = links({&scene.bones}, "");
+  const std::string organs = links({&scene.organs}, "");
+  const std::string vessels = links({&scene.mapped}, "Liver/");
   std::ostringstream s;
   s << "<?xml version=\"1.0\"?>\n"
     << "<!-- " << scene.comment << " -->\n"
@@ -140,24 +157,33 @@ std::string insertionSceneXml(const InsertionScene& scene) {
     << "    </Node>\n";
   for (const SceneSurface& m : scene.mapped) surfaceNode(s, m, "    ", true);
   s << "  </Node>\n";
-  for (const SceneSurface& o : scene.obstacles) surfaceNode(s, o, "  ", false);
+  surfaceNode(s, {"Skin", scene.skin_mesh}, "  ", false);
+  for (const SceneSurface& o : scene.bones) surfaceNode(s, o, "  ", false);
+  for (const SceneSurface& o : scene.organs) surfaceNode(s, o, "  ", false);
   s << "  <Node name=\"Needle\">\n"
     << "    <EulerImplicitSolver name=\"odeSolver\" rayleighMass=\"1\"/>\n"
     << "    <SparseLDLSolver name=\"linearSolver\"/>\n"
-    << "    <MechanicalObject name=\"frames\" template=\"Rigid3d\" position=\""
-    << needleFrames(scene.entry, scene.direction) << "\"/>\n"
-    << "    <MeshTopology name=\"lines\" lines=\"" << lines << "\"/>\n"
+    << "    <!-- the needle and its guide (entry point, m; azimuth and tilt of the direction, "
+       "rad),\n"
+    << "         its tip 5 mm before the skin; before the frames, which copy its positions -->\n"
+    << "    <URDFNeedleGuide name=\"guide\" filename=\"" << scene.guide_file
+    << "\" standoff=\"0.005\"\n"
+    << "                     jointNames=\"" << joint_names << "\"\n"
+    << "                     jointValues=\"" << joint_values << "\"/>\n"
+    << "    <MechanicalObject name=\"frames\" template=\"Rigid3d\" position=\"@guide.position\"/>\n"
+    << "    <MeshTopology name=\"lines\" lines=\"@guide.edges\"/>\n"
     << "    <UniformMass name=\"mass\" totalMass=\"0.001389\" vertexMass=\"1 1 2.016e-07 0 0 0 "
        "6.12e-06 0 0 0 6.12e-06\"/>\n"
     << "    <FixedConstraint name=\"base\" indices=\"0\"/>\n"
-    << "    <BeamFEMForceField name=\"beams\" radius=\"0.000635\" youngModulus=\"7.5e10\" "
+    << "    <BeamFEMForceField name=\"beams\" radius=\"@guide.radius\" youngModulus=\"7.5e10\" "
        "poissonRatio=\"0.3\"/>\n"
-    << "    <NeedleInsertionController name=\"controller\" speed=\"0.04\" direction=\""
-    << triple(scene.direction) << "\" maxDepth=\"" << sceneNumber(scene.max_depth) << "\"\n"
+    << "    <!-- pushes the base from where the guide put it, along the needle's axis -->\n"
+    << "    <NeedleInsertionController name=\"controller\" speed=\"0.04\" maxDepth=\""
+    << sceneNumber(scene.max_depth) << "\"\n"
     << "                               target=\"@../Liver/Tumour/surface\"";
   if (!obstacles.empty())
     s << "\n                               obstacles=\"" << obstacles
-      << "\" obstacleMargin=\"0.000635\"";
+      << "\" obstacleMargin=\"@guide.radius\"";
   s << "/>\n"
     << "    <LinearSolverConstraintCorrection/>\n"
     << "  </Node>\n"
@@ -169,6 +195,16 @@ std::string insertionSceneXml(const InsertionScene& scene) {
        "tissue=\"@Liver/dofs\"\n"
     << "      punctureForce=\"0.15\" cuttingForce=\"0.08\" frictionForce=\"0.01\" "
        "pointSpacing=\"0.005\"/>\n"
+    << "  <!-- what the planner needs (plugins/planning/planning_problem.h): the skin, the target, "
+       "the\n"
+    << "       obstacles by kind, the needle's guide and controller, the wall's free region -->\n"
+    << "  <PlanningProblem name=\"problem\" skin=\"@Skin/surface\" "
+       "target=\"@Liver/Tumour/surface\"";
+  if (!bones.empty()) s << "\n      bones=\"" << bones << "\"";
+  if (!vessels.empty()) s << "\n      vessels=\"" << vessels << "\"";
+  if (!organs.empty()) s << "\n      organs=\"" << organs << "\"";
+  s << "\n      guide=\"@Needle/guide\" controller=\"@Needle/controller\" "
+       "wallRegion=\"@AbdominalWall/nearEntry\"/>\n"
     << "</Node>\n";
   return s.str();
 }

@@ -12,6 +12,7 @@
 #include <Eigen/Dense>
 #include <nlohmann/json.hpp>
 
+#include "components/controller/needle_guide_model.h"
 #include "components/controller/obstacle_geometry.h"
 #include "tools/mesh/mesh_report.h"
 #include "tools/mesh/surface_file.h"
@@ -195,6 +196,34 @@ mesh::TetMesh meshVolume(const std::string& name, const mesh::SurfaceMesh& surfa
   return std::move(generated.mesh);
 }
 
+/// Throws when the guide's joints cannot put the needle on `entry` along `direction` (a value
+/// outside a joint's <limit>): the guide assumes the scene's z out of the skin and the entry
+/// point near the origin, which a user's frame may not be.
+void checkGuideReach(const fs::path& urdf, const mesh::Point& entry, const mesh::Point& direction) {
+  components::NeedleGuideModel model;
+  std::string problem;
+  if (components::readNeedleGuideModel(urdf.string(), "needle", model, problem) !=
+      components::GuideReadStatus::kOk)
+    throw SceneBuildError(problem);
+  for (const GuideSetting& g : guideSettings(entry, direction)) {
+    const components::GuideJoint* j = model.joint(g.joint);
+    if (!j) throw SceneBuildError(urdf.string() + ": no joint '" + g.joint + "'");
+    if (j->lower <= g.value && g.value <= j->upper) continue;
+    throw SceneBuildError(
+        "the needle guide cannot reach the default approach (entry " + millimetres(entry[0]) +
+        ", " + millimetres(entry[1]) + ", " + millimetres(entry[2]) + "; direction " +
+        components::guideNumberText(direction[0]) + ", " +
+        components::guideNumberText(direction[1]) + ", " +
+        components::guideNumberText(direction[2]) + "): joint '" + g.joint +
+        "' = " + components::guideNumberText(g.value) + " " + j->unit() +
+        " is outside its limits [" + components::guideNumberText(j->lower) + ", " +
+        components::guideNumberText(j->upper) + "] " + j->unit() + " (" + model.where(j->line) +
+        "). The guide takes the scene's z out of the skin (the needle along -z at zero tilt) "
+        "and the entry point within its entry_x, entry_y and entry_z limits: give the surfaces "
+        "in such a frame");
+  }
+}
+
 /// Where the vessels reach the liver's capsule (enter the liver, or run along it as the vena cava
 /// does): their points within `entry_distance` of its surface, inside or outside, gathered into
 /// balls of `fixed_radius`. Points deep inside (the branches within the organ) do not hold it.
@@ -226,10 +255,10 @@ void buildScene(const SceneBuildOptions& o, std::ostream& log) {
     throw SceneBuildError(o.liver + ": the liver is " + millimetres(liver_extent) +
                           " across with --units giving " + std::to_string(unit) +
                           " m per unit; a liver is 10 to 30 cm: are the files in another unit?");
-  std::vector<Input> vessels, obstacles;
+  std::vector<Input> vessels, bones, organs;
   for (const std::string& f : o.vessels) vessels.push_back(readInput(f, "vessel", unit, log));
-  for (const std::string& f : o.bones) obstacles.push_back(readInput(f, "bone", unit, log));
-  for (const std::string& f : o.organs) obstacles.push_back(readInput(f, "organ", unit, log));
+  for (const std::string& f : o.bones) bones.push_back(readInput(f, "bone", unit, log));
+  for (const std::string& f : o.organs) organs.push_back(readInput(f, "organ", unit, log));
 
   Input tumour;
   if (!o.tumour.empty()) {
@@ -267,6 +296,10 @@ void buildScene(const SceneBuildOptions& o, std::ostream& log) {
   std::error_code ec;
   fs::create_directories(out, ec);
   if (ec) throw SceneBuildError("--out: cannot create \"" + o.out + "\": " + ec.message());
+  // The needle guide, next to the scene (which must not depend on the repository), read back to
+  // check that it reaches the default approach before anything is meshed.
+  writeText(out / kNeedleGuideFile, std::string(needleGuideUrdf()));
+  checkGuideReach(out / kNeedleGuideFile, point(entry), point(direction));
 
   log << "meshing:\n";
   json meshes;
@@ -342,9 +375,11 @@ void buildScene(const SceneBuildOptions& o, std::ostream& log) {
   s.wall_mesh = "abdominal_wall.msh";
   s.liver_mesh = "liver.msh";
   s.tumour_mesh = "tumour.msh";
+  s.skin_mesh = "skin.msh";
+  s.guide_file = kNeedleGuideFile;
   s.fixed_balls = balls;
   s.fixed_comment = "where the vessels reach the liver's surface (enter it or run along it)";
-  std::set<std::string> taken = {"AbdominalWall", "Liver", "Tumour", "Needle"};
+  std::set<std::string> taken = {"AbdominalWall", "Liver", "Tumour", "Skin", "Needle"};
   json inputs = json::array();
   auto record = [&](const Input& in, const std::string& written) {
     inputs.push_back({{"file", in.file},
@@ -363,13 +398,15 @@ void buildScene(const SceneBuildOptions& o, std::ostream& log) {
     s.mapped.push_back({name, file});
     record(v, file);
   }
-  for (const Input& b : obstacles) {
-    const std::string name = nodeName(b.file, b.role == "bone" ? "Bone" : "Organ", taken);
-    const std::string file = b.role + "_" + fileStem(name) + ".msh";
-    writeSurface(out / file, b.surface);
-    s.obstacles.push_back({name, file});
-    record(b, file);
-  }
+  for (const auto& [list, inputs_of_kind] :
+       {std::pair{&s.bones, &bones}, std::pair{&s.organs, &organs}})
+    for (const Input& b : *inputs_of_kind) {
+      const std::string name = nodeName(b.file, b.role == "bone" ? "Bone" : "Organ", taken);
+      const std::string file = b.role + "_" + fileStem(name) + ".msh";
+      writeSurface(out / file, b.surface);
+      list->push_back({name, file});
+      record(b, file);
+    }
   if (!o.tumour.empty()) record(tumour, "tumour.msh");
   s.entry = point(entry);
   s.direction = point(direction);
@@ -382,7 +419,10 @@ void buildScene(const SceneBuildOptions& o, std::ostream& log) {
       millimetres(o.wall_thickness) + " thick under the skin within " + millimetres(o.wall_radius) +
       " of the entry, fixed farther than 10 cm from it; the liver is fixed where the vessels reach "
       "its surface; the tumour and the vessels follow the liver; bones and other organs are "
-      "obstacles.";
+      "obstacles. The needle is placed by the URDF guide " +
+      std::string(kNeedleGuideFile) +
+      " (a copy of scenes/needle/needle_guide.urdf); the PlanningProblem at the end says what "
+      "the planner needs.";
   writeText(out / "scene.scn", insertionSceneXml(s));
 
   const json report = {{"units", {{"metres_per_unit", unit}, {"written", "m"}}},

@@ -36,15 +36,19 @@ struct SceneBuildOptions {
                                  // mark where it enters the liver or runs along it
 };
 
-/// Bad input (a file's defect, a tumour outside the liver, no vessel reaching the liver, ...):
+/// Bad input (a file's defect, a tumour outside the liver, no vessel reaching the liver, an
+/// approach the needle guide's joints cannot reach, ...):
 /// the message names the file or option and the problem.
 struct SceneBuildError : std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
 /// Builds and writes, under options.out:
-///   scene.scn               the insertion scene (needle on the skin over the tumour)
-///   abdominal_wall.msh      the wall's tetrahedra; skin.msh the skin it was cut from
+///   scene.scn               the insertion scene (needle on the skin over the tumour), with its
+///                           PlanningProblem (skin, tumour, bones, vessels, organs, guide, ...)
+///   needle_guide.urdf       the needle guide the scene names (scenes/needle/needle_guide.urdf)
+///   abdominal_wall.msh      the wall's tetrahedra; skin.msh the skin it was cut from (the
+///                           scene's Skin)
 ///   liver.msh, liver_surface.msh, tumour.msh
 ///   vessel_NAME.msh, bone_NAME.msh, organ_NAME.msh   the cleaned surfaces (NAME: file stem)
 ///   build.json              inputs, repairs, mesh sizes and quality, fixed regions, entry
