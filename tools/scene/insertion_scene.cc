@@ -88,9 +88,14 @@ std::array<GuideSetting, 5> guideSettings(const Point& entry, const Point& d) {
 std::string insertionSceneXml(const InsertionScene& scene) {
   check(scene);
   std::string joint_names, joint_values;
-  for (const GuideSetting& g : guideSettings(scene.entry, scene.direction)) {
-    joint_names += (joint_names.empty() ? "" : " ") + std::string(g.joint);
-    joint_values += (joint_values.empty() ? "" : " ") + sceneNumber(g.value);
+  const auto settings = guideSettings(scene.entry, scene.direction);
+  for (std::size_t i = 0; i < settings.size(); ++i) {
+    // The angles with 12 digits: 9 leave up to 5e-9 rad on an azimuth near pi (the axis that
+    // far from the direction); the entry point with the scene's 9, as every other length.
+    char angle[32];
+    std::snprintf(angle, sizeof angle, "%.12g", settings[i].value);
+    joint_names += (i ? " " : "") + std::string(settings[i].joint);
+    joint_values += (i ? " " : "") + (i < 3 ? sceneNumber(settings[i].value) : angle);
   }
   // Links to the surfaces' states: from the Needle node (the controller) and from the root (the
   // planning problem).
