@@ -1,6 +1,7 @@
 // `haystack phantom` at reduced element counts (one patient, fast): the files it writes (the
-// datasets' pictures too), that the same seed gives the same bytes, the meshes' checks, that a
-// dataset's scene loads and steps, and clear errors for bad arguments.
+// datasets' pictures and the needle guide's URDF too), that the same seed gives the same bytes,
+// the meshes' checks, that a dataset's scene loads with its planning problem and its needle on
+// the approach and steps, and clear errors for bad arguments.
 
 #include <gtest/gtest.h>
 
@@ -13,6 +14,7 @@
 #include "components/controller/needle_insertion_controller.h"
 #include "framework/scene_loader.h"
 #include "tests/mesh/mesh_checks.h"
+#include "tests/scene/insertion_scene_checks.h"
 #include "tests/test_support.h"
 
 namespace haystack {
@@ -43,7 +45,7 @@ TEST_F(PhantomCommandTest, SameSeedGivesTheSameFilesAndTheMeshesAreGood) {
   EXPECT_NE(first.output.find("radius ratio min"), std::string::npos) << first.output;
   const auto second = phantom(small(dir_ + "/b"));
   ASSERT_EQ(second.exit_code, 0) << second.output;
-  std::vector<std::string> files;
+  std::vector<std::string> files = {"needle_guide.urdf"};
   for (const auto& f : kPatientFiles) files.push_back("patient1/" + f);
   for (int k = 1; k <= 3; ++k)
     for (const std::string& f : std::vector<std::string>{"/tumour.msh", "/dataset.json",
@@ -55,6 +57,8 @@ TEST_F(PhantomCommandTest, SameSeedGivesTheSameFilesAndTheMeshesAreGood) {
     EXPECT_EQ(testing::readFile(dir_ + "/a/" + f), testing::readFile(dir_ + "/b/" + f)) << f;
   }
   EXPECT_FALSE(fs::exists(dir_ + "/a/DS4"));
+  // The scenes' guide (../needle_guide.urdf) is the shipped URDF, byte for byte.
+  EXPECT_EQ(testing::readFile(dir_ + "/a/needle_guide.urdf"), testing::needleGuideSource());
 
   const std::string p = dir_ + "/a/patient1/";
   auto wall = loadText(testing::volumeScene("abdominal_wall.msh"), p + "scene.scn");
@@ -86,8 +90,21 @@ TEST_F(PhantomCommandTest, DatasetSceneLoadsAndSteps) {
   const auto result = phantom(small(dir_));
   ASSERT_EQ(result.exit_code, 0) << result.output;
   for (int k = 1; k <= 3; ++k) {
-    auto scene = loadScene(dir_ + "/DS" + std::to_string(k) + "/DS" + std::to_string(k) + ".scn",
-                           testing::testFactory());
+    SCOPED_TRACE("DS" + std::to_string(k));
+    const std::string ds = dir_ + "/DS" + std::to_string(k) + "/";
+    auto scene = loadScene(ds + "DS" + std::to_string(k) + ".scn", testing::testFactory());
+    testing::expectPlanningProblem(
+        *scene, {"/Ribs/surface"},
+        {"/Liver/PortalVein/surface", "/Liver/HepaticVeins/surface", "/Liver/VenaCava/surface"},
+        {});
+    const auto j = nlohmann::json::parse(testing::readFile(ds + "dataset.json"));
+    const auto& needle = j["needle"];
+    testing::expectNeedleOnApproach(
+        *scene,
+        {needle["entry"][0].get<double>(), needle["entry"][1].get<double>(),
+         needle["entry"][2].get<double>()},
+        {needle["direction"][0].get<double>(), needle["direction"][1].get<double>(),
+         needle["direction"][2].get<double>()});
     auto& controller = *scene->root().get<components::NeedleInsertionController>(Search::kDown);
     for (int step = 0; step < 3; ++step) scene->step();
     EXPECT_NEAR(controller.depth(), 3 * 0.01 * 0.04, 1e-9);

@@ -1,6 +1,7 @@
 // The datasets shipped under scenes/datasets/ (`haystack phantom --seed 1`, see its README.md):
 // Table 1's tumours and situations as dataset.json records them, the mesh sizes and quality of
-// every patient, and DS1's scene loading and stepping.
+// every patient, the scenes' planning problems and needles (placed by the shared copy of the
+// URDF guide where the hand-written frames were), and DS1's scene loading and stepping.
 
 #include <gtest/gtest.h>
 
@@ -10,6 +11,7 @@
 #include "components/controller/needle_insertion_controller.h"
 #include "framework/scene_loader.h"
 #include "tests/mesh/mesh_checks.h"
+#include "tests/scene/insertion_scene_checks.h"
 #include "tests/test_support.h"
 #include "tools/phantom/anatomy.h"
 
@@ -62,12 +64,50 @@ TEST_F(ShippedDatasetsTest, PatientMeshesHaveThePapersSizesAndQuality) {
   }
 }
 
-TEST_F(ShippedDatasetsTest, DS1SceneLoadsAndSteps) {
+Vec3 jvec(const nlohmann::json& j) {
+  return {j[0].get<double>(), j[1].get<double>(), j[2].get<double>()};
+}
+
+TEST_F(ShippedDatasetsTest, TheGuideSharedByTheScenesIsTheShippedUrdf) {
+  EXPECT_EQ(testing::readFile(kDatasets + "/needle_guide.urdf"), testing::needleGuideSource());
+  for (int k = 1; k <= 12; ++k) {
+    const std::string scn = testing::readFile(kDatasets + "/DS" + std::to_string(k) + "/DS" +
+                                              std::to_string(k) + ".scn");
+    EXPECT_NE(scn.find("filename=\"../needle_guide.urdf\""), std::string::npos) << k;
+  }
+}
+
+TEST_F(ShippedDatasetsTest, ScenesDescribeTheirPlanningProblemAndPlaceTheNeedleOnTheApproach) {
+  for (int k = 1; k <= 12; ++k) {
+    SCOPED_TRACE("DS" + std::to_string(k));
+    const std::string dir = kDatasets + "/DS" + std::to_string(k) + "/";
+    auto scene = loadScene(dir + "DS" + std::to_string(k) + ".scn", testing::testFactory());
+    testing::expectPlanningProblem(
+        *scene, {"/Ribs/surface"},
+        {"/Liver/PortalVein/surface", "/Liver/HepaticVeins/surface", "/Liver/VenaCava/surface"},
+        {});
+    const auto j = nlohmann::json::parse(testing::readFile(dir + "dataset.json"));
+    testing::expectNeedleOnApproach(*scene, jvec(j["needle"]["entry"]),
+                                    jvec(j["needle"]["direction"]));
+    // The skin is the patient's (skin.msh: the wall's outer surface, every triangle on it).
+    const std::string patient = kDatasets + "/patient" + std::to_string((k - 1) / 3 + 1) + "/";
+    auto skin = loadText(testing::surfaceScene("skin.msh"), patient + "scene.scn");
+    const auto& problem = *scene->root().get<planning::PlanningProblem>();
+    EXPECT_EQ(problem.geometry().skin.triangles, testing::topologyOf(*skin).triangles());
+  }
+}
+
+TEST_F(ShippedDatasetsTest, DS1SceneLoadsAndStepsAlongTheNeedlesAxis) {
   auto scene = loadScene(kDatasets + "/DS1/DS1.scn", testing::testFactory());
   auto& controller = *scene->root().get<components::NeedleInsertionController>(Search::kDown);
+  auto& frames = scene->component<MechanicalState<Rigid3Types>>("/Needle/frames");
+  const Vec3 start = frames.x()[0].center;
+  const Vec3 axis = (frames.x()[1].center - start).normalized();
   for (int step = 0; step < 3; ++step) scene->step();
   EXPECT_NEAR(controller.depth(), 3 * 0.01 * 0.04, 1e-9);
   EXPECT_EQ(controller.status(), components::InsertionStatus::kInserting);
+  // The controller took its start and axis from the frames the guide placed.
+  EXPECT_LT((frames.x()[0].center - (start + controller.depth() * axis)).norm(), 1e-12);
 }
 
 }  // namespace

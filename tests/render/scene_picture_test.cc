@@ -72,5 +72,24 @@ TEST_F(SceneGeometryTest, TakesEachObjectsGeometry) {
   EXPECT_GT(geometry.polylines[1].dash, 0);
 }
 
+TEST_F(SceneGeometryTest, WithoutADirectionThePathFollowsTheNeedlesAxis) {
+  // The controller then pushes along the frames' axis (as in the scenes the guide places).
+  auto scene = loadText(R"(
+    <Node name="root" gravity="0 0 0">
+      <Node name="Needle">
+        <MechanicalObject name="frames" template="Rigid3d"
+                          position="0 0 2 0 0 0 1  0 0.5 1.5 0 0 0 1  0 1 1 0 0 0 1"/>
+        <MeshTopology lines="0 1 1 2"/>
+        <NeedleInsertionController needle="@frames" maxDepth="0.5"/>
+      </Node>
+    </Node>)");
+  const RenderScene geometry = sceneGeometry(scene->root());
+  ASSERT_EQ(geometry.polylines.size(), 2u);
+  EXPECT_EQ(geometry.polylines[1].label, "Needle path");
+  ASSERT_EQ(geometry.polylines[1].points.size(), 2u);
+  const Vec3 end = Vec3(0, 1, 1) + 0.5 * Vec3(0, 1, -1).normalized();
+  EXPECT_TRUE(geometry.polylines[1].points[1].isApprox(end)) << geometry.polylines[1].points[1];
+}
+
 }  // namespace
 }  // namespace haystack::tools::render

@@ -1,7 +1,8 @@
 // `haystack scene build`: the round trip of issue 5 (a phantom patient's surfaces exported in
 // millimetres as STL, OBJ, PLY and VTK, rebuilt: the same volumes within 2%, a scene that loads
-// and inserts), defects repaired and reported or rejected with the file named, and bad
-// arguments.
+// and inserts, with its planning problem and the needle guide's URDF next to it, that runs moved
+// elsewhere), defects repaired and reported or rejected with the file named, an approach the
+// guide cannot reach, and bad arguments.
 
 #include <gtest/gtest.h>
 
@@ -15,6 +16,7 @@
 #include "tests/mesh/mesh_checks.h"
 #include "tests/mesh/surface_builders.h"
 #include "tests/mesh/surface_fixtures.h"
+#include "tests/scene/insertion_scene_checks.h"
 #include "tests/test_support.h"
 #include "tools/mesh/surface_file.h"
 #include "tools/mesh/surface_mesh.h"
@@ -58,6 +60,8 @@ double volumeOf(const json& meshes, const std::string& name) {
   return meshes[name]["volume_m3"].get<double>();
 }
 
+Vec3 jvec(const json& j) { return {j[0].get<double>(), j[1].get<double>(), j[2].get<double>()}; }
+
 TEST_F(SceneBuildTest, RoundTripOfAPhantomPatientKeepsTheVolumes) {
   const json patient = json::parse(testing::readFile(kPatient + "patient.json"));
   const double thickness_mm = patient["wall"]["thickness"].get<double>() * 1e3;
@@ -87,12 +91,36 @@ TEST_F(SceneBuildTest, RoundTripOfAPhantomPatientKeepsTheVolumes) {
                 0.003);
   EXPECT_GT(built["fixed_regions"].size(), 0u);
 
-  // The scene loads, and the needle goes in.
+  // The scene loads with what the planner needs, the needle on the approach, and goes in.
   auto scene = loadScene(out + "/scene.scn", testing::testFactory());
+  testing::expectPlanningProblem(
+      *scene, {"/Ribs/surface"},
+      {"/Liver/PortalVein/surface", "/Liver/HepaticVeins/surface", "/Liver/VenaCava/surface"}, {});
+  testing::expectNeedleOnApproach(*scene, jvec(built["needle"]["entry"]),
+                                  jvec(built["needle"]["direction"]));
+  // The skin is the patch the wall was made from (skin.msh).
+  auto skin = loadText(testing::surfaceScene("skin.msh"), out + "/scene.scn");
+  EXPECT_EQ(scene->root().get<planning::PlanningProblem>()->geometry().skin.triangles,
+            testing::topologyOf(*skin).triangles());
   auto& controller = *scene->root().get<components::NeedleInsertionController>(Search::kDown);
   for (int step = 0; step < 3; ++step) scene->step();
   EXPECT_NEAR(controller.depth(), 3 * 0.01 * 0.04, 1e-9);
   EXPECT_EQ(controller.status(), components::InsertionStatus::kInserting);
+
+  // The guide is next to the scene, the shipped URDF byte for byte; the scene names nothing
+  // outside its folder, so moved elsewhere it runs from any working directory.
+  EXPECT_EQ(testing::readFile(out + "/needle_guide.urdf"), testing::needleGuideSource());
+  const std::string text = testing::readFile(out + "/scene.scn");
+  EXPECT_NE(text.find("filename=\"needle_guide.urdf\""), std::string::npos);
+  EXPECT_EQ(text.find(HAYSTACK_SCENES_DIR), std::string::npos);
+  EXPECT_EQ(text.find("filename=\"/"), std::string::npos);
+  EXPECT_EQ(text.find("filename=\".."), std::string::npos);
+  const std::string moved = testing::scratchDir("scene_build_moved") + "/patient";
+  const std::string cwd = testing::scratchDir("scene_build_cwd");
+  fs::copy(out, moved, fs::copy_options::recursive);
+  const auto run = runCommand("cd " + cwd + " && " + testing::haystackBinary() + " run " + moved +
+                              "/scene.scn --steps 2 -q");
+  EXPECT_EQ(run.exit_code, 0) << run.output;
 }
 
 /// A CT-like skin around patient 1: an elliptic cylinder along y (the body's long axis), 40 x 30
@@ -113,11 +141,16 @@ TEST_F(SceneBuildTest, CopesWithACtLikeSkinOpenAtTheCutPlanesWithHolesAndDuplica
   skin.triangles.erase(skin.triangles.begin() + back + 2000, skin.triangles.begin() + back + 2002);
   const std::string skin_file = dir_ + "/ct_skin.stl";  // STL: every triangle's own vertices
   mesh::writeSurfaceFile(skin_file, skin, 1e-3);
+  // Another organ: a 2 cm ball behind the liver's left end, away from the needle.
+  mesh::SurfaceMesh stomach = mesh::icosphere(2);
+  for (mesh::Point& p : stomach.points) p = {0.12 + 0.02 * p[0], 0.02 * p[1], -0.12 + 0.02 * p[2]};
+  const std::string stomach_file = dir_ + "/stomach.obj";
+  mesh::writeSurfaceFile(stomach_file, stomach, 1e-3);
   const auto r = build(
       "--skin " + skin_file + " --liver " + exported(kPatient + "liver_surface.msh", "liver.obj") +
       " --vessels " + exported(kPatient + "portal_vein.msh", "portal_vein.ply") + "," +
-      exported(kPatient + "vena_cava.msh", "vena_cava.vtk") + " --tumor " +
-      exported(kDatasets + "/DS1/tumour.msh", "tumour.vtk") +
+      exported(kPatient + "vena_cava.msh", "vena_cava.vtk") + " --organs " + stomach_file +
+      " --tumor " + exported(kDatasets + "/DS1/tumour.msh", "tumour.vtk") +
       " --wall-elements 6000 --liver-elements 4000 --units mm --out " + dir_ + "/ct");
   ASSERT_EQ(r.exit_code, 0) << r.output;
   EXPECT_NE(r.output.find("filled 2 holes"), std::string::npos) << r.output;
@@ -130,7 +163,35 @@ TEST_F(SceneBuildTest, CopesWithACtLikeSkinOpenAtTheCutPlanesWithHolesAndDuplica
   EXPECT_LT(wall, 1.2 * 3.1416 * 0.15 * 0.15 * 0.025);
   EXPECT_GT(wall, 0.5 * 3.1416 * 0.15 * 0.15 * 0.025);
   auto scene = loadScene(dir_ + "/ct/scene.scn", testing::testFactory());
+  // No bones; the organ is the planner's organ and the controller's obstacle.
+  testing::expectPlanningProblem(
+      *scene, {}, {"/Liver/PortalVein/surface", "/Liver/VenaCava/surface"}, {"/Stomach/surface"});
+  testing::expectNeedleOnApproach(*scene, jvec(built["needle"]["entry"]),
+                                  jvec(built["needle"]["direction"]));
   for (int step = 0; step < 2; ++step) scene->step();
+}
+
+TEST_F(SceneBuildTest, AnApproachTheNeedleGuideCannotReachIsRejectedBeforeMeshing) {
+  // Patient 1 moved 30 cm along x: the entry point is beyond the guide's entry_x (±0.25 m).
+  auto shifted = [&](const std::string& msh, const std::string& file) {
+    mesh::SurfaceMesh s = mesh::readSurfaceFile(msh, 1.0);
+    for (mesh::Point& p : s.points) p[0] += 0.3;
+    mesh::writeSurfaceFile(dir_ + "/" + file, s, 1e-3);
+    return dir_ + "/" + file;
+  };
+  const json ds1 = json::parse(testing::readFile(kDatasets + "/DS1/dataset.json"));
+  const Vec3 centre = jvec(ds1["tumour"]["centre"]) * 1e3 + Vec3(300, 0, 0);
+  const auto r = build("--skin " + shifted(kPatient + "skin.msh", "skin.stl") + " --liver " +
+                       shifted(kPatient + "liver_surface.msh", "liver.obj") + " --tumor-center " +
+                       std::to_string(centre.x()) + "," + std::to_string(centre.y()) + "," +
+                       std::to_string(centre.z()) + " --tumor-radii 4,4,4 --out " + dir_ + "/far");
+  EXPECT_EQ(r.exit_code, 1) << r.output;
+  EXPECT_NE(r.output.find("the needle guide cannot reach the default approach"), std::string::npos)
+      << r.output;
+  EXPECT_NE(r.output.find("joint 'entry_x' = 0.25"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("needle_guide.urdf:"), std::string::npos) << r.output;
+  EXPECT_EQ(r.output.find("meshing"), std::string::npos) << r.output;
+  EXPECT_FALSE(fs::exists(dir_ + "/far/scene.scn"));
 }
 
 TEST_F(SceneBuildTest, ATumourOutsideTheLiverIsRejected) {
