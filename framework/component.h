@@ -16,10 +16,31 @@ class Node;
 /// links, attached to a node.
 ///
 /// Lifecycle: created by the factory, fields set from the scene, links resolved, then init()
-/// (in scene order, so a loader is ready before those that read it), steps, reset() back to the
-/// state right after init(), and reinit() after a field was edited from code.
-/// Parameters are not to be changed outside reinit(); mutable simulation state lives in members
-/// that reset() restores.
+/// (in scene order, so a loader is ready before those that read it), steps, and reinit() after a
+/// field was edited from code. At the end of init() and reinit() the scene saves every
+/// component's state (saveState); Scene::reset() restores that snapshot (restoreState): there is
+/// no per-component reset.
+///
+/// What a component holds is one of three kinds (as MuJoCo's mjModel/mjData, Drake's Context):
+/// - parameters: the Data fields and what init() derives from them and from the meshes (rest
+///   shapes, rest stiffness, masses, bindings). Constant between init()/reinit() calls; never
+///   saved.
+/// - state: whatever step() changes and a later step reads, or that a caller observes after a
+///   step (positions and every deriv vector, element rotations, constraint points and warm
+///   starts, counters, numeric factorisations in use, the controller's depth and status, what
+///   an exporter has written). saveState() copies all of it and restoreState() brings it back
+///   exactly: stepping on from a restored state gives the same bits as stepping on from where
+///   it was saved, in this instance or in another instance of the same scene description.
+///   Immutable objects (a numeric factor never modified once made) may be shared with the
+///   archive instead of copied; the component then copies before it changes one (see
+///   SparseLDLSolver).
+/// - caches: derived from parameters and state, kept or rebuilt at will, never changing a
+///   result: a solver's symbolic analysis for a sparsity pattern, a grid over an obstacle's
+///   triangles, the assembly pattern of a matrix, scratch vectors, a step's intermediate
+///   results that the next step rebuilds before reading them (the animation loop's last rows,
+///   W and λ, which read as before the first step after a restore). Not saved; restoreState()
+///   keeps them (or drops those that would no longer be valid), so a restore is cheap and the
+///   symbolic analysis survives reset().
 class Component : public DataOwner {
  public:
   Component();
@@ -49,13 +70,13 @@ class Component : public DataOwner {
   virtual void bwdInit() {}
   /// Applies an edit of its fields made from code. By default, init() again.
   virtual void reinit() { init(); }
-  /// Returns the mutable state to what it was right after init().
-  virtual void reset() {}
-  /// Copies the mutable state (what stepping changes and reset() returns to; not the Data
-  /// parameters) into `out`, so that restoreState() brings it back later, in this object or in
-  /// the same component of another instance of the scene. Stateless components write nothing.
+  /// Copies the state (see above; not the parameters, not the caches) into `out`, so that
+  /// restoreState() brings it back later, in this object or in the same component of another
+  /// instance of the scene. Stateless components write nothing.
   virtual void saveState(StateArchive& /*out*/) const {}
-  /// Takes back a state written by saveState(), reading in the order it was written.
+  /// Takes back a state written by saveState() (of this component or of its counterpart in
+  /// another instance), reading in the order it was written; afterwards the component is as it
+  /// was when the state was saved, as far as any later step or accessor can tell.
   virtual void restoreState(const StateArchive& /*in*/) {}
   /// Called by the animation loop at the start and at the end of each time step.
   virtual void onBeginStep(double /*time*/, double /*dt*/) {}

@@ -223,6 +223,7 @@ void Scene::init() {
   order_ = all;
   dependents_.clear();
   initialized_ = true;
+  initial_ = saveState();
 }
 
 void Scene::step() {
@@ -241,8 +242,8 @@ void Scene::step(int count) {
 }
 
 void Scene::reset() {
-  root_->forEachComponent([](Component& c) { c.reset(); });
-  root_->setTime(0.0);
+  HAYSTACK_ASSERT(initialized_, "Scene::reset() before init()");
+  restoreState(initial_);
 }
 
 Component& Scene::findComponentOrThrow(const std::string& path, const char* wanted) {
@@ -312,6 +313,7 @@ int Scene::reinit(const std::vector<Component*>& edited) {
   for (auto it = order_.rbegin(); it != order_.rend(); ++it) (*it)->bwdInit();
   throwIfErrors(errors_before);
   root_->setTime(0.0);
+  initial_ = saveState();
   return count;
 }
 
@@ -331,8 +333,11 @@ void Scene::restoreState(const SceneState& state) {
   root_->forEachComponent([&](Component& c) {
     HAYSTACK_ASSERT(i < state.paths.size() && state.paths[i] == c.path(),
                     "restoring a state saved from another scene (at " + c.path() + ")");
-    state.components[i].rewind();
-    c.restoreState(state.components[i]);
+    StateArchive reader = state.components[i];  // its own read position, shared values
+    reader.rewind();
+    c.restoreState(reader);
+    HAYSTACK_ASSERT(reader.atEnd(),
+                    "restoreState read less than saveState wrote (" + c.path() + ")");
     ++i;
   });
   HAYSTACK_ASSERT(i == state.paths.size(), "restoring a state saved from another scene");
@@ -354,6 +359,7 @@ void Scene::reinit() {
   for (auto it = all.rbegin(); it != all.rend(); ++it) (*it)->bwdInit();
   throwIfErrors(errors_before);
   root_->setTime(0.0);
+  initial_ = saveState();
 }
 
 }  // namespace haystack

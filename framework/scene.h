@@ -30,7 +30,9 @@ class SimulationError : public std::runtime_error {
 
 /// The mutable state of a whole scene (Scene::saveState()): each component's, in scene order,
 /// and the time. Made by one instance, it can be restored into it or into another instance of the
-/// same scene description.
+/// same scene description, any number of times, and into several scenes on several threads at
+/// once (restoring only reads it). Immutable parts (a numeric factorisation) are shared with the
+/// scene that saved them rather than copied (see Component).
 struct SceneState {
   std::vector<StateArchive> components;  // one per component, scene order
   std::vector<std::string> paths;        // the components' paths, to check the layout
@@ -67,7 +69,8 @@ class Scene {
   void step();
   /// Several steps.
   void step(int count);
-  /// Back to exactly the state right after init(), time included.
+  /// Back to exactly the state right after init() (or the last reinit()), time included:
+  /// restores the snapshot those saved. Caches (symbolic analyses) are kept.
   void reset();
   /// A copy of the mutable state of every component (positions, velocities, constraint points,
   /// factorisations in use, counters) and the time.
@@ -119,6 +122,7 @@ class Scene {
   bool initialized_ = false;
   std::vector<Component*> order_;                    // every component, scene order (after init)
   std::vector<std::vector<Component*>> dependents_;  // by position in order_
+  SceneState initial_;                               // saved by init() and reinit(): reset()
 };
 
 template <class T>

@@ -58,6 +58,14 @@ void FreeMotionAnimationLoop::init() {
     error("no constraint solver in this node (add a GenericConstraintSolver)");
 }
 
+void FreeMotionAnimationLoop::restoreState(const StateArchive& /*in*/) {
+  set_.clear();
+  w_.resize(0, 0);
+  lambda_.resize(0);
+  last_refinements_ = 0;
+  last_parallel_tasks_ = 0;
+}
+
 void FreeMotionAnimationLoop::step(Node& root, double dt) {
   const double t = root.time();
   TimingStats& timing = root.timing();

@@ -36,6 +36,10 @@ class FreeMotionAnimationLoop : public BaseAnimationLoop {
   FreeMotionAnimationLoop();
   void init() override;
   void step(Node& root, double dt) override;
+  /// No state: the last step's rows, W and λ are rebuilt by the next step before they are read
+  /// (the warm starts are the constraints'). A restore clears them, so the accessors below then
+  /// read as before the first step.
+  void restoreState(const StateArchive& in) override;
 
   /// The last step's constraint rows, compliance and forces (for reports and tests).
   const ConstraintSet& lastConstraints() const { return set_; }

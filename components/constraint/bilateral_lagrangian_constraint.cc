@@ -39,7 +39,9 @@ void BilateralLagrangianConstraint::bwdInit() {
   forces_.assign(first_point_->size(), Vec3::Zero());
 }
 
-void BilateralLagrangianConstraint::reset() { forces_.assign(first_point_->size(), Vec3::Zero()); }
+void BilateralLagrangianConstraint::saveState(StateArchive& out) const { out.save(forces_); }
+
+void BilateralLagrangianConstraint::restoreState(const StateArchive& in) { in.restore(forces_); }
 
 void BilateralLagrangianConstraint::buildConstraints(ConstraintSet& set) {
   if (!object1_ || !object2_) return;

@@ -17,8 +17,9 @@ class BilateralLagrangianConstraint : public BaseConstraint {
   BilateralLagrangianConstraint();
   void init() override;
   void bwdInit() override;
-  /// Forgets the last forces (the warm start), so a rerun is bit-identical.
-  void reset() override;
+  /// State: the last forces (the warm start of the next solve).
+  void saveState(StateArchive& out) const override;
+  void restoreState(const StateArchive& in) override;
   void buildConstraints(ConstraintSet& set) override;
   void storeLambda(Index first_row, const Eigen::Ref<const Eigen::VectorXd>& lambda) override;
 

@@ -130,10 +130,10 @@ void NeedleInsertionConstraint::bwdInit() {
   for (int c = 1; c < 3; ++c)
     if (std::abs(rest_axis[c]) < std::abs(rest_axis[least])) least = c;
   lateral_reference_ = Vec3::Unit(least);
-  reset();
+  clearState();
 }
 
-void NeedleInsertionConstraint::reset() {
+void NeedleInsertionConstraint::clearState() {
   punctured_ = false;
   tip_outside_ = false;
   anchored_ = false;
@@ -145,6 +145,34 @@ void NeedleInsertionConstraint::reset() {
   shaft_.clear();
   needle_force_.setZero();
   built_.clear();
+}
+
+void NeedleInsertionConstraint::saveState(StateArchive& out) const {
+  out.save(punctured_);
+  out.save(tip_outside_);
+  out.save(anchored_);
+  out.save(contact_point_);
+  out.save(contact_lambda_);
+  out.save(tip_point_);
+  out.save(entry_);
+  out.save(tip_lambda_);
+  out.save(shaft_);
+  out.save(needle_force_);
+  out.save(built_);
+}
+
+void NeedleInsertionConstraint::restoreState(const StateArchive& in) {
+  in.restore(punctured_);
+  in.restore(tip_outside_);
+  in.restore(anchored_);
+  in.restore(contact_point_);
+  in.restore(contact_lambda_);
+  in.restore(tip_point_);
+  in.restore(entry_);
+  in.restore(tip_lambda_);
+  in.restore(shaft_);
+  in.restore(needle_force_);
+  in.restore(built_);
 }
 
 std::vector<NeedleInsertionConstraint::BuiltRows> NeedleInsertionConstraint::lastRows() const {

@@ -66,7 +66,9 @@ class TopologyContainer;
 ///   far side (of an abdominal wall, say): it loses its rows and no shaft points are created
 ///   until it is back inside; the shaft points keep holding the needle.
 ///
-/// State (cleared by reset()): punctured flag, tip point, exit flag, shaft points, warm starts.
+/// State (saveState): punctured, exit and contact flags, the contact point, tip and entry points,
+/// shaft points with their last forces (warm starts), the last net force and the last build's
+/// rows (read by storeLambda and lastRows()).
 class NeedleInsertionConstraint : public BaseConstraint {
  public:
   /// A material point of the tissue: its tetrahedron and barycentric weights (sum 1).
@@ -86,7 +88,8 @@ class NeedleInsertionConstraint : public BaseConstraint {
   NeedleInsertionConstraint();
   void init() override;
   void bwdInit() override;
-  void reset() override;
+  void saveState(StateArchive& out) const override;
+  void restoreState(const StateArchive& in) override;
   void buildConstraints(ConstraintSet& set) override;
   void storeLambda(Index first_row, const Eigen::Ref<const Eigen::VectorXd>& lambda) override;
 
@@ -161,6 +164,8 @@ class NeedleInsertionConstraint : public BaseConstraint {
   void addPunctureRow(ConstraintSet& set, Index base);
   /// End of step (positions corrected): cut path, shaft points.
   void advance();
+  /// The state at init: not punctured, no points.
+  void clearState();
 
   // Parameters.
   Link<BaseMechanicalState> needle_link_;

@@ -18,6 +18,8 @@ LinearSolverConstraintCorrection::LinearSolverConstraintCorrection()
                      "whose factorisation gives A⁻¹ (default: the ODE solver's)") {}
 
 void LinearSolverConstraintCorrection::init() {
+  clearStep();
+  forced_ = forced_last_step_ = false;
   if (!state_) state_.set(node()->get<BaseMechanicalState>());
   if (!state_) error("no MechanicalObject in this node");
   if (!ode_solver_) ode_solver_.set(node()->get<BaseOdeSolver>(Search::kUp));
@@ -68,9 +70,15 @@ void LinearSolverConstraintCorrection::clearStep() {
   approximate_ = has_columns_ = replaced_ = false;
 }
 
-void LinearSolverConstraintCorrection::reset() {
+void LinearSolverConstraintCorrection::saveState(StateArchive& out) const {
+  out.save(forced_);
+  out.save(forced_last_step_);
+}
+
+void LinearSolverConstraintCorrection::restoreState(const StateArchive& in) {
   clearStep();
-  forced_ = forced_last_step_ = false;
+  in.restore(forced_);
+  in.restore(forced_last_step_);
 }
 
 bool LinearSolverConstraintCorrection::solvePerRow(BaseLinearSolver& solver) {

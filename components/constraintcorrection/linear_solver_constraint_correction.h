@@ -40,7 +40,11 @@ class LinearSolverConstraintCorrection : public BaseConstraintCorrection {
   void applyCorrection(const ConstraintJacobian& h, const Eigen::VectorXd& lambda,
                        Eigen::VectorXd& row_motion) override;
   bool improveCompliance(const ConstraintJacobian& h, Eigen::MatrixXd& w) override;
-  void reset() override;
+  /// State: whether this step's and the last step's rows carried a force (which decides how W
+  /// is built next). The step's rows, W block and columns are rebuilt by the next
+  /// addCompliance() before they are read: dropped on restore.
+  void saveState(StateArchive& out) const override;
+  void restoreState(const StateArchive& in) override;
 
  private:
   BaseLinearSolver* linearSolver() const;

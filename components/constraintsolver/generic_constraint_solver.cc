@@ -65,6 +65,24 @@ bool GenericConstraintSolver::solveConstraints(const Eigen::MatrixXd& w, const C
   return true;
 }
 
+void GenericConstraintSolver::init() {
+  last_ = {};
+  unconverged_steps_ = 0;
+  largest_unconverged_error_ = 0;
+}
+
+void GenericConstraintSolver::saveState(StateArchive& out) const {
+  out.save(last_);
+  out.save(unconverged_steps_);
+  out.save(largest_unconverged_error_);
+}
+
+void GenericConstraintSolver::restoreState(const StateArchive& in) {
+  in.restore(last_);
+  in.restore(unconverged_steps_);
+  in.restore(largest_unconverged_error_);
+}
+
 std::string GenericConstraintSolver::lastSolveSummary() const {
   return "Gauss-Seidel: " + std::to_string(last_.iterations) + " sweeps, error " +
          std::to_string(last_.residual) + " m" + (last_.converged ? "" : " (unconverged)");

@@ -19,16 +19,16 @@ namespace haystack::components {
 class GenericConstraintSolver : public BaseConstraintSolver {
  public:
   GenericConstraintSolver();
-  void reset() override {
-    last_ = {};
-    unconverged_steps_ = 0;
-    largest_unconverged_error_ = 0;
-  }
+  void init() override;
+  /// State: the last result and the unconverged steps' count and largest error (the warning is
+  /// given at the first). The warm start is the constraints' (their forces of the last step).
+  void saveState(StateArchive& out) const override;
+  void restoreState(const StateArchive& in) override;
   bool solveConstraints(const Eigen::MatrixXd& w, const ConstraintSet& set,
                         Eigen::VectorXd& lambda) override;
   std::string lastSolveSummary() const override;
   const GaussSeidelResult& lastResult() const { return last_; }
-  /// Steps since init or reset whose sweeps stopped at maxIterations, unconverged.
+  /// Steps since init (or the restored state's) whose sweeps stopped at maxIterations, unconverged.
   long unconvergedSteps() const { return unconverged_steps_; }
   /// The largest final error of those steps (m; 0 when there were none).
   double largestUnconvergedError() const { return largest_unconverged_error_; }

@@ -57,6 +57,10 @@ NeedleInsertionController::NeedleInsertionController()
                        check::nonNegativeNumber) {}
 
 void NeedleInsertionController::init() {
+  depth_ = 0;
+  entered_ = false;
+  status_ = InsertionStatus::kInserting;
+  hit_.reset();
   if (!findState<Rigid3Types>(*this, needle_)) return;
   const auto& x = needle_->x();
   if (*index_ >= x.size()) {
@@ -80,7 +84,6 @@ void NeedleInsertionController::init() {
   }
   axis_ = axis.normalized();
   start_ = x[*index_].center;
-  reset();
 }
 
 void NeedleInsertionController::bwdInit() {
@@ -118,11 +121,18 @@ void NeedleInsertionController::bwdInit() {
   }
 }
 
-void NeedleInsertionController::reset() {
-  depth_ = 0;
-  entered_ = false;
-  status_ = InsertionStatus::kInserting;
-  hit_.reset();
+void NeedleInsertionController::saveState(StateArchive& out) const {
+  out.save(depth_);
+  out.save(entered_);
+  out.save(status_);
+  out.save(hit_);
+}
+
+void NeedleInsertionController::restoreState(const StateArchive& in) {
+  in.restore(depth_);
+  in.restore(entered_);
+  in.restore(status_);
+  in.restore(hit_);
 }
 
 void NeedleInsertionController::onBeginStep(double /*time*/, double dt) {

@@ -60,7 +60,10 @@ class NeedleInsertionController : public Component {
   NeedleInsertionController();
   void init() override;
   void bwdInit() override;
-  void reset() override;
+  /// State: depth, status, whether the tip entered the target, the obstacle hit. The obstacles'
+  /// grids are a cache (rebuilt when the points they were built from differ).
+  void saveState(StateArchive& out) const override;
+  void restoreState(const StateArchive& in) override;
   void onBeginStep(double time, double dt) override;
   void onEndStep(double time, double dt) override;
 

@@ -204,12 +204,18 @@ void BeamFEMForceField::init() {
     el.k_reduced = s.transpose() * kl * s;
     elements_.push_back(el);
   }
-  reset();
-}
-
-void BeamFEMForceField::reset() {
   tangents_.assign(elements_.size(), Mat12::Zero());
   tangents_dirty_ = true;
+}
+
+void BeamFEMForceField::saveState(StateArchive& out) const {
+  out.save(tangents_);
+  out.save(tangents_dirty_);
+}
+
+void BeamFEMForceField::restoreState(const StateArchive& in) {
+  in.restore(tangents_);
+  in.restore(tangents_dirty_);
 }
 
 Mat12 BeamFEMForceField::localStiffness(Index e) const {

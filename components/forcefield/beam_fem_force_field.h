@@ -87,7 +87,10 @@ class BeamFEMForceField : public BaseForceField {
  public:
   BeamFEMForceField();
   void init() override;
-  void reset() override;
+  /// State: the element tangents (evaluated at the positions of the first product after the
+  /// last addForce(), so not a function of the current positions) and whether they are due.
+  void saveState(StateArchive& out) const override;
+  void restoreState(const StateArchive& in) override;
 
   void addForce() override;
   void addDForce(double kFactor, double bFactor) override;

@@ -140,7 +140,7 @@ void TetrahedronFEMForceField::init() {
     e.mu = lame.mu;
     elements_.push_back(e);
   }
-  reset();
+  rotations_.assign(elements_.size(), Mat3::Identity());
 }
 
 Vec12 TetrahedronFEMForceField::restStiffnessTimes(const Element& e, const Vec12& u) {
@@ -156,7 +156,14 @@ Vec12 TetrahedronFEMForceField::restStiffnessTimes(const Element& e, const Vec12
   return out;
 }
 
-void TetrahedronFEMForceField::reset() { rotations_.assign(elements_.size(), Mat3::Identity()); }
+void TetrahedronFEMForceField::saveState(StateArchive& out) const { out.save(rotations_); }
+
+void TetrahedronFEMForceField::restoreState(const StateArchive& in) {
+  in.restore(rotations_);
+  HAYSTACK_ASSERT(rotations_.size() == elements_.size(),
+                  "restoring the rotations of " + std::to_string(rotations_.size()) +
+                      " elements into " + path() + " (a state of another scene)");
+}
 
 std::array<Vec3, 4> TetrahedronFEMForceField::elementPositions(const Element& e) const {
   const auto& x = mstate_->x();

@@ -69,7 +69,9 @@ class TetrahedronFEMForceField : public BaseForceField, public BaseRotationFinde
  public:
   TetrahedronFEMForceField();
   void init() override;
-  void reset() override;
+  /// State: the element rotations of the last addForce() (the stiffness of the next products).
+  void saveState(StateArchive& out) const override;
+  void restoreState(const StateArchive& in) override;
 
   void addForce() override;
   void addDForce(double kFactor, double bFactor) override;

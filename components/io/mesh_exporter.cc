@@ -23,13 +23,19 @@ void MeshExporter::init() {
   }
   if (!topology_) topology_.set(node()->get<BaseTopology>());
   if (filename_->empty()) error(filename_, "expected a path prefix");
-  reset();
-}
-
-void MeshExporter::reset() {
   steps_ = 0;
   written_ = 0;
   clearWritten();
+}
+
+void MeshExporter::saveState(StateArchive& out) const {
+  out.save(steps_);
+  out.save(written_);
+}
+
+void MeshExporter::restoreState(const StateArchive& in) {
+  in.restore(steps_);
+  in.restore(written_);
 }
 
 void MeshExporter::onBeginStep(double time, double) {

@@ -15,6 +15,12 @@ namespace haystack::components {
 /// What the VTK exporters (VTKExporter, VTUExporter) share: the node's mechanical object, with
 /// the cells of the node's topology, written as file number k every `exportEveryNumberOfSteps`
 /// steps, file 0 being the initial state (`exportAtBegin`), SOFA's attributes.
+///
+/// State: the steps counted and the files written (their numbers). Restoring a state touches no
+/// .vtk/.vtu file: the restored run writes its files under the same numbers as the run that
+/// saved it, so the files it rewrites are what that run wrote; those numbered after where it
+/// stops stay on disk from the longer run (a .pvd lists only the restored run's, see
+/// VTUExporter).
 class MeshExporter : public Component {
  public:
   /// The cells to write, in VTK's terms: point indices, the end of each cell in them, the
@@ -26,7 +32,8 @@ class MeshExporter : public Component {
   };
 
   void init() override;
-  void reset() override;
+  void saveState(StateArchive& out) const override;
+  void restoreState(const StateArchive& in) override;
   void onBeginStep(double time, double dt) override;
   void onEndStep(double time, double dt) override;
   /// Writes the current state as file number `index` at `time` (s); returns the path written,
@@ -36,7 +43,7 @@ class MeshExporter : public Component {
  protected:
   /// filename_help: what the files written are called.
   explicit MeshExporter(const std::string& filename_help);
-  /// Clears what a derived exporter keeps of the files written (reset()).
+  /// Clears what a derived exporter keeps of the files written (init()).
   virtual void clearWritten() {}
   /// The edges, triangles and tetrahedra asked for, for `points` points.
   Cells cells(std::size_t points) const;

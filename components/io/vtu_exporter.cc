@@ -145,6 +145,17 @@ std::string VTUExporter::write(int index, double time) {
   return path;
 }
 
+void VTUExporter::saveState(StateArchive& out) const {
+  MeshExporter::saveState(out);
+  out.save(series_);
+}
+
+void VTUExporter::restoreState(const StateArchive& in) {
+  MeshExporter::restoreState(in);
+  in.restore(series_);
+  if (pvd_written_) writePvd();
+}
+
 bool VTUExporter::writePvd() {
   const std::string path = *filename_ + ".pvd";
   std::ostringstream text;
@@ -165,6 +176,7 @@ bool VTUExporter::writePvd() {
     error(filename_, "cannot write \"" + path + "\"");
     return false;
   }
+  pvd_written_ = true;
   return true;
 }
 

@@ -22,6 +22,10 @@ class VTUExporter : public MeshExporter {
   /// Writes the current state as file number `index` at `time` (s), and rewrites the .pvd;
   /// returns the .vtu path written, "" on failure.
   std::string write(int index, double time) override;
+  /// State: MeshExporter's, and the series. Restoring rewrites the .pvd, if this instance wrote
+  /// one, so that it lists the restored series.
+  void saveState(StateArchive& out) const override;
+  void restoreState(const StateArchive& in) override;
 
  protected:
   void clearWritten() override { series_.clear(); }
@@ -31,6 +35,7 @@ class VTUExporter : public MeshExporter {
 
   Data<bool> binary_;
   std::vector<std::pair<double, std::string>> series_;  // (time in s, .vtu file name)
+  bool pvd_written_ = false;  // by this instance (not state: what is on its disk)
 };
 
 }  // namespace haystack::components

@@ -1,6 +1,7 @@
 #include "components/io/write_state.h"
 
 #include <cmath>
+#include <filesystem>
 #include <sstream>
 
 #include "framework/node.h"
@@ -48,17 +49,42 @@ void WriteState::init() {
   }
   periodic_ = period_.isSet() || !time_.isSet();
   period_used_ = period_.isSet() ? *period_ : node()->dt();
-  reset();
-}
-
-void WriteState::reset() {
   next_time_index_ = 0;
   last_time_ = 0;
   first_written_ = false;
-  // A reset simulation starts the file again, so reruns do not append to the first run.
-  if (out_) {
-    out_->close();
-    out_->open(path_, std::ios::trunc);
+  bytes_ = 0;
+}
+
+void WriteState::saveState(StateArchive& out) const {
+  out.save(next_time_index_);
+  out.save(last_time_);
+  out.save(first_written_);
+  out.save(bytes_);
+}
+
+void WriteState::restoreState(const StateArchive& in) {
+  in.restore(next_time_index_);
+  in.restore(last_time_);
+  in.restore(first_written_);
+  const std::uintmax_t written = bytes_;
+  in.restore(bytes_);
+  if (!out_ || written == bytes_) return;
+  // Back to the file as the restored run left it, so a rerun does not append to the first run.
+  out_->close();
+  std::error_code failed;
+  const std::uintmax_t size = std::filesystem::file_size(path_, failed);
+  if (failed || size < bytes_) {
+    warning("\"" + path_ + "\" holds fewer bytes than the restored run wrote (" +
+            std::to_string(failed ? 0 : size) + " < " + std::to_string(bytes_) +
+            "): writing on from its end");
+    bytes_ = failed ? 0 : size;
+  } else {
+    std::filesystem::resize_file(path_, bytes_, failed);
+  }
+  out_->open(path_, std::ios::app);
+  if (!*out_ || failed) {
+    error(filename_, "cannot reopen \"" + path_ + "\" for writing");
+    out_.reset();
   }
 }
 
@@ -97,8 +123,10 @@ void WriteState::writeNow(double time) {
     for (Eigen::Index i = 0; i < force.size(); ++i) f << (i ? " " : "") << force[i];
     s << "  F= " << f.str() << "\n";
   }
-  *out_ << s.str();
+  const std::string text = s.str();
+  *out_ << text;
   out_->flush();
+  bytes_ += text.size();
 }
 
 }  // namespace haystack::components

@@ -16,11 +16,28 @@ CGLinearSolver::CGLinearSolver()
   addFieldAlias(&threshold_, "smallDenominatorThreshold");
 }
 
-void CGLinearSolver::init() { reset(); }
-
-void CGLinearSolver::reset() {
+void CGLinearSolver::init() {
   solve_count_ = 0;
   last_x_.resize(0);
+  last_iterations_ = 0;
+  last_ratio_ = 0;
+  last_stop_ = "";
+}
+
+void CGLinearSolver::saveState(StateArchive& out) const {
+  out.save(last_x_);
+  out.save(solve_count_);
+  out.save(last_iterations_);
+  out.save(last_ratio_);
+  out.save(last_stop_);
+}
+
+void CGLinearSolver::restoreState(const StateArchive& in) {
+  in.restore(last_x_);
+  in.restore(solve_count_);
+  in.restore(last_iterations_);
+  in.restore(last_ratio_);
+  in.restore(last_stop_);
 }
 
 bool CGLinearSolver::solve(const Eigen::VectorXd& b, Eigen::VectorXd& x) {

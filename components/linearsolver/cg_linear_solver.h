@@ -16,7 +16,10 @@ class CGLinearSolver : public BaseLinearSolver {
  public:
   CGLinearSolver();
   void init() override;
-  void reset() override;
+  /// State: the last solution (warm start), the number of solves (the first is special), the
+  /// last solve's figures. The operator is the caller's, given again before every solve.
+  void saveState(StateArchive& out) const override;
+  void restoreState(const StateArchive& in) override;
   void setSystem(const LinearSystem& system) override { system_ = &system; }
   bool solve(const Eigen::VectorXd& b, Eigen::VectorXd& x) override;
   std::string lastSolveSummary() const override;

@@ -46,10 +46,6 @@ void PCGLinearSolver::init() {
   }
   if (preconditioner_.get() == this)
     error("attribute 'preconditioner': a solver cannot precondition itself");
-  reset();
-}
-
-void PCGLinearSolver::reset() {
   previous_.resize(0);
   systems_seen_ = 0;
   since_refresh_ = 0;
@@ -57,6 +53,26 @@ void PCGLinearSolver::reset() {
   refreshes_ = 0;
   last_iterations_ = 0;
   last_ratio_ = 0;
+}
+
+void PCGLinearSolver::saveState(StateArchive& out) const {
+  out.save(previous_);
+  out.save(systems_seen_);
+  out.save(since_refresh_);
+  out.save(refresh_next_);
+  out.save(refreshes_);
+  out.save(last_iterations_);
+  out.save(last_ratio_);
+}
+
+void PCGLinearSolver::restoreState(const StateArchive& in) {
+  in.restore(previous_);
+  in.restore(systems_seen_);
+  in.restore(since_refresh_);
+  in.restore(refresh_next_);
+  in.restore(refreshes_);
+  in.restore(last_iterations_);
+  in.restore(last_ratio_);
 }
 
 void PCGLinearSolver::setSystem(const LinearSystem& system) {

@@ -22,7 +22,10 @@ class PCGLinearSolver : public BaseLinearSolver {
  public:
   PCGLinearSolver();
   void init() override;
-  void reset() override;
+  /// State: the last solution (warm start), the refresh counters and flag, the last solve's
+  /// figures. The preconditioner's factorisation is the preconditioner's state.
+  void saveState(StateArchive& out) const override;
+  void restoreState(const StateArchive& in) override;
   void setSystem(const LinearSystem& system) override;
   bool solve(const Eigen::VectorXd& b, Eigen::VectorXd& x) override;
   std::string lastSolveSummary() const override;

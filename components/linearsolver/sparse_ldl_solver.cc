@@ -31,34 +31,76 @@ void useOneBlasThreadPerCall() {
 
 struct SparseLDLSolver::Cholmod {
   cholmod_common common;
-  cholmod_factor* factor = nullptr;
   Cholmod() {
     useOneBlasThreadPerCall();
     cholmod_start(&common);
     common.print = 0;  // errors are reported through the component, not printed by CHOLMOD
     common.error_handler = nullptr;
   }
-  ~Cholmod() {
-    if (factor) cholmod_free_factor(&factor, &common);
-    cholmod_finish(&common);
+  ~Cholmod() { cholmod_finish(&common); }
+};
+
+/// A CHOLMOD factor (symbolic or numeric) owned on its own: it may be shared by saved states and
+/// by other instances, and outlive the solver that made it, so it is freed with a workspace of
+/// its own (CHOLMOD's default allocator is the process's malloc).
+struct SparseLDLSolver::Factor {
+  cholmod_factor* l = nullptr;
+  explicit Factor(cholmod_factor* factor) : l(factor) {}
+  Factor(const Factor&) = delete;
+  Factor& operator=(const Factor&) = delete;
+  ~Factor() {
+    if (!l) return;
+    cholmod_common c;
+    cholmod_start(&c);
+    cholmod_free_factor(&l, &c);
+    cholmod_finish(&c);
   }
-  void freeFactor() {
-    if (factor) cholmod_free_factor(&factor, &common);
-    factor = nullptr;
+};
+
+/// A symbolic analysis and what it was made for; immutable once made.
+struct SparseLDLSolver::Analysis {
+  std::unique_ptr<Factor> symbolic;  // never factorised: numeric factors start as its copies
+  std::vector<int> outer, inner;     // the pattern analysed
+  bool ldlt = false;                 // simplicial LDLᵀ (else CHOLMOD's choice, LLᵀ)
+  double lnz = 0, flops = 0;         // non-zeros of L, flops of a factorisation
+
+  bool fits(const Eigen::SparseMatrix<double>& m, bool use_ldlt) const {
+    return ldlt == use_ldlt && outer.size() == static_cast<std::size_t>(m.outerSize() + 1) &&
+           inner.size() == static_cast<std::size_t>(m.nonZeros()) &&
+           std::memcmp(outer.data(), m.outerIndexPtr(), outer.size() * sizeof(int)) == 0 &&
+           std::memcmp(inner.data(), m.innerIndexPtr(), inner.size() * sizeof(int)) == 0;
   }
 };
 
 SparseLDLSolver::SparseLDLSolver() : cholmod_(std::make_unique<Cholmod>()) {}
 SparseLDLSolver::~SparseLDLSolver() = default;
 
-void SparseLDLSolver::init() { reset(); }
-
-void SparseLDLSolver::reset() {
-  cholmod_->freeFactor();
-  pattern_outer_.clear();
-  pattern_inner_.clear();
+void SparseLDLSolver::init() {
+  // The analysis is a cache (kept: a re-initialised solver sees the same pattern again).
+  factor_.reset();
   ready_ = false;
   use_ldlt_ = false;
+  factorization_count_ = 0;
+}
+
+void SparseLDLSolver::saveState(StateArchive& out) const {
+  out.save(factor_);  // shared, not copied: never modified while shared
+  out.save(factor_ ? analysis_ : std::shared_ptr<const Analysis>());
+  out.save(ready_);
+  out.save(use_ldlt_);
+  out.save(factorization_count_);
+}
+
+void SparseLDLSolver::restoreState(const StateArchive& in) {
+  in.restore(factor_);
+  std::shared_ptr<const Analysis> analysis;
+  in.restore(analysis);
+  // The factor's own analysis (equivalent to this instance's if it has one for the pattern);
+  // without a factor, the kept one.
+  if (analysis) analysis_ = std::move(analysis);
+  in.restore(ready_);
+  in.restore(use_ldlt_);
+  in.restore(factorization_count_);
 }
 
 namespace {
@@ -83,23 +125,35 @@ cholmod_sparse viewUpper(Eigen::SparseMatrix<double>& m) {
   return a;
 }
 
+/// CHOLMOD's options for LLᵀ (supernodal where it pays) or simplicial LDLᵀ.
+void configure(cholmod_common& c, bool ldlt) {
+  c.supernodal = ldlt ? CHOLMOD_SIMPLICIAL : CHOLMOD_AUTO;
+  c.final_ll = ldlt ? 0 : 1;
+}
+
 }  // namespace
 
 bool SparseLDLSolver::analyze() {
   ScopedTiming t(node()->timing(), "sparse LDL: symbolic analysis");
-  cholmod_->freeFactor();
+  factor_.reset();  // of another analysis
+  analysis_.reset();
   auto& c = cholmod_->common;
-  c.supernodal = use_ldlt_ ? CHOLMOD_SIMPLICIAL : CHOLMOD_AUTO;
-  c.final_ll = use_ldlt_ ? 0 : 1;
+  configure(c, use_ldlt_);
   cholmod_sparse a = viewUpper(matrix_);
-  cholmod_->factor = cholmod_analyze(&a, &c);
-  if (!cholmod_->factor || c.status < CHOLMOD_OK) {
+  auto analysis = std::make_shared<Analysis>();
+  analysis->symbolic = std::make_unique<Factor>(cholmod_analyze(&a, &c));
+  if (!analysis->symbolic->l || c.status < CHOLMOD_OK) {
     error("CHOLMOD could not analyse the " + std::to_string(matrix_.rows()) +
           "-row system (status " + std::to_string(c.status) + ")");
     return false;
   }
-  pattern_outer_.assign(matrix_.outerIndexPtr(), matrix_.outerIndexPtr() + matrix_.outerSize() + 1);
-  pattern_inner_.assign(matrix_.innerIndexPtr(), matrix_.innerIndexPtr() + matrix_.nonZeros());
+  analysis->outer.assign(matrix_.outerIndexPtr(),
+                         matrix_.outerIndexPtr() + matrix_.outerSize() + 1);
+  analysis->inner.assign(matrix_.innerIndexPtr(), matrix_.innerIndexPtr() + matrix_.nonZeros());
+  analysis->ldlt = use_ldlt_;
+  analysis->lnz = c.lnz;
+  analysis->flops = c.fl;
+  analysis_ = std::move(analysis);
   ++analysis_count_;
   return true;
 }
@@ -107,8 +161,19 @@ bool SparseLDLSolver::analyze() {
 bool SparseLDLSolver::factorize() {
   ScopedTiming t(node()->timing(), "sparse LDL: factorisation");
   auto& c = cholmod_->common;
+  // The analysis may come from another instance (a restored state): the same options as there.
+  configure(c, analysis_->ldlt);
+  if (!factor_ || factor_.use_count() > 1) {
+    // Shared with a saved state (or none yet): a new factor from the symbolic analysis.
+    cholmod_factor* copy = cholmod_copy_factor(analysis_->symbolic->l, &c);
+    if (!copy) {
+      factor_.reset();
+      return false;
+    }
+    factor_ = std::make_shared<Factor>(copy);
+  }
   cholmod_sparse a = viewUpper(matrix_);
-  cholmod_factorize(&a, cholmod_->factor, &c);
+  cholmod_factorize(&a, factor_->l, &c);
   ++factorization_count_;
   return c.status == CHOLMOD_OK;
 }
@@ -121,15 +186,7 @@ void SparseLDLSolver::setSystem(const LinearSystem& system) {
     matrix_.makeCompressed();
   }
   ready_ = false;
-  const bool same_pattern =
-      cholmod_->factor &&
-      pattern_outer_.size() == static_cast<std::size_t>(matrix_.outerSize() + 1) &&
-      pattern_inner_.size() == static_cast<std::size_t>(matrix_.nonZeros()) &&
-      std::memcmp(pattern_outer_.data(), matrix_.outerIndexPtr(),
-                  pattern_outer_.size() * sizeof(int)) == 0 &&
-      std::memcmp(pattern_inner_.data(), matrix_.innerIndexPtr(),
-                  pattern_inner_.size() * sizeof(int)) == 0;
-  if (!same_pattern && !analyze()) return;
+  if (!(analysis_ && analysis_->fits(matrix_, use_ldlt_)) && !analyze()) return;
   if (factorize()) {
     ready_ = true;
     return;
@@ -160,7 +217,7 @@ bool SparseLDLSolver::solve(const Eigen::VectorXd& b, Eigen::VectorXd& x) {
   rhs.x = const_cast<double*>(b.data());
   rhs.xtype = CHOLMOD_REAL;
   rhs.dtype = CHOLMOD_DOUBLE;
-  cholmod_dense* solution = cholmod_solve(CHOLMOD_A, cholmod_->factor, &rhs, &c);
+  cholmod_dense* solution = cholmod_solve(CHOLMOD_A, factor_->l, &rhs, &c);
   if (!solution) {
     error("CHOLMOD could not solve (status " + std::to_string(c.status) + ")");
     return false;
@@ -190,9 +247,9 @@ bool SparseLDLSolver::addJMInvJt(const Eigen::SparseMatrix<double, Eigen::RowMaj
     return d;
   };
   cholmod_dense b = dense(jt);
-  cholmod_dense* pb = cholmod_solve(CHOLMOD_P, cholmod_->factor, &b, &c);
-  cholmod_dense* y = pb ? cholmod_solve(CHOLMOD_L, cholmod_->factor, pb, &c) : nullptr;
-  cholmod_dense* z = y ? cholmod_solve(CHOLMOD_D, cholmod_->factor, y, &c) : nullptr;
+  cholmod_dense* pb = cholmod_solve(CHOLMOD_P, factor_->l, &b, &c);
+  cholmod_dense* y = pb ? cholmod_solve(CHOLMOD_L, factor_->l, pb, &c) : nullptr;
+  cholmod_dense* z = y ? cholmod_solve(CHOLMOD_D, factor_->l, y, &c) : nullptr;
   const bool ok = z != nullptr;
   if (ok) {
     auto view = [&](cholmod_dense* m) {
@@ -210,11 +267,21 @@ bool SparseLDLSolver::addJMInvJt(const Eigen::SparseMatrix<double, Eigen::RowMaj
   return ok;
 }
 
-double SparseLDLSolver::factorNonZeros() const { return cholmod_->common.lnz; }
-double SparseLDLSolver::factorFlops() const { return cholmod_->common.fl; }
+double SparseLDLSolver::factorNonZeros() const { return analysis_ ? analysis_->lnz : 0; }
+double SparseLDLSolver::factorFlops() const { return analysis_ ? analysis_->flops : 0; }
+
+std::size_t SparseLDLSolver::factorBytes() const {
+  if (!factor_) return 0;
+  const cholmod_factor& l = *factor_->l;
+  if (l.is_super)
+    return l.xsize * sizeof(double) + l.ssize * sizeof(int) + (l.nsuper + 1) * 3 * sizeof(int) +
+           l.n * sizeof(int);
+  return l.nzmax * (sizeof(double) + sizeof(int)) + l.n * 5 * sizeof(int);
+}
 
 std::string SparseLDLSolver::lastSolveSummary() const {
-  return "SparseLDL: " + std::to_string(matrix_.rows()) +
+  const long rows = analysis_ ? static_cast<long>(analysis_->outer.size()) - 1 : 0;
+  return "SparseLDL: " + std::to_string(rows) +
          " rows, nnz(L) = " + std::to_string(static_cast<long>(factorNonZeros())) + ", " +
          std::to_string(analysis_count_) + " analyses, " + std::to_string(factorization_count_) +
          " factorisations";

@@ -17,12 +17,25 @@ namespace haystack::components {
 /// CHOLMOD chooses a supernodal LLᵀ for large matrices; if the matrix is not positive definite the
 /// step is redone with a simplicial LDLᵀ, which accepts symmetric indefinite matrices without
 /// zero pivots.
+///
+/// State: the numeric factor in use (an iterative solver may keep one for many steps), whether
+/// it is usable, the LDLᵀ switch, the factorisation count. A numeric factor is never modified
+/// once another owner shares it: saveState() shares it with the archive (no copy: the liver's
+/// factor holds ~2.7 M non-zeros), and the next factorisation then goes into a new factor made
+/// from the symbolic analysis (a copy of a symbolic factor: no values); an unshared factor is
+/// refactorised in place, with the same bits. Instances restored from one state share its
+/// factor, read-only (CHOLMOD's solves do not modify it).
+/// Cache: the symbolic analysis (ordering, elimination tree, supernodes), kept across restores
+/// and reset() while the sparsity pattern and the LL/LDL choice stay the same; a restored state
+/// brings its own, equivalent one when it has a factor (the same pattern gives the same
+/// ordering), so a restore never re-analyses.
 class SparseLDLSolver : public BaseLinearSolver {
  public:
   SparseLDLSolver();
   ~SparseLDLSolver() override;
   void init() override;
-  void reset() override;
+  void saveState(StateArchive& out) const override;
+  void restoreState(const StateArchive& in) override;
   void setSystem(const LinearSystem& system) override;
   bool solve(const Eigen::VectorXd& b, Eigen::VectorXd& x) override;
   /// With A = Pᵀ L D Lᵀ P: J A⁻¹ Jᵀ = Yᵀ D⁻¹ Y, Y = L⁻¹ P Jᵀ by forward solves on all of J's
@@ -31,21 +44,29 @@ class SparseLDLSolver : public BaseLinearSolver {
                   Eigen::MatrixXd& w) override;
   std::string lastSolveSummary() const override;
 
-  /// How many symbolic analyses and numeric factorisations were made since init.
+  /// How many symbolic analyses this instance made since it was created (a cache's count: not
+  /// restored), and how many numeric factorisations the run made since init (state).
   int analysisCount() const { return analysis_count_; }
   int factorizationCount() const { return factorization_count_; }
+  /// Whether a numeric factor is held (false after init, before the first system).
+  bool hasFactor() const { return factor_ != nullptr; }
+  /// Bytes of the numeric factor's values and indices (0 without one).
+  std::size_t factorBytes() const;
   /// Non-zeros of the factor, and floating-point operations of the last factorisation.
   double factorNonZeros() const;
   double factorFlops() const;
 
  private:
   struct Cholmod;
+  struct Factor;
+  struct Analysis;
   bool analyze();
   bool factorize();
 
-  std::unique_ptr<Cholmod> cholmod_;
-  Eigen::SparseMatrix<double> matrix_;              // the assembled system, both triangles
-  std::vector<int> pattern_outer_, pattern_inner_;  // pattern of the last analysis
+  std::unique_ptr<Cholmod> cholmod_;          // this instance's CHOLMOD workspace
+  std::shared_ptr<const Analysis> analysis_;  // cache: symbolic analysis of the last pattern
+  std::shared_ptr<Factor> factor_;            // state: numeric factor (immutable while shared)
+  Eigen::SparseMatrix<double> matrix_;        // scratch: the assembled system, both triangles
   bool ready_ = false;
   bool use_ldlt_ = false;
   int analysis_count_ = 0;

@@ -36,14 +36,27 @@ void WarpPreconditioner::init() {
           "no rotation finder: add a TetrahedronFEMForceField to this node or below, or link one "
           "(rotationFinder=\"@fem\")");
   }
-  reset();
-}
-
-void WarpPreconditioner::reset() {
   systems_seen_ = 0;
   refactorizations_ = 0;
+  offset_ = -1;
   at_factor_.clear();
   since_factor_.clear();
+}
+
+void WarpPreconditioner::saveState(StateArchive& out) const {
+  out.save(systems_seen_);
+  out.save(refactorizations_);
+  out.save(offset_);
+  out.save(at_factor_);
+  out.save(since_factor_);
+}
+
+void WarpPreconditioner::restoreState(const StateArchive& in) {
+  in.restore(systems_seen_);
+  in.restore(refactorizations_);
+  in.restore(offset_);
+  in.restore(at_factor_);
+  in.restore(since_factor_);
 }
 
 void WarpPreconditioner::setSystem(const LinearSystem& system) {

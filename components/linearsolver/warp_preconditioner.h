@@ -23,7 +23,10 @@ class WarpPreconditioner : public BaseLinearSolver {
  public:
   WarpPreconditioner();
   void init() override;
-  void reset() override;
+  /// State: the node rotations at the inner solver's last factorisation and since, the rotated
+  /// state's offset, the counters. The factorisation is the inner solver's state.
+  void saveState(StateArchive& out) const override;
+  void restoreState(const StateArchive& in) override;
   void setSystem(const LinearSystem& system) override;
   void followSystem(const LinearSystem& system) override;
   bool solve(const Eigen::VectorXd& b, Eigen::VectorXd& x) override;

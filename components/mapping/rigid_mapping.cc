@@ -66,10 +66,6 @@ void RigidMapping::bwdInit() {
   if (bound_) apply();
 }
 
-void RigidMapping::reset() {
-  if (bound_) apply();
-}
-
 bool RigidMapping::bind() {
   offsets_.clear();
   frames_.clear();

@@ -29,7 +29,6 @@ class RigidMapping : public BaseMapping {
   RigidMapping();
   void init() override;
   void bwdInit() override;
-  void reset() override;
 
   BaseMechanicalState* input() const override { return input_.get(); }
   BaseMechanicalState* output() const override { return output_.get(); }

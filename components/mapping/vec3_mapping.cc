@@ -63,8 +63,4 @@ void Vec3Mapping::bwdInit() {
   if (bound_) apply();
 }
 
-void Vec3Mapping::reset() {
-  if (bound_) apply();
-}
-
 }  // namespace haystack::components

@@ -17,7 +17,6 @@ class Vec3Mapping : public BaseMapping {
   Vec3Mapping();
   void init() override;
   void bwdInit() override;
-  void reset() override;
 
   BaseMechanicalState* input() const override { return input_.get(); }
   BaseMechanicalState* output() const override { return output_.get(); }

@@ -19,6 +19,8 @@ EulerImplicitSolver::EulerImplicitSolver()
                      "the linear solver (default: the one in this node)") {}
 
 void EulerImplicitSolver::init() {
+  last_dt_ = 0;
+  matrix_.setCoefficients(1.0, 0.0, 0.0);
   if (!linear_solver_) {
     linear_solver_.set(node()->get<BaseLinearSolver>());
     if (!linear_solver_)
@@ -27,6 +29,18 @@ void EulerImplicitSolver::init() {
 }
 
 void EulerImplicitSolver::bwdInit() { system_.build(*node()); }
+
+void EulerImplicitSolver::saveState(StateArchive& out) const { out.save(last_dt_); }
+
+void EulerImplicitSolver::restoreState(const StateArchive& in) {
+  in.restore(last_dt_);
+  const double h = last_dt_;
+  if (h > 0) {
+    matrix_.setCoefficients(1.0 + h * *rayleigh_mass_, -h, -h * (h + *rayleigh_stiffness_));
+  } else {
+    matrix_.setCoefficients(1.0, 0.0, 0.0);
+  }
+}
 
 void EulerImplicitSolver::solve(double h) {
   last_dt_ = h;

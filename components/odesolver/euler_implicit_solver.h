@@ -22,6 +22,10 @@ class EulerImplicitSolver : public BaseOdeSolver {
   void init() override;
   void bwdInit() override;
   void solve(double dt) override;
+  /// State: the last step's h, and so its operator's coefficients (the constraint corrections
+  /// respond with them after the step). The vectors are scratch.
+  void saveState(StateArchive& out) const override;
+  void restoreState(const StateArchive& in) override;
 
   MechanicalSystem* system() override { return &system_; }
   BaseLinearSolver* linearSolver() override { return linear_solver_.get(); }

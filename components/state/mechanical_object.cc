@@ -123,16 +123,27 @@ void MechanicalObject<DataTypes>::init() {
   }
   initial_x_ = x;
   x0_ = rest;
-  initial_v_ = velocity_->empty() ? std::vector<Deriv>(n, Deriv::Zero()) : *velocity_;
-  reset();
+  x_ = initial_x_;
+  for (auto& v : vecs_) v.assign(n, Deriv::Zero());
+  if (!velocity_->empty()) vecs_[static_cast<int>(DerivVec::kVelocity)] = *velocity_;
 }
 
 template <class DataTypes>
-void MechanicalObject<DataTypes>::reset() {
-  x_ = initial_x_;
-  const std::size_t n = x_.size();
-  for (auto& v : vecs_) v.assign(n, Deriv::Zero());
-  vecs_[static_cast<int>(DerivVec::kVelocity)] = initial_v_;
+void MechanicalObject<DataTypes>::saveState(StateArchive& out) const {
+  out.save(x_);
+  out.save(x0_);
+  for (const auto& v : vecs_) out.save(v);
+}
+
+template <class DataTypes>
+void MechanicalObject<DataTypes>::restoreState(const StateArchive& in) {
+  in.restore(x_);
+  HAYSTACK_ASSERT(x_.size() == initial_x_.size(),
+                  "restoring " + std::to_string(x_.size()) + " positions into " + this->path() +
+                      ", which has " + std::to_string(initial_x_.size()) +
+                      " (a state of another scene)");
+  in.restore(x0_);
+  for (auto& v : vecs_) in.restore(v);
 }
 
 template <class DataTypes>

@@ -14,8 +14,8 @@ namespace haystack::components {
 /// Parameters: the initial `position` (n), `velocity` (n or empty), `rest_position` (n or empty:
 /// the initial position), and a transform applied once at init (scale, then rotation, then
 /// translation). If `position` is empty, it is taken from a topology in the same node.
-/// State: current positions x, deriv vectors (velocity, force, dx, df); reset() restores the
-/// state right after init().
+/// State: current positions x, rest positions x0 (constant today, saved so that a component
+/// that moves them stays restorable), every deriv vector (velocity, force, dx, df).
 template <class DataTypes>
 class MechanicalObject : public MechanicalState<DataTypes> {
  public:
@@ -25,7 +25,8 @@ class MechanicalObject : public MechanicalState<DataTypes> {
   MechanicalObject();
 
   void init() override;
-  void reset() override;
+  void saveState(StateArchive& out) const override;
+  void restoreState(const StateArchive& in) override;
 
   Index size() const override { return static_cast<Index>(x_.size()); }
   Eigen::Map<Eigen::VectorXd> deriv(DerivVec id) override;
@@ -42,7 +43,7 @@ class MechanicalObject : public MechanicalState<DataTypes> {
   const std::vector<Deriv>& vec(DerivVec id) const override { return vecs_[static_cast<int>(id)]; }
   std::vector<Deriv>& vec(DerivVec id) override { return vecs_[static_cast<int>(id)]; }
 
-  /// The initial positions as given (after the transform), for tests and reset.
+  /// The initial positions as given (after the transform), for tests.
   const std::vector<Coord>& initialPosition() const { return initial_x_; }
 
  private:
@@ -59,7 +60,6 @@ class MechanicalObject : public MechanicalState<DataTypes> {
   std::vector<Coord> x0_;
   std::array<std::vector<Deriv>, static_cast<int>(DerivVec::kCount)> vecs_;
   std::vector<Coord> initial_x_;
-  std::vector<Deriv> initial_v_;
 };
 
 using Vec3MechanicalObject = MechanicalObject<Vec3Types>;

@@ -483,7 +483,7 @@ TEST_F(BeamFemTest, RigidMotionGivesNoForceAndForcesTurnWithTheBeam) {
   EXPECT_LT(force().norm(), 1e-8) << "N and N·m; EA alone is 9.5e4 N";
   EXPECT_LT(beam(*scene).potentialEnergy(), 1e-20);
   // A deformed state moved rigidly: the same forces, turned.
-  dofs(*scene).reset();
+  scene->reset();  // back to the initial positions
   std::mt19937 rng(7);
   std::uniform_real_distribution<double> noise(-1, 1);
   for (auto& frame : x) {

@@ -206,7 +206,7 @@ TEST_F(SceneLoaderTest, SceneEditableFromCode) {
   <ConstantForceField name="push" force="1 0 0"/>
 </Node>)",
                                                "edit.scn"),
-                                testing::testFactory(), SceneOptions{nullptr, false});
+                                testing::testFactory(), SceneOptions{nullptr, false, nullptr});
   auto* push = scene->root().findComponent("push");
   std::string error;
   ASSERT_TRUE(push->findField("force")->read("2 0 0", error));
