@@ -241,7 +241,7 @@ TEST_F(FreeMotionTest, RowsOnAnObjectWithoutACorrectionAreAnError) {
       "<BilateralLagrangianConstraint object1=\"@a/p\" object2=\"@b/q\" first_point=\"0\" "
       "second_point=\"0\"/></Node>");
   expectDiagnostic("FreeMotionAnimationLoop");
-  scene->step();
+  EXPECT_THROW(scene->step(), SimulationError);
 }
 
 }  // namespace
