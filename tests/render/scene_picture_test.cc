@@ -72,6 +72,24 @@ TEST_F(SceneGeometryTest, TakesEachObjectsGeometry) {
   EXPECT_GT(geometry.polylines[1].dash, 0);
 }
 
+TEST_F(SceneGeometryTest, ASkinOverAWallIsTheWallsFaceAndNotDrawnTwice) {
+  const std::string wall = R"(
+      <Node name="AbdominalWall">
+        <MeshTopology position="0 0 0 1 0 0 0 1 0 0 0 1" tetrahedra="0 1 2 3"/>
+      </Node>)";
+  const std::string skin = R"(
+      <Node name="Skin">
+        <MeshTopology position="0 0 0 1 0 0 0 1 0" triangles="0 1 2"/>
+      </Node>)";
+  auto both = loadText("<Node name=\"root\">" + wall + skin + "</Node>");
+  const RenderScene geometry = sceneGeometry(both->root());
+  ASSERT_EQ(geometry.meshes.size(), 1u);
+  EXPECT_EQ(geometry.meshes[0].label, "Abdominal wall");
+  auto alone = loadText("<Node name=\"root\">" + skin + "</Node>");
+  ASSERT_EQ(sceneGeometry(alone->root()).meshes.size(), 1u);
+  EXPECT_EQ(sceneGeometry(alone->root()).meshes[0].label, "Skin");
+}
+
 TEST_F(SceneGeometryTest, WithoutADirectionThePathFollowsTheNeedlesAxis) {
   // The controller then pushes along the frames' axis (as in the scenes the guide places).
   auto scene = loadText(R"(

@@ -137,8 +137,22 @@ RoleStyle roleStyle(std::string_view node_name) {
 }
 
 RenderScene sceneGeometry(Node& root) {
+  // A skin surface beside a skin-role volume (the insertion scenes' Skin and AbdominalWall) is
+  // the wall's outer face: drawn again, its translucent layer would dim what is under it.
+  bool skin_volume = false;
+  root.forEachNode([&](Node& node) {
+    const auto* topology = node.get<BaseTopology>();
+    skin_volume |=
+        topology && !topology->tetrahedra().empty() && roleStyle(node.name()).role == Role::kSkin;
+  });
   RenderScene scene;
-  root.forEachNode([&](Node& node) { addNode(node, scene); });
+  root.forEachNode([&](Node& node) {
+    const auto* topology = node.get<BaseTopology>();
+    if (skin_volume && topology && topology->tetrahedra().empty() &&
+        !topology->triangles().empty() && roleStyle(node.name()).role == Role::kSkin)
+      return;
+    addNode(node, scene);
+  });
   return scene;
 }
 

@@ -44,6 +44,8 @@ RoleStyle roleStyle(std::string_view node_name);
 ///   the tip moved maxDepth along the controller's direction (without one, along the needle's
 ///   last segment, as the controller pushes).
 /// Points are those of the node's mechanical state (current positions), else the topology's.
+/// A skin surface (triangles, skin role) is left out when a skin-role volume (an abdominal wall)
+/// is there: it is that wall's outer face.
 RenderScene sceneGeometry(Node& root);
 
 /// The two panels of a picture of `geometry`, of width x height pixels: the front (looking into
