@@ -1,8 +1,9 @@
 #!/usr/bin/env bash
 # One entry point for a fresh Debian 12 machine: installs what is missing, configures, builds,
 # then runs the requested job.
+#   ./haystack.sh plan            install, build the `haystack` program (release), and plan the
+#                                 needle's trajectory on dataset DS1 with Haystack
 #   ./haystack.sh test            install, build (release), run the whole test suite
-#   ./haystack.sh demo            install, build (release), insert the needle in dataset DS1
 #   ./haystack.sh build [PRESET]  install and build only (presets: release, debug, asan)
 #   ./haystack.sh test asan       the test suite under AddressSanitizer + UBSan
 set -euo pipefail
@@ -36,10 +37,11 @@ install_missing() {
 
 build() {
   local preset="$1"
+  shift
   # ccache: hit across clones in other folders (CI builds a fresh clone).
   export CCACHE_BASEDIR="$PWD" CCACHE_NOHASHDIR=1
   cmake --preset "$preset" >/dev/null
-  cmake --build --preset "$preset" -j 2
+  cmake --build --preset "$preset" -j 2 "$@"
 }
 
 cmd="${1:-test}"
@@ -54,16 +56,19 @@ case "$cmd" in
     build "$preset"
     ctest --preset "$preset" -j 2
     ;;
-  demo)
+  plan | demo)
     install_missing
-    build "$preset"
-    # Until the planner lands: the default straight insertion of the bundled dataset DS1,
-    # timed by phase, with its outcome (punctures, tip, tumour motion).
-    "build/$preset/tools/haystack" bench insertion --scene scenes/datasets/DS1/DS1.scn \
-      --no-half-step
+    # The program only, not the test suite.
+    build "$preset" --target haystack
+    # The main job: plan the needle's trajectory on the bundled dataset DS1 with Haystack
+    # (static plan, then simulated insertions), headless; the report, pictures, ParaView and
+    # 3D Slicer files go to build/plan-DS1/.
+    out="build/plan-DS1"
+    "build/$preset/tools/haystack" plan scenes/datasets/DS1/DS1.scn --method hst \
+      --report "$out/report.json" --png "$out" --vtk "$out/vtk" --markups "$out"
     ;;
   *)
-    echo "usage: ./haystack.sh {test|demo|build} [release|debug|asan]" >&2
+    echo "usage: ./haystack.sh {plan|test|build} [release|debug|asan]" >&2
     exit 2
     ;;
 esac

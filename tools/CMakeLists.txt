@@ -83,6 +83,10 @@ add_executable(haystack
   haystack/phantom_command.cc
   haystack/scene_command.cc
   haystack/picture_command.cc
+  haystack/plan_command.cc
+  haystack/plan_output.cc
+  haystack/plan_runner.cc
+  haystack/bench_plan.cc
 )
 haystack_target_defaults(haystack)
 target_include_directories(haystack SYSTEM PRIVATE ${CLI11_INCLUDE_DIR})

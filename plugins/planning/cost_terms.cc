@@ -281,8 +281,8 @@ StaticEnvironment::StaticEnvironment(PlanningGeometry geometry, PlanningParamete
       !(p.ablation_aspect >= 1) || !(p.vessel_distance > 0) || !(p.bone_distance > 0) ||
       !(p.max_incidence > 0 && p.max_incidence < std::numbers::pi / 2))
     throw std::invalid_argument("static planner: a planning parameter is out of its range");
-  if (!(p.weights[0] >= 0 && p.weights[1] >= 0 && p.weights[2] >= 0) ||
-      !(p.weights[0] + p.weights[1] + p.weights[2] > 0))
+  if (!(p.weights[0] >= 0 && p.weights[1] >= 0 && p.weights[2] >= 0 && p.weights[3] >= 0) ||
+      !(p.weights[0] + p.weights[1] + p.weights[2] + p.weights[3] > 0))
     throw std::invalid_argument("static planner: the weights must be >= 0 and not all 0");
   target_volume_ = enclosedVolume(geometry_.target.points, geometry_.target.triangles);
   if (!(target_volume_.volume > 0))
@@ -515,6 +515,7 @@ CostTerms StaticEnvironment::costs(const Vec3& entry, const Vec3& direction,
   terms.vessels = proximityCost(vc, p.vessel_distance);
   terms.bones = proximityCost(bc, p.bone_distance);
   terms.ablation = ablationCost(ablation_set_volume_, ablation.volume);
+  terms.depth = depthCost(ablation.depth, p.max_depth);
   terms.total = weightedCost(terms, p.weights);
   return terms;
 }

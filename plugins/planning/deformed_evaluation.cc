@@ -182,6 +182,17 @@ Evaluation evaluateDeformed(const SimulatedInsertion& insertion,
   const double grown_volume = enclosedVolume(grown.points, grown.triangles).volume;
   const AblationZone zone = ablationZoneAt(grown.points, e.tip, axis, p.ablation_aspect, 0);
   e.terms.ablation = ablationCost(grown_volume, zone.volume);
+  // f4: the needle's length in the body, along its axis from the point nearest the entry point
+  // to the tip.
+  std::size_t entry_point = 0;
+  for (std::size_t i = 1; i < needle.size(); ++i)
+    if ((needle[i] - insertion.settings.entry).norm() <
+        (needle[entry_point] - insertion.settings.entry).norm())
+      entry_point = i;
+  double inserted = 0;
+  for (std::size_t i = entry_point; i + 1 < needle.size(); ++i)
+    inserted += (needle[i + 1] - needle[i]).norm();
+  e.terms.depth = depthCost(inserted, p.max_depth);
   e.terms.total = 1;
 
   // How it ended.

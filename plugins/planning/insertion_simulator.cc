@@ -75,7 +75,8 @@ InsertionSimulator::InsertionSimulator(SceneDescription description, const Facto
   costs_.instance_seconds = secondsSince(start);
   static_geometry_ = first->problem->geometry();
   parameters_ = first->problem->parameters();
-  coordinate_system_ = first->problem->coordinateSystem();
+  patient_axes_ = first->problem->patientAxes();
+  scene_to_lps_ = first->problem->sceneToLps();
   scene_settings_.entry = Vec3(first->guide->jointValue(PlanningProblem::kEntryJoints[0]),
                                first->guide->jointValue(PlanningProblem::kEntryJoints[1]),
                                first->guide->jointValue(PlanningProblem::kEntryJoints[2]));

@@ -58,8 +58,10 @@ class InsertionSimulator : public CandidateEvaluator {
   /// and the parameters.
   const PlanningGeometry& staticGeometry() const { return static_geometry_; }
   const PlanningParameters& parameters() const { return parameters_; }
-  /// "LPS" or "RAS" (PlanningProblem::coordinateSystem()).
-  const std::string& coordinateSystem() const { return coordinate_system_; }
+  /// The scene's axes in the patient (PlanningProblem::patientAxes()) and the rotation from the
+  /// scene's frame to LPS.
+  const std::string& patientAxes() const { return patient_axes_; }
+  const Mat3& sceneToLps() const { return scene_to_lps_; }
   /// The insertion the scene is written with: its guide's entry point and angles, and the depth
   /// its controller pushes the tip past the entry point.
   const InsertionSettings& sceneSettings() const { return scene_settings_; }
@@ -105,7 +107,8 @@ class InsertionSimulator : public CandidateEvaluator {
   SimulatorOptions options_;
   PlanningGeometry static_geometry_;
   PlanningParameters parameters_;
-  std::string coordinate_system_;
+  std::string patient_axes_;
+  Mat3 scene_to_lps_ = Mat3::Identity();
   InsertionSettings scene_settings_;
   ModelSnapshot static_model_;
   std::function<Evaluation(const SimulatedInsertion&)> evaluation_;

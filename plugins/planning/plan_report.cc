@@ -46,7 +46,8 @@ nlohmann::json termsJson(const CostTerms& t) {
   return {{"f", t.total},
           {"f1_vessels", t.vessels},
           {"f2_bones", t.bones},
-          {"f3_ablation", t.ablation}};
+          {"f3_ablation", t.ablation},
+          {"f4_depth", t.depth}};
 }
 
 nlohmann::json evaluationJson(const Evaluation& e) {
@@ -84,11 +85,11 @@ nlohmann::json deformablePlanJson(const DeformablePlan& plan) {
 }
 
 void writeSlicerLine(const std::string& path, const std::string& name, const Vec3& entry,
-                     const Vec3& target, const std::string& coordinate_system) {
-  auto point = [](const char* id, const char* label, const Vec3& p) {
+                     const Vec3& target, const Mat3& scene_to_lps) {
+  auto point = [&scene_to_lps](const char* id, const char* label, const Vec3& p) {
     return nlohmann::json{{"id", id},
                           {"label", label},
-                          {"position", millimetres(p)},
+                          {"position", millimetres(scene_to_lps * p)},
                           {"orientation", {-1, 0, 0, 0, -1, 0, 0, 0, 1}},
                           {"selected", true},
                           {"locked", false},
@@ -101,7 +102,7 @@ void writeSlicerLine(const std::string& path, const std::string& name, const Vec
        "Resources/Schema/markups-schema-v1.0.3.json#"},
       {"markups",
        {{{"type", "Line"},
-         {"coordinateSystem", coordinate_system},
+         {"coordinateSystem", "LPS"},
          {"coordinateUnits", "mm"},
          {"locked", false},
          {"fixedNumberOfControlPoints", true},

@@ -25,11 +25,11 @@ nlohmann::json evaluationJson(const Evaluation& evaluation);
 nlohmann::json deformablePlanJson(const DeformablePlan& plan);
 
 /// Writes a 3D Slicer markups file (.mrk.json, schema v1.0.3) with one Line of two control
-/// points, `entry` and `target` (m, the scene's frame), in millimetres, in the coordinate system
-/// `coordinate_system` ("LPS" or "RAS": how the scene's axes read as the patient's).
-/// Throws std::runtime_error when the file cannot be written.
+/// points, `entry` and `target` (m, the scene's frame), in millimetres in the patient's LPS
+/// frame: p_LPS = scene_to_lps · p (PlanningProblem::sceneToLps()). Throws std::runtime_error
+/// when the file cannot be written.
 void writeSlicerLine(const std::string& path, const std::string& name, const Vec3& entry,
-                     const Vec3& target, const std::string& coordinate_system);
+                     const Vec3& target, const Mat3& scene_to_lps);
 
 /// Writes a legacy VTK POLYDATA file (ASCII) with points (m), triangles and line cells (each a
 /// polyline through point indices). Throws std::runtime_error when it cannot be written.

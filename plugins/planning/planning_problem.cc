@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <numeric>
+#include <sstream>
 
 #include "framework/base_topology.h"
 #include "framework/node.h"
@@ -21,15 +22,39 @@ std::optional<std::string> incidence(const double& v) {
 }
 
 std::optional<std::string> threeWeights(const std::vector<double>& w) {
-  if (w.size() != 3) return std::string("expected 3 weights (vessels, bones, ablation)");
+  if (w.size() != 4)
+    return std::string("expected 4 weights (vessels, bones, ablation volume, insertion depth)");
   for (double x : w)
     if (!(x >= 0) || !std::isfinite(x)) return std::string("expected non-negative weights");
-  if (w[0] + w[1] + w[2] <= 0) return std::string("expected at least one positive weight");
+  if (w[0] + w[1] + w[2] + w[3] <= 0) return std::string("expected at least one positive weight");
   return std::nullopt;
 }
 
-std::optional<std::string> coordinateSystemName(const std::string& s) {
-  if (s != "LPS" && s != "RAS") return std::string("expected LPS or RAS");
+/// The patient direction (L, R, P, A, S, I) of each scene axis as a unit vector in LPS; false
+/// when `text` is not three of them, one per patient axis, forming a right-handed frame.
+bool patientAxesInLps(const std::string& text, Mat3& columns) {
+  std::istringstream words(text);
+  std::vector<std::string> axes;
+  for (std::string w; words >> w;) axes.push_back(w);
+  if (axes.size() != 3) return false;
+  for (int i = 0; i < 3; ++i) {
+    if (axes[i].size() != 1) return false;
+    const std::string letters = "LRPASI";
+    const std::size_t k = letters.find(axes[i][0]);
+    if (k == std::string::npos) return false;
+    Vec3 v = Vec3::Zero();
+    v[static_cast<int>(k / 2)] = k % 2 == 0 ? 1.0 : -1.0;
+    columns.col(i) = v;
+  }
+  return std::abs(columns.determinant() - 1) < 1e-12;
+}
+
+std::optional<std::string> patientAxesText(const std::string& s) {
+  Mat3 columns;
+  if (!patientAxesInLps(s, columns))
+    return std::string(
+        "expected the patient directions of the scene's x, y and z, a right-handed frame of "
+        "L/R, P/A, S/I (e.g. \"L P S\", \"R A S\", \"L S A\")");
   return std::nullopt;
 }
 
@@ -78,8 +103,9 @@ PlanningProblem::PlanningProblem()
                        "the ablation ellipsoid's semi-axis along the needle over its radial "
                        "semi-axis (>= 1)",
                        atLeastOne),
-      weights_(this, "weights", {1, 1, 1}, "1",
-               "Eq. 1's weights of f1 (vessels), f2 (bones) and f3 (ablation volume)",
+      weights_(this, "weights", {1, 1, 1, 1}, "1",
+               "Eq. 1's weights of f1 (vessels), f2 (bones), f3 (ablation volume) and f4 "
+               "(insertion depth)",
                threeWeights),
       vessel_distance_(this, "vesselDistance", 0.02, "m",
                        "distance from the vessels at which f1 falls to 0", check::positiveNumber),
@@ -89,10 +115,10 @@ PlanningProblem::PlanningProblem()
                      "the largest angle between the needle and the skin's inward normal at the "
                      "entry point",
                      incidence),
-      coordinate_system_(this, "coordinateSystem", "LPS", "",
-                         "how the scene's x, y, z read as patient coordinates in exports to 3D "
-                         "Slicer: LPS or RAS",
-                         coordinateSystemName) {}
+      patient_axes_(this, "patientAxes", "L P S", "",
+                    "where the scene's x, y and z point in the patient (each of L/R, P/A, "
+                    "S/I; right-handed), for exports in patient coordinates (3D Slicer's LPS)",
+                    patientAxesText) {}
 
 bool PlanningProblem::checkSurface(const BaseLink& link, MechanicalState<Vec3Types>* state) const {
   const auto* topology = state->node()->get<BaseTopology>();
@@ -137,6 +163,12 @@ void PlanningProblem::bwdInit() {
           "is not shorter than the guide's needle (" + std::to_string(guide_->length()) + " m)");
 }
 
+Mat3 PlanningProblem::sceneToLps() const {
+  Mat3 columns = Mat3::Identity();
+  patientAxesInLps(*patient_axes_, columns);
+  return columns;
+}
+
 PlanningParameters PlanningProblem::parameters() const {
   PlanningParameters p;
   p.needle_radius = guide_ ? guide_->radius() : p.needle_radius;
@@ -144,7 +176,7 @@ PlanningParameters PlanningProblem::parameters() const {
   p.max_depth = length - *outside_length_;
   p.ablation_margin = *ablation_margin_;
   p.ablation_aspect = *ablation_aspect_;
-  for (int i = 0; i < 3; ++i) p.weights[i] = (*weights_)[i];
+  for (int i = 0; i < 4; ++i) p.weights[i] = (*weights_)[i];
   p.vessel_distance = *vessel_distance_;
   p.bone_distance = *bone_distance_;
   p.max_incidence = *max_incidence_;

@@ -20,7 +20,7 @@ namespace haystack::planning {
 ///   <PlanningProblem name="problem" skin="@Skin/surface" target="@Liver/Tumour/surface"
 ///       bones="@Ribs/surface" vessels="@Liver/PortalVein/surface @Liver/VenaCava/surface"
 ///       guide="@Needle/guide" controller="@Needle/controller"
-///       wallRegion="@AbdominalWall/nearEntry" ablationMargin="0.005" weights="1 1 1"/>
+///       wallRegion="@AbdominalWall/nearEntry" ablationMargin="0.005" weights="1 1 1 1"/>
 ///
 /// Each surface is a Vec3d mechanical object whose node holds its triangles (a MeshTopology):
 /// the skin (entry points; may be open), the target (closed; usually mapped on the liver, so that
@@ -47,9 +47,11 @@ class PlanningProblem : public Component {
   components::NeedleInsertionController& controller() const { return *controller_.get(); }
   /// The wall's free region that follows the entry point; nullptr when the scene has none.
   components::SphereROI* wallRegion() const { return wall_region_.get(); }
-  /// "LPS" or "RAS": how the scene's x, y, z (in m) read as patient coordinates, for exports
-  /// to 3D Slicer.
-  const std::string& coordinateSystem() const { return *coordinate_system_; }
+  /// How the scene's axes point in the patient (`patientAxes`, e.g. "L P S": x towards the
+  /// patient's left, y posterior, z superior), for exports in the patient's coordinates.
+  const std::string& patientAxes() const { return *patient_axes_; }
+  /// The rotation from the scene's frame to the patient's LPS frame (3D Slicer's files).
+  Mat3 sceneToLps() const;
 
   /// The movable joints of the guide the planner drives, by name.
   static constexpr const char* kEntryJoints[3] = {"entry_x", "entry_y", "entry_z"};
@@ -77,7 +79,7 @@ class PlanningProblem : public Component {
   Data<double> vessel_distance_;
   Data<double> bone_distance_;
   Data<double> max_incidence_;
-  Data<std::string> coordinate_system_;
+  Data<std::string> patient_axes_;
 };
 
 }  // namespace haystack::planning

@@ -18,10 +18,12 @@ Vec3 directionFromAngles(const DirectionAngles& a) {
               -std::cos(a.tilt));
 }
 
-double weightedCost(const CostTerms& t, const std::array<double, 3>& w) {
-  const double sum = w[0] + w[1] + w[2];
-  return (w[0] * t.vessels + w[1] * t.bones + w[2] * t.ablation) / sum;
+double weightedCost(const CostTerms& t, const std::array<double, 4>& w) {
+  const double sum = w[0] + w[1] + w[2] + w[3];
+  return (w[0] * t.vessels + w[1] * t.bones + w[2] * t.ablation + w[3] * t.depth) / sum;
 }
+
+double depthCost(double depth, double max_depth) { return std::clamp(depth / max_depth, 0.0, 1.0); }
 
 const char* outcomeName(Outcome outcome) {
   switch (outcome) {

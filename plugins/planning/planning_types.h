@@ -39,8 +39,9 @@ struct PlanningParameters {
   double ablation_margin = 0.005;  // m, >= 0: healthy tissue to ablate around the tumour
   /// >= 1: the ablation ellipsoid's semi-axis along the needle over its radial semi-axis.
   double ablation_aspect = 1.5;
-  /// Eq. 1's weights w1 (vessels), w2 (bones), w3 (ablation volume); >= 0, not all 0.
-  std::array<double, 3> weights = {1, 1, 1};
+  /// Eq. 1's weights w1 (vessels), w2 (bones), w3 (ablation volume), w4 (insertion depth); >= 0,
+  /// not all 0.
+  std::array<double, 4> weights = {1, 1, 1, 1};
   /// m, > 0: distance of the path from the vessels (f1) and the bones (f2) at which the cost
   /// falls to 0 (farther is no better).
   double vessel_distance = 0.02;
@@ -67,16 +68,22 @@ struct DirectionAngles {
 DirectionAngles directionAngles(const Vec3& unit_direction);
 Vec3 directionFromAngles(const DirectionAngles& angles);
 
-/// The soft-constraint costs of a trajectory (Eq. 1), each in [0, 1], lower is better.
+/// The soft-constraint costs of a trajectory (Eq. 1), each in [0, 1], lower is better: the three
+/// of the paper's ablation planning (§4.1) and the insertion depth, which the paper lists among
+/// the soft constraints ("minimizing the insertion depth") and which keeps the plan from the
+/// longest oblique path an elongated tumour's f3 favours.
 struct CostTerms {
   double vessels = 1;   // f1: closeness of the path to the vessels
   double bones = 1;     // f2: closeness of the path to the bones
   double ablation = 1;  // f3: the healthy share of the ablation volume
+  double depth = 1;     // f4: the path's length in the body over the deepest path allowed
   double total = 1;     // f = Σ w_c f_c / Σ w_c; 1 for an infeasible trajectory
 };
 
 /// Eq. 1.
-double weightedCost(const CostTerms& terms, const std::array<double, 3>& weights);
+double weightedCost(const CostTerms& terms, const std::array<double, 4>& weights);
+/// f4: the depth (m, >= 0) over the deepest path allowed (m, > 0), clamped to [0, 1].
+double depthCost(double depth, double max_depth);
 
 /// How a (simulated) insertion ended.
 enum class Outcome {

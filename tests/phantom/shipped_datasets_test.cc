@@ -10,6 +10,7 @@
 
 #include "components/controller/needle_insertion_controller.h"
 #include "framework/scene_loader.h"
+#include "plugins/planning/planning_problem.h"
 #include "tests/mesh/mesh_checks.h"
 #include "tests/scene/insertion_scene_checks.h"
 #include "tests/test_support.h"
@@ -86,6 +87,12 @@ TEST_F(ShippedDatasetsTest, ScenesDescribeTheirPlanningProblemAndPlaceTheNeedleO
         *scene, {"/Ribs/surface"},
         {"/Liver/PortalVein/surface", "/Liver/HepaticVeins/surface", "/Liver/VenaCava/surface"},
         {});
+    // The phantom's frame in the patient: x to the left, y to the head, z out of the front; a
+    // point at the front (+z) is anterior, -P in LPS.
+    const auto* planning_problem = scene->root().get<planning::PlanningProblem>();
+    EXPECT_EQ(planning_problem->patientAxes(), "L S A");
+    EXPECT_EQ(planning_problem->sceneToLps() * Vec3(0, 0, 1), Vec3(0, -1, 0));
+    EXPECT_EQ(planning_problem->sceneToLps() * Vec3(0, 1, 0), Vec3(0, 0, 1));
     const auto j = nlohmann::json::parse(testing::readFile(dir + "dataset.json"));
     testing::expectNeedleOnApproach(*scene, jvec(j["needle"]["entry"]),
                                     jvec(j["needle"]["direction"]));

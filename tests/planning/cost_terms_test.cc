@@ -152,7 +152,7 @@ TEST(PlanningCostTerms, VesselBoneAndAblationTerms) {
   g.bones.push_back(
       rectangle(Vec3(-0.012, -0.05, -0.05), Vec3(0, 0.1, 0), Vec3(0, 0, 0.04), "/Ribs/surface"));
   PlanningParameters p;
-  p.weights = {1, 2, 3};
+  p.weights = {1, 2, 3, 4};
   const StaticEnvironment env(g, p);
   const PathEvaluation e = env.evaluate(Vec3::Zero(), -Vec3::UnitZ());
   ASSERT_TRUE(e.feasible()) << e.violation->message;
@@ -164,7 +164,13 @@ TEST(PlanningCostTerms, VesselBoneAndAblationTerms) {
   EXPECT_NEAR(e.terms.ablation, 1 - env.ablationSetVolume() / e.ablation.volume, 1e-15);
   EXPECT_GT(e.terms.ablation, 0.3);  // k = 1.5 on a sphere: about 1 - 1/k
   EXPECT_LT(e.terms.ablation, 0.35);
-  EXPECT_NEAR(e.f(), (e.terms.vessels + 2 * e.terms.bones + 3 * e.terms.ablation) / 6, 1e-15);
+  // f4: the depth over the deepest path allowed.
+  EXPECT_NEAR(e.terms.depth, e.settings.depth / p.max_depth, 1e-15);
+  EXPECT_NEAR(e.f(),
+              (e.terms.vessels + 2 * e.terms.bones + 3 * e.terms.ablation + 4 * e.terms.depth) / 10,
+              1e-15);
+  EXPECT_EQ(depthCost(0.2, 0.15), 1);  // clamped
+  EXPECT_DOUBLE_EQ(depthCost(0.03, 0.15), 0.2);
   // Farther than the reach: no cost.
   PlanningParameters near = p;
   near.vessel_distance = 0.005;

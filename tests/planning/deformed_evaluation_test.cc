@@ -64,7 +64,7 @@ SimulatedInsertion insertion(const PlanningGeometry& g, const std::vector<Vec3>&
 TEST(PlanningDeformedEvaluation, ReachedTarget) {
   const PlanningGeometry g = scene();
   PlanningParameters p;
-  p.weights = {1, 2, 3};
+  p.weights = {1, 2, 3, 4};
   const StaticEnvironment env(g, p);
   const Vec3 shift(0.002, 0, 0);
   const SimulatedInsertion in = insertion(g, straightNeedle(kDepth), shift);
@@ -86,7 +86,11 @@ TEST(PlanningDeformedEvaluation, ReachedTarget) {
       ablationZoneAt(grown.points, e.tip, -Vec3::UnitZ(), p.ablation_aspect, 0);
   const double f3 = 1 - enclosedVolume(grown.points, grown.triangles).volume / zone.volume;
   EXPECT_NEAR(e.terms.ablation, f3, 1e-12);
-  EXPECT_NEAR(e.f(), (e.terms.vessels + 2 * e.terms.bones + 3 * e.terms.ablation) / 6, 1e-15);
+  // f4: the needle's length in the body (from its frame at the entry point to the tip).
+  EXPECT_NEAR(e.terms.depth, kDepth / p.max_depth, 1e-12);
+  EXPECT_NEAR(e.f(),
+              (e.terms.vessels + 2 * e.terms.bones + 3 * e.terms.ablation + 4 * e.terms.depth) / 10,
+              1e-15);
   EXPECT_LT(e.f(), 1);
   // What the simulation gave is passed on.
   EXPECT_EQ(e.steps, 123);

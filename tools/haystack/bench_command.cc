@@ -13,6 +13,7 @@
 #include "framework/base_mechanical_state.h"
 #include "framework/scene_loader.h"
 #include "tools/haystack/bench_insertion.h"
+#include "tools/haystack/bench_plan.h"
 #include "tools/haystack/commands.h"
 #include "tools/mesh/structured_box.h"
 
@@ -132,9 +133,18 @@ struct BenchCommand : Command {
   bool table = true;
   CLI::App* insertion_app = nullptr;
   InsertionBenchOptions insertion{HAYSTACK_SOURCE_DIR "/scenes/insertion/needle_wall_liver.scn"};
+  CLI::App* plan_app = nullptr;
+  PlanBenchOptions plan;
 
   int run() override {
     if (insertion_app && insertion_app->parsed()) return benchInsertion(insertion, *factory);
+    if (plan_app && plan_app->parsed()) {
+      if (plan.budget == 0) {
+        std::fprintf(stderr, "haystack bench plan: error: --budget must be at least 1\n");
+        return 2;
+      }
+      return benchPlan(plan, *factory);
+    }
     std::printf(
         "haystack bench fem: %d implicit steps of 0.01 s after one warm-up step\n"
         "  PCG stops at |r|/|b| <= 1e-3; 'vs LDL' is the largest node distance from the\n"
@@ -321,6 +331,27 @@ std::unique_ptr<Command> addBenchCommand(CLI::App& app) {
                    "threads for the work inside a step (parallelODESolving); 0: one per core")
       ->capture_default_str()
       ->check(CLI::Range(0, 256));
+  auto* plan = sub->add_subcommand(
+      "plan", "The paper's Table 2 and Fig. 7: plans of the datasets by Haystack, DH and EX");
+  command->plan_app = plan;
+  command->plan.datasets_dir = HAYSTACK_SOURCE_DIR "/scenes/datasets";
+  for (int k = 1; k <= 12; ++k) command->plan.datasets.push_back("DS" + std::to_string(k));
+  plan->add_option("--datasets", command->plan.datasets, "datasets, e.g. DS1,DS5")
+      ->delimiter(',')
+      ->check(CLI::IsMember(
+          {"DS1", "DS2", "DS3", "DS4", "DS5", "DS6", "DS7", "DS8", "DS9", "DS10", "DS11", "DS12"}));
+  plan->add_option("--datasets-dir", command->plan.datasets_dir, "folder holding DSk/DSk.scn")
+      ->capture_default_str();
+  plan->add_option("--methods", command->plan.methods, "methods of hst, dh, ex")
+      ->delimiter(',')
+      ->check(CLI::IsMember({"hst", "dh", "ex"}));
+  plan->add_option("--budget", command->plan.budget,
+                   "EX's samples and DH's most simulations (defaults 1000); Haystack's stays 100");
+  plan->add_option("--threads", command->plan.threads, "threads; 0: one per core")
+      ->capture_default_str()
+      ->check(CLI::Range(0, 256));
+  plan->add_option("--seed", command->plan.seed, "EX's seed")->capture_default_str();
+  plan->add_option("--out", command->plan.out, "folder for bench_plan.json and the charts (PNG)");
   return command;
 }
 

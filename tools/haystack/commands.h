@@ -26,5 +26,6 @@ std::unique_ptr<Command> addBenchCommand(CLI::App& app);
 std::unique_ptr<Command> addPhantomCommand(CLI::App& app);
 std::unique_ptr<Command> addPictureCommand(CLI::App& app);
 std::unique_ptr<Command> addSceneCommand(CLI::App& app);
+std::unique_ptr<Command> addPlanCommand(CLI::App& app);
 
 }  // namespace haystack::tools

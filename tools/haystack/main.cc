@@ -22,6 +22,7 @@ int main(int argc, char** argv) {
   commands.push_back(haystack::tools::addPhantomCommand(app));
   commands.push_back(haystack::tools::addPictureCommand(app));
   commands.push_back(haystack::tools::addSceneCommand(app));
+  commands.push_back(haystack::tools::addPlanCommand(app));
   // The components scenes can use: the core ones and the planning plugin's.
   haystack::Factory factory;
   haystack::components::registerAllComponents(factory);

@@ -26,7 +26,7 @@ std::string mm(const Vec3& p) {
 
 std::string termsText(const CostTerms& t) {
   return format("f1 vessels %.3f, f2 bones %.3f, ", t.vessels, t.bones) +
-         format("f3 ablation %.3f", t.ablation);
+         format("f3 ablation %.3f, f4 depth %.3f", t.ablation, t.depth);
 }
 
 std::string outcomeText(const Evaluation& e) {

@@ -34,17 +34,18 @@ std::string mm(const Vec3& p) {
   return text;
 }
 
-/// The target must be inside the body: on the inner side of the skin where the skin is nearest.
+/// The target must be inside the body: behind the skin where the skin is nearest, the skin's
+/// triangles facing out of the body (as `haystack scene build` and the datasets orient them).
 void checkTargetInsideBody(const StaticEnvironment& environment, const std::string& scene) {
   const Vec3 c = environment.targetCentre();
-  const Vec3 on_skin = environment.projectOnSkin(c);
-  const double outside = (c - on_skin).dot(environment.skinNormal(on_skin));
-  if (outside >= 0) {
+  const SurfacePoint nearest = environment.skinIndex().closestPoint(c);
+  if (nearest.found() && (c - nearest.point).dot(nearest.normal) > 0) {
     char text[64];
-    std::snprintf(text, sizeof text, "%.1f mm", 1e3 * (c - on_skin).norm());
+    std::snprintf(text, sizeof text, "%.1f mm", 1e3 * nearest.distance);
     throw PlanningError(scene + ": the target's centre " + mm(c) +
-                        " lies outside the body: it is on the outer side of the skin, " + text +
-                        " from it (the PlanningProblem's target must be inside the skin)");
+                        " lies outside the body: on the outer side of the skin, " + text +
+                        " from it (or the skin's triangles face into the body: they must face "
+                        "out of it)");
   }
 }
 
@@ -63,6 +64,8 @@ nlohmann::json pathJson(const PathEvaluation& p) {
 }
 
 void writeJson(const std::string& path, const nlohmann::json& j) {
+  const auto parent = std::filesystem::path(path).parent_path();
+  if (!parent.empty()) std::filesystem::create_directories(parent);
   std::ofstream out(path);
   out << j.dump(1) << "\n";
   if (!out) throw std::runtime_error("cannot write \"" + path + "\"");
@@ -197,49 +200,50 @@ void writePlanReport(const PlanRun& run, const std::string& path) {
   const PlanningParameters& p = run.simulator->parameters();
   const InsertionSimulator::Costs costs = run.simulator->costs();
   const double per = costs.simulations > 0 ? 1.0 / costs.simulations : 0.0;
-  const nlohmann::json report = {{"scene", run.request.scene},
-                                 {"method", run.request.method},
-                                 {"threads", run.threads},
-                                 {"seed", run.request.seed},
-                                 {"budget", run.request.budget},
-                                 {"problem",
-                                  {{"needle_radius_m", p.needle_radius},
-                                   {"max_depth_m", p.max_depth},
-                                   {"ablation_margin_m", p.ablation_margin},
-                                   {"ablation_aspect", p.ablation_aspect},
-                                   {"weights", {p.weights[0], p.weights[1], p.weights[2]}},
-                                   {"vessel_distance_m", p.vessel_distance},
-                                   {"bone_distance_m", p.bone_distance},
-                                   {"max_incidence_rad", p.max_incidence},
-                                   {"coordinate_system", run.simulator->coordinateSystem()},
-                                   {"target_centre_m", vec(run.environment->targetCentre())},
-                                   {"target_volume_mm3", 1e9 * run.environment->targetVolume()}}},
-                                 {"static",
-                                  {{"zone",
-                                    {{"samples", s.zone.samples.size()},
-                                     {"feasible", s.zone.feasible},
-                                     {"removed", removed},
-                                     {"seconds", s.zone.seconds}}},
-                                   {"epsilon1", s.selection.epsilon1},
-                                   {"f_min", s.selection.f_min},
-                                   {"components", components},
-                                   {"optima", optima},
-                                   {"best", s.best},
-                                   {"plan", pathJson(s.bestOptimum().optimum)},
-                                   {"evaluations", s.evaluations},
-                                   {"seconds", run.static_seconds}}},
-                                 {"deformable", deformablePlanJson(run.plan)},
-                                 {"result", evaluationJson(run.result())},
-                                 {"costs",
-                                  {{"load_s", run.load_seconds},
-                                   {"static_s", run.static_seconds},
-                                   {"instances", costs.instances},
-                                   {"instance_s", costs.instance_seconds},
-                                   {"simulations", costs.simulations},
-                                   {"setup_s_per_simulation", costs.setup_seconds * per},
-                                   {"simulation_s_per_simulation", costs.simulation_seconds * per},
-                                   {"steps", costs.steps},
-                                   {"seconds", run.seconds}}}};
+  const nlohmann::json report = {
+      {"scene", run.request.scene},
+      {"method", run.request.method},
+      {"threads", run.threads},
+      {"seed", run.request.seed},
+      {"budget", run.request.budget},
+      {"problem",
+       {{"needle_radius_m", p.needle_radius},
+        {"max_depth_m", p.max_depth},
+        {"ablation_margin_m", p.ablation_margin},
+        {"ablation_aspect", p.ablation_aspect},
+        {"weights", {p.weights[0], p.weights[1], p.weights[2], p.weights[3]}},
+        {"vessel_distance_m", p.vessel_distance},
+        {"bone_distance_m", p.bone_distance},
+        {"max_incidence_rad", p.max_incidence},
+        {"patient_axes", run.simulator->patientAxes()},
+        {"target_centre_m", vec(run.environment->targetCentre())},
+        {"target_volume_mm3", 1e9 * run.environment->targetVolume()}}},
+      {"static",
+       {{"zone",
+         {{"samples", s.zone.samples.size()},
+          {"feasible", s.zone.feasible},
+          {"removed", removed},
+          {"seconds", s.zone.seconds}}},
+        {"epsilon1", s.selection.epsilon1},
+        {"f_min", s.selection.f_min},
+        {"components", components},
+        {"optima", optima},
+        {"best", s.best},
+        {"plan", pathJson(s.bestOptimum().optimum)},
+        {"evaluations", s.evaluations},
+        {"seconds", run.static_seconds}}},
+      {"deformable", deformablePlanJson(run.plan)},
+      {"result", evaluationJson(run.result())},
+      {"costs",
+       {{"load_s", run.load_seconds},
+        {"static_s", run.static_seconds},
+        {"instances", costs.instances},
+        {"instance_s", costs.instance_seconds},
+        {"simulations", costs.simulations},
+        {"setup_s_per_simulation", costs.setup_seconds * per},
+        {"simulation_s_per_simulation", costs.simulation_seconds * per},
+        {"steps", costs.steps},
+        {"seconds", run.seconds}}}};
   writeJson(path, report);
 }
 
@@ -272,7 +276,7 @@ void writePlanMarkups(const PlanRun& run, const std::string& dir) {
   std::filesystem::create_directories(dir);
   const InsertionSettings& s = run.static_plan.bestSettings();
   const InsertionSettings& p = run.result().settings;
-  const std::string& frame = run.simulator->coordinateSystem();
+  const Mat3& frame = run.simulator->sceneToLps();
   writeSlicerLine(dir + "/static_plan.mrk.json", "static plan", s.entry,
                   s.entry + s.depth * s.direction, frame);
   writeSlicerLine(dir + "/planned.mrk.json", "planned insertion", p.entry,

@@ -92,6 +92,9 @@ std::string datasetScene(const Anatomy& a, const Tumour& t) {
   s.skin_mesh = patient + "skin.msh";
   s.bones = {{"Ribs", patient + "ribs.msh"}};
   s.guide_file = std::string("../") + scene::kNeedleGuideFile;
+  // The phantom's frame (anatomy.h): x to the patient's left (the right lobe at -x), y to the
+  // head, z out of the front of the body.
+  s.patient_axes = "L S A";
   s.entry = t.entry;
   s.direction = t.direction;
   s.max_depth = std::min(0.16, t.depth + t.radii[0] + 0.02);

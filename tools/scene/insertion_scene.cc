@@ -209,7 +209,9 @@ std::string insertionSceneXml(const InsertionScene& scene) {
   if (!vessels.empty()) s << "\n      vessels=\"" << vessels << "\"";
   if (!organs.empty()) s << "\n      organs=\"" << organs << "\"";
   s << "\n      guide=\"@Needle/guide\" controller=\"@Needle/controller\" "
-       "wallRegion=\"@AbdominalWall/nearEntry\"/>\n"
+       "wallRegion=\"@AbdominalWall/nearEntry\"";
+  if (!scene.patient_axes.empty()) s << " patientAxes=\"" << scene.patient_axes << "\"";
+  s << "/>\n"
     << "</Node>\n";
   return s.str();
 }

@@ -39,6 +39,9 @@ struct InsertionScene {
   std::string wall_mesh, liver_mesh, tumour_mesh;  // tetrahedra, tetrahedra, a closed surface
   std::string skin_mesh;   // the skin's triangles (may be open): where the needle may enter
   std::string guide_file;  // the needle guide's URDF (a copy of needleGuideUrdf())
+  /// Where the scene's x, y, z point in the patient (PlanningProblem's patientAxes, e.g.
+  /// "L S A"); "" leaves the problem's default ("L P S").
+  std::string patient_axes;
   /// The liver's fixed nodes: those in any of the boxes, or in any of the balls (one list only).
   std::vector<FixedBox> fixed_boxes;
   std::vector<FixedBall> fixed_balls;
