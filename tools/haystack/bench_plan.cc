@@ -18,6 +18,7 @@
 #include "plugins/planning/plan_report.h"
 #include "plugins/planning/static_planner.h"
 #include "tools/haystack/plan_runner.h"
+#include "tools/render/chart.h"
 
 namespace haystack::tools {
 
@@ -79,8 +80,9 @@ struct MethodResult {
   double seconds = 0;
   double f = 1;
   Outcome outcome = Outcome::kFailed;
-  double busy_seconds = 0;  // summed set-up and simulation time of its candidates
-  double efficiency = 0;    // busy / (seconds · threads)
+  double busy_seconds = 0;   // summed set-up and simulation time of its candidates
+  double setup_seconds = 0;  // summed set-up time of its candidates
+  double efficiency = 0;     // busy / (seconds · threads)
 };
 
 struct DatasetResult {
@@ -92,6 +94,66 @@ struct DatasetResult {
   double static_seconds = 0;
   std::vector<MethodResult> methods;
 };
+
+render::Rgb methodColour(const std::string& method) {
+  if (method == "ex") return {230, 140, 30};  // the paper's figures: EX orange, DH blue, HST green
+  if (method == "dh") return {40, 100, 220};
+  return {40, 160, 70};
+}
+
+/// Table 2's simulations and f(T_Dopt) per dataset and method, ours and the paper's, and Fig. 7's
+/// displacements, as PNG charts in `dir`.
+void writeBenchCharts(const std::vector<DatasetResult>& results,
+                      const std::vector<std::string>& methods, const std::string& dir) {
+  render::BarChart sims, f;
+  sims.title = "simulations per plan: ours (solid) and the paper's (hatched)";
+  sims.y_label = "simulations";
+  sims.log_scale = true;
+  f.title = "f(T_Dopt): ours (solid) and the paper's (hatched)";
+  f.y_label = "f";
+  render::PointChart motion;
+  motion.title = "the static plan simulated: displacements (the paper's Fig. 7)";
+  motion.y_label = "mm";
+  for (const DatasetResult& row : results) {
+    sims.categories.push_back(row.dataset);
+    f.categories.push_back(row.dataset);
+    motion.categories.push_back(row.dataset);
+  }
+  for (const std::string& method : methods) {
+    render::BarSeries ours_sims{upper(method), {}, methodColour(method), false};
+    render::BarSeries ours_f{upper(method), {}, methodColour(method), false};
+    render::BarSeries paper_sims{upper(method) + " (paper)", {}, methodColour(method), true};
+    render::BarSeries paper_f{upper(method) + " (paper)", {}, methodColour(method), true};
+    bool all_in_paper = true;
+    for (const DatasetResult& row : results) {
+      const MethodResult* r = nullptr;
+      for (const MethodResult& m : row.methods)
+        if (m.method == method) r = &m;
+      ours_sims.values.push_back(r ? std::max(1, r->simulations) : 1);
+      ours_f.values.push_back(r ? r->f : 1);
+      const PaperRow* paper = paperRow(row.dataset);
+      all_in_paper &= paper != nullptr;
+      paper_sims.values.push_back(paper ? paperMethod(*paper, method).simulations : 1);
+      paper_f.values.push_back(paper ? paperMethod(*paper, method).f : 0);
+    }
+    sims.series.push_back(ours_sims);
+    f.series.push_back(ours_f);
+    if (all_in_paper) {
+      sims.series.push_back(paper_sims);
+      f.series.push_back(paper_f);
+    }
+  }
+  render::PointSeries target{"target centre", {}, {40, 160, 70}, render::Marker::kCircle};
+  render::PointSeries tip{"needle tip", {}, {215, 40, 30}, render::Marker::kSquare};
+  for (const DatasetResult& row : results) {
+    target.values.push_back(1e3 * row.target_motion);
+    tip.values.push_back(1e3 * row.tip_motion);
+  }
+  motion.series = {target, tip};
+  render::writeBarChart(sims, dir + "/table2_simulations.png", 1200, 520);
+  render::writeBarChart(f, dir + "/table2_f.png", 1200, 520);
+  render::writePointChart(motion, dir + "/fig7_displacements.png", 1000, 480);
+}
 
 }  // namespace
 
@@ -127,6 +189,7 @@ int benchPlan(const PlanBenchOptions& options, const Factory& factory) {
         r.outcome = run.plan.best.outcome;
         r.busy_seconds = (after.setup_seconds + after.simulation_seconds) -
                          (before.setup_seconds + before.simulation_seconds);
+        r.setup_seconds = after.setup_seconds - before.setup_seconds;
         r.efficiency = r.seconds > 0 ? r.busy_seconds / (r.seconds * run.threads) : 0;
         const Evaluation& initial = run.plan.initial;
         row.static_outcome = initial.outcome;
@@ -153,7 +216,8 @@ int benchPlan(const PlanBenchOptions& options, const Factory& factory) {
   std::printf("%-5s %-13s %-6s %-4s %6s %9s %10s | %-13s %-6s %6s %9s %10s\n", "data", "T_D",
               "f(T_D)", "alg", "#sims", "time", "f(T_Dopt)", "T_D", "f(T_D)", "#sims", "time",
               "f(T_Dopt)");
-  std::map<std::string, std::array<double, 5>> sums;  // sims, seconds, f, count, busy/threads
+  // Per method: simulations, seconds, f, count, efficiency, set-up s, busy s.
+  std::map<std::string, std::array<double, 7>> sums;
   for (const DatasetResult& row : results) {
     const PaperRow* paper = paperRow(row.dataset);
     for (const MethodResult& r : row.methods) {
@@ -173,16 +237,24 @@ int benchPlan(const PlanBenchOptions& options, const Factory& factory) {
       s[2] += r.f;
       s[3] += 1;
       s[4] += r.efficiency;
+      s[5] += r.setup_seconds;
+      s[6] += r.busy_seconds;
     }
   }
-  std::printf("Averages (ours | the paper's over its 12 datasets):\n");
+  std::printf(
+      "Averages on %d thread(s) (ours | the paper's over its 12 datasets; a simulation's time is "
+      "its own, while the plan's wall time divides it by the candidates run at once):\n",
+      threads);
   for (const auto& [method, s] : sums) {
     const PaperMethod& p = paperAverage(method);
+    const double sims_done = std::max(s[0], 1.0);
     std::printf(
-        "  %-4s %6.1f simulations %9.1f s per plan %8.2f s per simulation  f(T_Dopt) %.3f  "
-        "parallel efficiency %.0f%%  | %6d %9.0f s %8.1f s %.3f\n",
-        upper(method).c_str(), s[0] / s[3], s[1] / s[3], s[0] > 0 ? s[1] / s[0] : 0.0, s[2] / s[3],
-        100 * s[4] / s[3], p.simulations, p.seconds, p.seconds / p.simulations, p.f);
+        "  %-4s %6.1f simulations, %7.1f s per plan, %6.2f s of wall time per simulation "
+        "(each %5.2f s, of which set-up %.3f s), f(T_Dopt) %.3f, parallel efficiency %3.0f%%"
+        "  | %4d, %6.0f s, %5.1f s, f %.3f\n",
+        upper(method).c_str(), s[0] / s[3], s[1] / s[3], s[1] / sims_done, s[6] / sims_done,
+        s[5] / sims_done, s[2] / s[3], 100 * s[4] / s[3], p.simulations, p.seconds,
+        p.seconds / p.simulations, p.f);
   }
   std::printf(
       "\nFig. 7 (the static plan simulated: displacement of the target's centre and of the "
@@ -203,7 +275,9 @@ int benchPlan(const PlanBenchOptions& options, const Factory& factory) {
                             {"seconds", r.seconds},
                             {"f_opt", r.f},
                             {"outcome", outcomeName(r.outcome)},
-                            {"parallel_efficiency", r.efficiency}};
+                            {"parallel_efficiency", r.efficiency},
+                            {"setup_s", r.setup_seconds},
+                            {"busy_s", r.busy_seconds}};
         if (paper) {
           const PaperMethod& p = paperMethod(*paper, r.method);
           m["paper"] = {{"simulations", p.simulations}, {"seconds", p.seconds}, {"f_opt", p.f}};
@@ -221,7 +295,11 @@ int benchPlan(const PlanBenchOptions& options, const Factory& factory) {
     const std::string json_path = options.out + "/bench_plan.json";
     std::ofstream(json_path) << nlohmann::json{{"threads", threads}, {"rows", rows}}.dump(1)
                              << "\n";
-    std::printf("\nwrote %s\n", json_path.c_str());
+    writeBenchCharts(results, options.methods, options.out);
+    std::printf(
+        "\nwrote %s and the charts table2_simulations.png, table2_f.png, "
+        "fig7_displacements.png\n",
+        json_path.c_str());
   }
   return 0;
 }
