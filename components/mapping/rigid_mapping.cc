@@ -60,9 +60,9 @@ void RigidMapping::init() {
 }
 
 void RigidMapping::bwdInit() {
-  bound_ = false;
   if (!input_ || !output_) return;
-  bound_ = bind();
+  // Bound once per init(), as Vec3Mapping: a later bwdInit must not bind the mapped positions.
+  if (!bound_) bound_ = bind();
   if (bound_) apply();
 }
 

@@ -57,9 +57,11 @@ void Vec3Mapping::init() {
 }
 
 void Vec3Mapping::bwdInit() {
-  bound_ = false;
   if (!input_ || !output_ || input_.get() == output_.get()) return;
-  bound_ = bind();
+  // Bound once per init(): binding again at a later bwdInit (a targeted reinit of other
+  // components) would embed the output's mapped positions instead of its initial ones, and each
+  // re-initialisation would move the embedding by a rounding error.
+  if (!bound_) bound_ = bind();
   if (bound_) apply();
 }
 
