@@ -148,11 +148,16 @@ void PlanningProblem::bwdInit() {
   checkSurface(target_, target_.get());
   for (const auto* list : {&bones_, &vessels_, &organs_})
     for (MechanicalState<Vec3Types>* state : *list) checkSurface(*list, state);
-  for (const char* joint :
-       {kEntryJoints[0], kEntryJoints[1], kEntryJoints[2], kAzimuthJoint, kTiltJoint})
-    if (guide_->model() && std::isnan(guide_->jointValue(joint)))
-      error(guide_, guide_->describe() + " has no movable joint '" + joint +
-                        "' (the planner sets entry_x, entry_y, entry_z, azimuth and tilt)");
+  // The joints the planner drives, from the guide's chain (whose values may be invalid: the
+  // guide reports those itself).
+  if (const auto& model = guide_->model())
+    for (const char* name :
+         {kEntryJoints[0], kEntryJoints[1], kEntryJoints[2], kAzimuthJoint, kTiltJoint}) {
+      const components::GuideJoint* joint = model->joint(name);
+      if (!joint || joint->type == components::GuideJoint::Type::kFixed)
+        error(guide_, guide_->describe() + " has no movable joint '" + name +
+                          "' (the planner sets entry_x, entry_y, entry_z, azimuth and tilt)");
+    }
   if (*needle_length_ == 0 && !(guide_->length() > 0))
     error(needle_length_, "is 0 and the guide gives no length");
   else if (!(*needle_length_ == 0 || *needle_length_ > *outside_length_))

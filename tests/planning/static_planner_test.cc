@@ -334,6 +334,8 @@ TEST(PlanningStaticPlanner, OptimumMovesAwayFromAVessel) {
                        "/Liver/Tumour/surface");
   PlanningParameters p;
   p.vessel_distance = 0.03;
+  // f1 against f3 only: f4 (depth) would pull every path back to the shortest, straight down.
+  p.weights = {1, 1, 1, 0};
   const StaticEnvironment without(g, p);
   g.vessels.push_back(tube(Vec3(0.012, -0.1, -0.035), Vec3(0.012, 0.1, -0.035), 0.003, 32,
                            -Vec3::UnitX(), "/Liver/PortalVein/surface"));
