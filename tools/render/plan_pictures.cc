@@ -292,6 +292,7 @@ Eigen::AlignedBox3d zoomBox(const TrajectoryPicture& p) {
       box.extend(boxOf(s.deformed_surface.points));
     }
   for (const auto& l : p.lines) {
+    if (l.points.empty()) continue;
     box.extend(l.points.back());
     double left = kZoomPath;
     for (std::size_t i = l.points.size() - 1; i > 0 && left > 0; --i) {
@@ -518,7 +519,10 @@ RenderOptions trajectoryOptions(const TrajectoryPicture& picture, int width, int
 }
 
 Image renderTrajectory(const TrajectoryPicture& picture, int width, int height) {
-  return renderImage(trajectoryScene(picture), trajectoryOptions(picture, width, height));
+  // The scene first: it checks the picture (lines with points, finite, triangles in range) that
+  // the options' zoom box then reads.
+  const RenderScene scene = trajectoryScene(picture);
+  return renderImage(scene, trajectoryOptions(picture, width, height));
 }
 
 void writeTrajectoryPicture(const TrajectoryPicture& picture, const std::string& png, int width,
