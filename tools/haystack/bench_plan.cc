@@ -83,6 +83,8 @@ struct MethodResult {
   double busy_seconds = 0;   // summed set-up and simulation time of its candidates
   double setup_seconds = 0;  // summed set-up time of its candidates
   double efficiency = 0;     // busy / (seconds · threads)
+  double best_distance = 0;  // m, |E_D - C_D| of the best candidate
+  std::string stop_reason;   // why the method stopped
 };
 
 struct DatasetResult {
@@ -187,6 +189,8 @@ int benchPlan(const PlanBenchOptions& options, const Factory& factory) {
         r.seconds = run.plan.seconds;
         r.f = run.plan.best.f();
         r.outcome = run.plan.best.outcome;
+        r.best_distance = run.plan.best.distance_to_centre;
+        r.stop_reason = run.plan.stop_reason;
         r.busy_seconds = (after.setup_seconds + after.simulation_seconds) -
                          (before.setup_seconds + before.simulation_seconds);
         r.setup_seconds = after.setup_seconds - before.setup_seconds;
@@ -199,8 +203,10 @@ int benchPlan(const PlanBenchOptions& options, const Factory& factory) {
                                          initial.settings.depth * initial.settings.direction))
                              .norm();
         row.methods.push_back(r);
-        std::printf("  %-5s %-4s %4d simulations %8.1f s  f(T_Dopt) %.3f  (%s)\n", dataset.c_str(),
-                    upper(method).c_str(), r.simulations, r.seconds, r.f, outcomeName(r.outcome));
+        std::printf("  %-5s %-4s %4d simulations %8.1f s  f(T_Dopt) %.3f  (%s, %.1f mm from C_D)\n",
+                    dataset.c_str(), upper(method).c_str(), r.simulations, r.seconds, r.f,
+                    outcomeName(r.outcome), 1e3 * r.best_distance);
+        std::printf("        stop: %s\n", r.stop_reason.c_str());
         std::fflush(stdout);
       }
     } catch (const std::exception& e) {
@@ -277,7 +283,9 @@ int benchPlan(const PlanBenchOptions& options, const Factory& factory) {
                             {"outcome", outcomeName(r.outcome)},
                             {"parallel_efficiency", r.efficiency},
                             {"setup_s", r.setup_seconds},
-                            {"busy_s", r.busy_seconds}};
+                            {"busy_s", r.busy_seconds},
+                            {"best_distance_mm", 1e3 * r.best_distance},
+                            {"stop_reason", r.stop_reason}};
         if (paper) {
           const PaperMethod& p = paperMethod(*paper, r.method);
           m["paper"] = {{"simulations", p.simulations}, {"seconds", p.seconds}, {"f_opt", p.f}};
