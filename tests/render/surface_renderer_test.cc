@@ -171,6 +171,11 @@ TEST(SurfaceRendererTest, TextIsDrawnInGlyphs) {
   EXPECT_EQ(countNot(image, kWhite), 11 + 10);
   EXPECT_EQ(image.pixel(1, 7), (Rgb{0, 0, 0}));  // the corner of the L
   EXPECT_EQ(image.pixel(2, 1), kWhite);
+  // An apostrophe has its own glyph (3 pixels at the top), not the '?' of unknown characters.
+  Image quote(10, 10, 3, kWhite);
+  drawText(quote, 1, 1, "'", Rgb{0, 0, 0}, 1);
+  EXPECT_EQ(countNot(quote, kWhite), 3);
+  EXPECT_EQ(quote.pixel(3, 1), (Rgb{0, 0, 0}));
 }
 
 }  // namespace
