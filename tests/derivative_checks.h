@@ -17,10 +17,10 @@ struct DerivativeReport {
   double force_norm = 0;         // |f| at the state, to tell a trivial check from a real one
 };
 
-/// The reusable derivative harness (STYLE.md item 7): for any force field acting on Vec3d or
-/// Rigid3d states, checks f = −∂E/∂x and K = ∂f/∂x by central differences along a direction drawn
-/// from `seed`, with velocities set to zero (so only the elastic part is checked). The states are
-/// restored afterwards. `check_energy` is false for forces without a potential.
+/// The reusable derivative harness (docs/conventions.md item 7): for any force field acting on
+/// Vec3d or Rigid3d states, checks f = −∂E/∂x and K = ∂f/∂x by central differences along a
+/// direction drawn from `seed`, with velocities set to zero (so only the elastic part is checked).
+/// The states are restored afterwards. `check_energy` is false for forces without a potential.
 DerivativeReport checkDerivatives(BaseForceField& force_field, unsigned seed, double epsilon,
                                   bool check_energy = true);
 

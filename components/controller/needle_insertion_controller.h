@@ -44,7 +44,7 @@ struct ObstacleHit {
 /// whose points follow the tissue, e.g. a tumour mapped on the liver), when the needle tip (the
 /// last frame), having entered the target, leaves it.
 ///
-/// Obstacles (DESIGN.md §3: ribs, bones; geometry only, no mechanics):
+/// Obstacles (docs/architecture.md §3: ribs, bones; geometry only, no mechanics):
 /// `obstacles="@../Ribs/surface @../Spine/surface"` lists Vec3d mechanical objects whose node
 /// holds their triangles (a MeshTopology or TriangleSetTopologyContainer, found as the target's
 /// is). After every step, each segment of the needle's axis (the polyline through its frames'

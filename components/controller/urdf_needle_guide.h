@@ -14,9 +14,9 @@ namespace haystack::components {
 
 /// Places a needle from a URDF description of the needle and its insertion guide (a robot, a
 /// stereotactic frame): the needle's radius and length come from the cylinder of the URDF link
-/// `needleLink`, and the insertion settings (DESIGN.md §5: the point on the skin, the direction
-/// as two angles, the depth) are the values of the chain's joints. A planner sets joint values
-/// from code (setJointValue()), calls Scene::reinit(), and the needle follows.
+/// `needleLink`, and the insertion settings (docs/architecture.md §5: the point on the skin, the
+/// direction as two angles, the depth) are the values of the chain's joints. A planner sets joint
+/// values from code (setJointValue()), calls Scene::reinit(), and the needle follows.
 /// scenes/needle/needle_guide.urdf is such a guide (its joints: entry_x, entry_y, entry_z,
 /// azimuth, tilt, depth; all zero: the needle along the patient's -z with its tip at the origin).
 ///

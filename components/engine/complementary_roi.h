@@ -10,7 +10,7 @@ namespace haystack::components {
 
 /// Selects the points that are in none of the given index sets (SOFA's ComplementaryROI): e.g.
 /// the nodes of an abdominal wall farther than 10 cm from the entry point are the complement of
-/// a SphereROI of radius 10 cm around it (DESIGN.md §3).
+/// a SphereROI of radius 10 cm around it (docs/architecture.md §3).
 ///
 /// Inputs: `position` (n), metres, the points; `nbSet`, the number of sets used, 0 to 8;
 /// `setS1` .. `setS8`, lists of indices into `position` (a set's index outside 0..n−1 is an

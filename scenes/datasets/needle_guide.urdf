@@ -1,7 +1,7 @@
 <?xml version="1.0"?>
 <!-- An 18 G needle (radius 0.635 mm, 17 cm) on an insertion guide: the insertion settings of
-     DESIGN.md section 5 (the point on the skin, the direction as two angles, the depth) as the
-     joint values of a serial chain, read by URDFNeedleGuide (components/controller/).
+     docs/architecture.md section 5 (the point on the skin, the direction as two angles, the
+     depth) as the joint values of a serial chain, read by URDFNeedleGuide (components/controller/).
      Frames: `patient` is the world (the scene's frame: x, y across the patient, z up, out of the
      skin; the needle goes in along -z when every joint is 0).
        entry_x, entry_y, entry_z  prismatic, m: the entry point on the skin, along the patient's

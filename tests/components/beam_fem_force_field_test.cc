@@ -215,7 +215,7 @@ TEST_F(BeamFemTest, CantileverNeedleMatchesTimoshenkoForAnyMesh) {
   // 18 G needle (r = 0.635 mm), E = 75 GPa, ν = 0.3, L = 17 cm, P = 0.01 N at the tip; solid and
   // a regular-wall tube (inner diameter 0.84 mm).
   Needle reference;
-  EXPECT_NEAR(reference.tipDeflection(0.01), 1.710e-3, 0.0005e-3) << "REFERENCES.md's figure";
+  EXPECT_NEAR(reference.tipDeflection(0.01), 1.710e-3, 0.0005e-3) << "docs/references.md's figure";
   std::printf("  %-6s %8s %14s %14s %10s\n", "case", "elements", "tip (mm)", "Timoshenko", "error");
   for (double inner : {0.0, 0.42e-3}) {
     for (int n : {1, 2, 5, 10, 20, 40}) {

@@ -10,9 +10,9 @@
 
 namespace haystack::tools::mesh {
 
-/// Ribs for the planning scene (DESIGN.md §3: obstacles, geometry only): `count` tubes of circular
-/// section laid inside the abdominal-wall slab (kSlab), along x, on its +y side. In the slab's
-/// cylindrical frame (axis along x through (y, z) = (0, -kSlabOuterRadius), angle θ from +z
+/// Ribs for the planning scene (docs/architecture.md §3: obstacles, geometry only): `count` tubes
+/// of circular section laid inside the abdominal-wall slab (kSlab), along x, on its +y side. In the
+/// slab's cylindrical frame (axis along x through (y, z) = (0, -kSlabOuterRadius), angle θ from +z
 /// towards +y) rib k's centreline is at the middle of the wall's thickness, radius
 /// kSlabOuterRadius - kSlabThickness / 2 = 14.75 cm, at the angle
 ///     θ_k(x) = (first_y_angle + k · spacing / R) - droop · (x / half_length)²,
