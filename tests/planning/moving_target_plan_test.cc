@@ -31,16 +31,15 @@ class MovingTargetPlanTest : public testing::DiagnosticsTest {
   }
 };
 
-/// A plan of the scene with Haystack on `threads` threads.
-struct Plan {
+/// The scene's simulator on `threads` threads, its static environment, and the simulator's
+/// results evaluated on that environment.
+struct Planner {
   std::unique_ptr<InsertionSimulator> simulator;
   std::unique_ptr<StaticEnvironment> environment;
-  StaticPlan static_plan;
-  DeformablePlan plan;
 };
 
-Plan planOnThreads(int threads) {
-  Plan p;
+Planner loadPlanner(int threads) {
+  Planner p;
   p.simulator = std::make_unique<InsertionSimulator>(parseSceneFile(kScene), testing::testFactory(),
                                                      std::make_shared<ThreadPool>(threads));
   p.environment =
@@ -48,8 +47,20 @@ Plan planOnThreads(int threads) {
   const StaticEnvironment& environment = *p.environment;
   p.simulator->setEvaluation(
       [&environment](const SimulatedInsertion& s) { return evaluateDeformed(s, environment); });
-  p.static_plan = planStatic(environment);
-  p.plan = planHaystack(*p.simulator, environment, p.static_plan.bestSettings(), HaystackOptions{});
+  return p;
+}
+
+/// A plan of the scene with Haystack on `threads` threads.
+struct Plan : Planner {
+  StaticPlan static_plan;
+  DeformablePlan plan;
+};
+
+Plan planOnThreads(int threads) {
+  Plan p{loadPlanner(threads), {}, {}};
+  p.static_plan = planStatic(*p.environment);
+  p.plan =
+      planHaystack(*p.simulator, *p.environment, p.static_plan.bestSettings(), HaystackOptions{});
   return p;
 }
 
@@ -96,11 +107,8 @@ TEST_F(MovingTargetPlanTest, OneThreadAndTwoGiveTheSamePlanToTheBit) {
 }
 
 TEST_F(MovingTargetPlanTest, ACandidateThatCannotBeSetUpIsAFailureAndTheOthersRun) {
-  InsertionSimulator simulator(parseSceneFile(kScene), testing::testFactory(),
-                               std::make_shared<ThreadPool>(2));
-  const StaticEnvironment environment(simulator.staticGeometry(), simulator.parameters());
-  simulator.setEvaluation(
-      [&environment](const SimulatedInsertion& s) { return evaluateDeformed(s, environment); });
+  const Planner planner = loadPlanner(2);
+  InsertionSimulator& simulator = *planner.simulator;
   InsertionSettings good = simulator.sceneSettings();
   InsertionSettings bad = good;
   bad.entry.x() = 0.4;  // beyond the guide's entry_x limit (0.25 m)
@@ -147,10 +155,8 @@ TEST_F(MovingTargetPlanTest, TheReportsNumbersAreARerunsAndDoNotDependOnTheThrea
     s.direction[i] = result["settings"]["direction"][i];
   }
   s.depth = result["settings"]["depth_m"];
-  InsertionSimulator simulator(parseSceneFile(kScene), testing::testFactory(),
-                               std::make_shared<ThreadPool>(1));
-  const StaticEnvironment environment(simulator.staticGeometry(), simulator.parameters());
-  const Evaluation e = evaluateDeformed(simulator.simulate(s), environment);
+  const Planner planner = loadPlanner(1);
+  const Evaluation e = evaluateDeformed(planner.simulator->simulate(s), *planner.environment);
   EXPECT_EQ(std::string(outcomeName(e.outcome)), result["outcome"].get<std::string>());
   EXPECT_EQ(e.f(), result["cost"]["f"].get<double>());
   for (int i = 0; i < 3; ++i) {

@@ -14,7 +14,8 @@ struct Glyph {
   std::array<std::uint8_t, kGlyphHeight> rows;
 };
 
-constexpr std::array<Glyph, 51> kGlyphs = {{
+// Its size follows the list; '?' stays last: it stands for every character not listed.
+constexpr auto kGlyphs = std::to_array<Glyph>({
     {'A', {0x0E, 0x11, 0x11, 0x1F, 0x11, 0x11, 0x11}},
     {'B', {0x1E, 0x11, 0x11, 0x1E, 0x11, 0x11, 0x1E}},
     {'C', {0x0E, 0x11, 0x10, 0x10, 0x10, 0x11, 0x0E}},
@@ -66,7 +67,8 @@ constexpr std::array<Glyph, 51> kGlyphs = {{
     {'#', {0x0A, 0x0A, 0x1F, 0x0A, 0x1F, 0x0A, 0x0A}},
     {'\'', {0x04, 0x04, 0x08, 0x00, 0x00, 0x00, 0x00}},
     {'?', {0x0E, 0x11, 0x01, 0x02, 0x04, 0x00, 0x04}},
-}};
+});
+static_assert(kGlyphs.back().character == '?');
 
 const Glyph& glyphOf(char c) {
   const char upper = static_cast<char>(std::toupper(static_cast<unsigned char>(c)));
