@@ -48,6 +48,15 @@ class ConstraintResolution {
   /// cone, within a threshold), leaving admissible forces unchanged. The solver uses it on a warm
   /// start and after an over-relaxed update, which may leave the admissible set.
   virtual void project(Eigen::Ref<Eigen::VectorXd> f) const = 0;
+  /// Whether the law is a box: each row on its own, lo_i ≤ λ_i ≤ hi_i, with d_i = 0 strictly
+  /// inside, d_i ≥ 0 at lo_i and d_i ≤ 0 at hi_i (bounds in N, possibly infinite). The laws of
+  /// such blocks are the optimality conditions of a box-constrained quadratic program, which an
+  /// active-set solve finishes exactly (active_set_refinement.h); it then fills lo and hi (size()
+  /// each). The default: not a box (a friction cone couples its rows).
+  virtual bool boxBounds(Eigen::Ref<Eigen::VectorXd> /*lo*/,
+                         Eigen::Ref<Eigen::VectorXd> /*hi*/) const {
+    return false;
+  }
 
  private:
   int size_;

@@ -53,7 +53,12 @@ NeedleInsertionConstraint::NeedleInsertionConstraint()
       tip_friction_(this, "tipFriction", 1.0, "",
                     "Coulomb coefficient between the tip and the surface before the puncture, "
                     ">= 0 (0: the tip slides freely on the surface)",
-                    check::nonNegativeNumber) {}
+                    check::nonNegativeNumber),
+      spread_radius_(this, "spreadRadius", 0.0, "m",
+                     "radius of the ball of tissue nodes each row's force is spread over, "
+                     "statically equivalent to the point force, >= 0 (0: the nodes of the "
+                     "point's tetrahedron)",
+                     check::nonNegativeNumber) {}
 
 void NeedleInsertionConstraint::init() {
   needle_ = nullptr;
@@ -187,6 +192,7 @@ double NeedleInsertionConstraint::axialForce() const {
 }
 
 Vec3 NeedleInsertionConstraint::position(const TissuePoint& p) const {
+  if (!p.patch.nodes.empty()) return p.patch.position(tissue_->x());
   Vec3 x = Vec3::Zero();
   for (int k = 0; k < 4; ++k) x += p.weights[k] * tissue_->x()[p.nodes[k]];
   return x;
@@ -238,7 +244,7 @@ NeedleInsertionConstraint::TissuePoint NeedleInsertionConstraint::locate(const V
     const double least = *std::min_element(w.begin(), w.end());
     if (least > best_min) {
       best_min = least;
-      best = {t, {tet[0], tet[1], tet[2], tet[3]}, w};
+      best = {t, {tet[0], tet[1], tet[2], tet[3]}, w, {}};
     }
     return least >= -1e-12;
   };
@@ -259,6 +265,14 @@ NeedleInsertionConstraint::TissuePoint NeedleInsertionConstraint::nearest(const 
                                                                           Index hint) const {
   if (auto inside = containing(p, hint)) return *inside;
   return locate(p, hint, false);
+}
+
+NeedleInsertionConstraint::TissuePoint NeedleInsertionConstraint::spread(TissuePoint point) const {
+  point.patch = {};
+  if (*spread_radius_ > 0)
+    if (auto patch = spreadOverBall(tissue_->x(), position(point), *spread_radius_))
+      point.patch = std::move(*patch);
+  return point;
 }
 
 double NeedleInsertionConstraint::project(const Vec3& p) const {
@@ -293,8 +307,13 @@ void NeedleInsertionConstraint::addPointRows(ConstraintSet& set, Index base, Row
     const Index i = r == 2 ? axial_row : row + static_cast<Index>(r);
     if (np.s < 1) set.addVec3(i, needle_, np.element, (1 - np.s) * dir[r]);
     if (np.s > 0) set.addVec3(i, needle_, np.element + 1, np.s * dir[r]);
-    for (int k = 0; k < 4; ++k)
-      if (tp.weights[k] != 0) set.addVec3(i, tissue_, tp.nodes[k], -tp.weights[k] * dir[r]);
+    if (!tp.patch.nodes.empty()) {
+      for (std::size_t k = 0; k < tp.patch.nodes.size(); ++k)
+        set.addVec3(i, tissue_, tp.patch.nodes[k], -tp.patch.weights[k] * dir[r]);
+    } else {
+      for (int k = 0; k < 4; ++k)
+        if (tp.weights[k] != 0) set.addVec3(i, tissue_, tp.nodes[k], -tp.weights[k] * dir[r]);
+    }
     set.setViolation(i, dir[r].dot(gap));
     set.setInitialGuess(i, warm[r]);
   }
@@ -331,14 +350,22 @@ void NeedleInsertionConstraint::addPunctureRow(ConstraintSet& set, Index base) {
       const double wc = 1 - wa - wb;
       if (wa < -1e-9 || wb < -1e-9 || wc < -1e-9) continue;
       best_t = std::abs(t);
-      contact = {i, {wa, wb, wc}};
+      contact = {i, {wa, wb, wc}, {}};
       found = true;
     }
     if (!found) return;
+    contact.patch = {};
+    if (*spread_radius_ > 0) {
+      const auto& tri = triangles[contact.triangle];
+      Vec3 q = Vec3::Zero();
+      for (int k = 0; k < 3; ++k) q += contact.weights[k] * x[tri[k]];
+      if (auto patch = spreadOverBall(x, q, *spread_radius_)) contact.patch = std::move(*patch);
+    }
   }
   const auto& tri = triangles[contact.triangle];
   Vec3 p = Vec3::Zero();
   for (int k = 0; k < 3; ++k) p += contact.weights[k] * x[tri[k]];
+  if (!contact.patch.nodes.empty()) p = contact.patch.position(x);
   const Vec3 e1 = lateralDirection(axis), e2 = axis.cross(e1);
   const std::array<Vec3, 3> dir{-axis, e1, e2};
   const Index row = set.addBlock(
@@ -347,9 +374,14 @@ void NeedleInsertionConstraint::addPunctureRow(ConstraintSet& set, Index base) {
                   contact_lambda_[2]);
   for (int r = 0; r < 3; ++r) {
     set.addVec3(row + r, needle_, tip_node, dir[r]);
-    for (int k = 0; k < 3; ++k)
-      if (contact.weights[k] != 0)
-        set.addVec3(row + r, tissue_, tri[k], -contact.weights[k] * dir[r]);
+    if (!contact.patch.nodes.empty()) {
+      for (std::size_t k = 0; k < contact.patch.nodes.size(); ++k)
+        set.addVec3(row + r, tissue_, contact.patch.nodes[k], -contact.patch.weights[k] * dir[r]);
+    } else {
+      for (int k = 0; k < 3; ++k)
+        if (contact.weights[k] != 0)
+          set.addVec3(row + r, tissue_, tri[k], -contact.weights[k] * dir[r]);
+    }
     set.setViolation(row + r, dir[r].dot(tip - p));
     set.setInitialGuess(row + r, warm[r]);
   }
@@ -422,7 +454,7 @@ void NeedleInsertionConstraint::storeLambda(Index /*first_row*/,
     anchored_ = false;
     contact_lambda_.setZero();
     const Index tip_node = static_cast<Index>(needle_->size() - 1);
-    tip_point_ = nearest(needle_->x()[tip_node].center, 0);
+    tip_point_ = spread(nearest(needle_->x()[tip_node].center, 0));
     entry_ = tip_point_;
     tip_lambda_.setZero();
     return;
@@ -443,7 +475,7 @@ void NeedleInsertionConstraint::advance() {
     if (tip_outside_) {
       tip_lambda_.setZero();
     } else {
-      tip_point_ = *at_tip;
+      tip_point_ = spread(*at_tip);
     }
   }
   // Shaft points: re-projected on the shaft; those ahead of the tip (retraction) removed.
@@ -456,7 +488,7 @@ void NeedleInsertionConstraint::advance() {
   const Vec3 newest = shaft_.empty() ? position(entry_) : position(shaft_.back().tissue);
   if (!tip_outside_ && axis.dot(tip - newest) >= spacing) {
     ShaftPoint p;
-    p.tissue = nearest(tip, tip_point_.tetrahedron);
+    p.tissue = spread(nearest(tip, tip_point_.tetrahedron));
     p.sigma = length;
     shaft_.push_back(p);
   }

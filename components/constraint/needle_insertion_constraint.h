@@ -4,6 +4,7 @@
 #include <optional>
 #include <vector>
 
+#include "components/constraint/tissue_patch.h"
 #include "framework/base_constraint.h"
 #include "framework/base_mechanical_state.h"
 #include "framework/data.h"
@@ -62,6 +63,14 @@ class TopologyContainer;
 /// created and re-anchored), and misses a term of order |X − P| / element length otherwise. The
 /// rotation DoFs of the frames get no entries (the frame origins carry the shaft).
 ///
+/// Spread (spreadRadius R > 0): every row's tissue side acts on the nodes within R of its point,
+/// with weights that make the nodal forces statically equivalent to the point force (tissue_patch.h),
+/// instead of the 4 nodes of one tetrahedron (or 3 of a triangle): the load of a needle on
+/// a capsule, and along a shaft, is carried by a region of tissue, not a point; with R fixed the
+/// response converges as the mesh is refined, where a point load's grows without bound. The
+/// weights are computed when the point is created (at the positions of that moment) and then
+/// kept, as the barycentric ones are.
+///
 /// - exit: when the tip, advancing, is in no tetrahedron any more, it has come out through the
 ///   far side (of an abdominal wall, say): it loses its rows and no shaft points are created
 ///   until it is back inside; the shaft points keep holding the needle.
@@ -71,11 +80,13 @@ class TopologyContainer;
 /// rows (read by storeLambda and lastRows()).
 class NeedleInsertionConstraint : public BaseConstraint {
  public:
-  /// A material point of the tissue: its tetrahedron and barycentric weights (sum 1).
+  /// A material point of the tissue: its tetrahedron and barycentric weights (sum 1), and, with
+  /// spreadRadius > 0, the patch of nodes its rows act on (empty: the tetrahedron's nodes).
   struct TissuePoint {
     Index tetrahedron = 0;
     std::array<Index, 4> nodes{};
     std::array<double, 4> weights{};
+    TissuePatch patch;
   };
   /// A tissue point along the cut path, tied to the needle at coordinate sigma (m).
   struct ShaftPoint {
@@ -128,10 +139,12 @@ class NeedleInsertionConstraint : public BaseConstraint {
     Index element = 0;  // between nodes element and element + 1
     double s = 0;       // in [0, 1]
   };
-  /// A material point of the boundary: a boundary triangle and barycentric weights (sum 1).
+  /// A material point of the boundary: a boundary triangle and barycentric weights (sum 1), and,
+  /// with spreadRadius > 0, the patch of nodes its rows act on (empty: the triangle's nodes).
   struct SurfacePoint {
     Index triangle = 0;  // index in TopologyContainer::boundaryTriangles()
     std::array<double, 3> weights{};
+    TissuePatch patch;
   };
   /// A block of rows added by the last build.
   struct Built {
@@ -156,6 +169,9 @@ class NeedleInsertionConstraint : public BaseConstraint {
   /// The first tetrahedron found holding p, `hint` tried first, else the one p is least outside
   /// of among those tried; `boxed`: try only those whose bounding box holds p.
   TissuePoint locate(const Vec3& p, Index hint, bool boxed) const;
+  /// `point` with its patch over the ball of spreadRadius about its position (unchanged when
+  /// spreadRadius is 0 or the ball holds too few nodes).
+  TissuePoint spread(TissuePoint point) const;
   /// Closest point of the shaft to p, as a needle coordinate (m).
   double project(const Vec3& p) const;
   void addPointRows(ConstraintSet& set, Index base, RowKind kind, Index point,
@@ -176,6 +192,7 @@ class NeedleInsertionConstraint : public BaseConstraint {
   Data<double> friction_force_;
   Data<double> point_spacing_;
   Data<double> tip_friction_;
+  Data<double> spread_radius_;
   MechanicalState<Rigid3Types>* needle_ = nullptr;
   MechanicalState<Vec3Types>* tissue_ = nullptr;
   std::vector<double> arc_;  // rest arc length at each needle node, m (n)

@@ -171,4 +171,25 @@ void ThresholdResolution::project(Eigen::Ref<Eigen::VectorXd> f) const {
   f[0] = std::clamp(f[0], lower_, upper_);
 }
 
+bool UnilateralResolution::boxBounds(Eigen::Ref<Eigen::VectorXd> lo,
+                                     Eigen::Ref<Eigen::VectorXd> hi) const {
+  lo[0] = 0;
+  hi[0] = max_force_;
+  return true;
+}
+
+bool BilateralResolution::boxBounds(Eigen::Ref<Eigen::VectorXd> lo,
+                                    Eigen::Ref<Eigen::VectorXd> hi) const {
+  lo.setConstant(-std::numeric_limits<double>::infinity());
+  hi.setConstant(std::numeric_limits<double>::infinity());
+  return true;
+}
+
+bool ThresholdResolution::boxBounds(Eigen::Ref<Eigen::VectorXd> lo,
+                                    Eigen::Ref<Eigen::VectorXd> hi) const {
+  lo[0] = lower_;
+  hi[0] = upper_;
+  return true;
+}
+
 }  // namespace haystack::components

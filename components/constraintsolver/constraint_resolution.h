@@ -25,6 +25,7 @@ class UnilateralResolution final : public ConstraintResolution {
   void resolve(const Eigen::Ref<const Eigen::MatrixXd>& w_block,
                const Eigen::Ref<const Eigen::VectorXd>& d, Eigen::Ref<Eigen::VectorXd> f) override;
   void project(Eigen::Ref<Eigen::VectorXd> f) const override;
+  bool boxBounds(Eigen::Ref<Eigen::VectorXd> lo, Eigen::Ref<Eigen::VectorXd> hi) const override;
 
  private:
   double max_force_;
@@ -82,6 +83,7 @@ class BilateralResolution final : public ConstraintResolution {
   void resolve(const Eigen::Ref<const Eigen::MatrixXd>& w_block,
                const Eigen::Ref<const Eigen::VectorXd>& d, Eigen::Ref<Eigen::VectorXd> f) override;
   void project(Eigen::Ref<Eigen::VectorXd> /*f*/) const override {}
+  bool boxBounds(Eigen::Ref<Eigen::VectorXd> lo, Eigen::Ref<Eigen::VectorXd> hi) const override;
 
  private:
   // W_jj does not change during a solve: its pseudo-inverse is computed once per distinct W_jj.
@@ -116,6 +118,7 @@ class ThresholdResolution final : public ConstraintResolution {
   void resolve(const Eigen::Ref<const Eigen::MatrixXd>& w_block,
                const Eigen::Ref<const Eigen::VectorXd>& d, Eigen::Ref<Eigen::VectorXd> f) override;
   void project(Eigen::Ref<Eigen::VectorXd> f) const override;
+  bool boxBounds(Eigen::Ref<Eigen::VectorXd> lo, Eigen::Ref<Eigen::VectorXd> hi) const override;
 
  private:
   double threshold_;

@@ -2,6 +2,8 @@
 
 #include <algorithm>
 
+#include "components/constraintsolver/active_set_refinement.h"
+
 #include "framework/node.h"
 
 namespace haystack::components {
@@ -31,7 +33,11 @@ GenericConstraintSolver::GenericConstraintSolver()
                          "false: the step fails with an error"),
       regularization_(this, "regularizationTerm", 0.0, "m/N",
                       "added to the diagonal of the compliance W (nearly redundant rows)",
-                      check::nonNegativeNumber) {
+                      check::nonNegativeNumber),
+      refine_after_(this, "refineAfter", 0, "1",
+                    "after this many unconverged sweeps, solve the box rows' active set exactly "
+                    "and sweep on from there (0: never)",
+                    check::nonNegativeInteger) {
   addFieldAlias(&max_iterations_, "maxIt");
 }
 
@@ -46,9 +52,20 @@ bool GenericConstraintSolver::solveConstraints(const Eigen::MatrixXd& w, const C
     regularized_.diagonal().array() += *regularization_;
     compliance = &regularized_;
   }
-  last_ =
-      solveProjectedGaussSeidel(ConstraintProblemView(*compliance, set.violations(), set.blocks()),
-                                lambda, *max_iterations_, tolerance, *sor_);
+  const ConstraintProblemView problem(*compliance, set.violations(), set.blocks());
+  last_refined_ = last_refinement_exact_ = false;
+  const int first = *refine_after_ > 0 ? std::min(*refine_after_, *max_iterations_)
+                                       : *max_iterations_;
+  last_ = solveProjectedGaussSeidel(problem, lambda, first, tolerance, *sor_);
+  if (!last_.converged && first < *max_iterations_) {
+    last_refined_ = true;
+    last_refinement_exact_ = refineActiveSet(problem, lambda).exact;
+    const GaussSeidelResult rest =
+        solveProjectedGaussSeidel(problem, lambda, *max_iterations_ - first, tolerance, *sor_);
+    last_.iterations += rest.iterations;
+    last_.residual = rest.residual;
+    last_.converged = rest.converged;
+  }
   if (!last_.converged) {
     if (!*allow_unconverged_) {
       error("Gauss-Seidel did not converge in " + std::to_string(*max_iterations_) +
@@ -67,6 +84,7 @@ bool GenericConstraintSolver::solveConstraints(const Eigen::MatrixXd& w, const C
 
 void GenericConstraintSolver::init() {
   last_ = {};
+  last_refined_ = last_refinement_exact_ = false;
   unconverged_steps_ = 0;
   largest_unconverged_error_ = 0;
 }

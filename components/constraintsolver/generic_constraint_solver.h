@@ -16,6 +16,11 @@ namespace haystack::components {
 /// W's diagonal (a small compliance in series with every row): nearly redundant rows, such as two
 /// points of a needle path in one tetrahedron, then converge in a few sweeps instead of stalling,
 /// at the price of a violation of at most ε λ per row.
+///
+/// refineAfter K > 0: when K sweeps have not converged, an active-set solve of the box rows
+/// (active_set_refinement.h) replaces the slow tail of the sweeps, and the sweeps go on from its
+/// forces (the first of them then checks the solution: its error is the tolerance's measure).
+/// Nearly redundant rows, which stall Gauss-Seidel for hundreds of sweeps, cost it nothing.
 class GenericConstraintSolver : public BaseConstraintSolver {
  public:
   GenericConstraintSolver();
@@ -28,6 +33,9 @@ class GenericConstraintSolver : public BaseConstraintSolver {
                         Eigen::VectorXd& lambda) override;
   std::string lastSolveSummary() const override;
   const GaussSeidelResult& lastResult() const { return last_; }
+  /// Whether the last solve used the active-set refinement, and whether it settled.
+  bool lastRefined() const { return last_refined_; }
+  bool lastRefinementExact() const { return last_refinement_exact_; }
   /// Steps since init (or the restored state's) whose sweeps stopped at maxIterations, unconverged.
   long unconvergedSteps() const { return unconverged_steps_; }
   /// The largest final error of those steps (m; 0 when there were none).
@@ -41,8 +49,11 @@ class GenericConstraintSolver : public BaseConstraintSolver {
   Data<bool> warm_start_;
   Data<bool> allow_unconverged_;
   Data<double> regularization_;
+  Data<int> refine_after_;
   Eigen::MatrixXd regularized_;  // W + εI, when ε > 0
   GaussSeidelResult last_;
+  bool last_refined_ = false;
+  bool last_refinement_exact_ = false;
   long unconverged_steps_ = 0;
   double largest_unconverged_error_ = 0;  // m
 };

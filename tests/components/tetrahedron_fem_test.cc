@@ -1,6 +1,7 @@
 // Tetrahedral FEM: SOFA's element oracle, derivatives by finite differences (small, large, polar,
 // svd; at rest, deformed, rotated), the patch test, rigid rotations, a cantilever converging to
-// beam theory, a column under its own weight, and a large shear that corotation survives.
+// beam theory, a column under its own weight, a large shear that corotation survives, and a
+// needle-like load that converges under refinement when spread over a ball (tissue_patch.h).
 
 #include <gtest/gtest.h>
 
@@ -9,9 +10,11 @@
 #include <random>
 #include <sstream>
 
+#include <Eigen/IterativeLinearSolvers>
 #include <Eigen/SparseCholesky>
 #include <Eigen/SparseLU>
 
+#include "components/constraint/tissue_patch.h"
 #include "components/forcefield/tetrahedron_fem_force_field.h"
 #include "framework/matrix_accumulator.h"
 #include "tests/derivative_checks.h"
@@ -78,9 +81,21 @@ class TetrahedronFemTest : public testing::DiagnosticsTest {
     Eigen::VectorXd rf(n_free);
     for (int i = 0; i < k.rows(); ++i)
       if (free_index[i] >= 0) rf[free_index[i]] = r[i];
-    Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>> ldlt(kff);
-    ASSERT_EQ(ldlt.info(), Eigen::Success);
-    const Eigen::VectorXd u = ldlt.solve(rf);
+    Eigen::VectorXd u;
+    if (n_free <= 10000) {
+      Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>> ldlt(kff);
+      ASSERT_EQ(ldlt.info(), Eigen::Success);
+      u = ldlt.solve(rf);
+    } else {
+      // Larger 3D meshes: a direct factor fills in too much; preconditioned CG to 1e-12.
+      Eigen::ConjugateGradient<Eigen::SparseMatrix<double>, Eigen::Lower | Eigen::Upper,
+                               Eigen::IncompleteCholesky<double>>
+          cg(kff);
+      cg.setTolerance(1e-12);
+      cg.setMaxIterations(20000);
+      u = cg.solve(rf);
+      ASSERT_EQ(cg.info(), Eigen::Success);
+    }
     auto& x = dofs(s).x();
     for (std::size_t n = 0; n < x.size(); ++n)
       for (int c = 0; c < 3; ++c)
@@ -320,6 +335,58 @@ TEST_F(TetrahedronFemTest, ColumnUnderItsOwnWeightStretchesAsTheory) {
       bottom += mesh.points[mesh.node(i, 0, k)].y() - dofs(*scene).x()[mesh.node(i, 0, k)].y();
   bottom /= 9;
   EXPECT_NEAR(bottom, expected, 0.01 * expected);
+}
+
+TEST_F(TetrahedronFemTest, LoadSpreadOverABallConvergesUnderRefinementWhereAPointLoadDoesNot) {
+  // A 10 cm cube of 1 kPa tissue on a clamped base, pressed down by 0.1 N at the centre of its
+  // top face, as a needle's tip presses a capsule. Applied at one node (what a force on one
+  // material point of a mesh is), the load's displacement grows as the mesh is refined (the
+  // continuum's is infinite: u ~ F / (E h)); spread over a ball of 2 cm with the statically
+  // equivalent weights of spreadOverBall, it converges.
+  const double side = 0.1, young = 1000, poisson = 0.45, load = 0.1, radius = 0.02;
+  std::printf("  %6s %10s %16s %16s\n", "cells", "tetrahedra", "point load (mm)", "spread (mm)");
+  std::vector<double> point_u, spread_u;
+  for (int n : {6, 12, 18}) {
+    BoxMesh mesh(n, n, n, side, side, side);
+    auto scene = body(mesh, "small", young, poisson);
+    std::vector<char> fixed(3 * mesh.points.size(), 0);
+    for (int i = 0; i <= n; ++i)
+      for (int j = 0; j <= n; ++j) {
+        const Index base = mesh.node(i, j, 0);
+        fixed[3 * base] = fixed[3 * base + 1] = fixed[3 * base + 2] = 1;
+      }
+    const Index centre = mesh.node(n / 2, n / 2, n);
+    const Vec3 p = mesh.points[centre];
+    // The point load.
+    Eigen::VectorXd external = Eigen::VectorXd::Zero(fixed.size());
+    external[3 * centre + 2] = -load;
+    solveLinearStatics(*scene, fixed, external);
+    point_u.push_back(p.z() - dofs(*scene).x()[centre].z());
+    // The spread load, on the same mesh from rest.
+    dofs(*scene).x() = mesh.points;
+    const auto patch = components::spreadOverBall(mesh.points, p, radius);
+    ASSERT_TRUE(patch.has_value());
+    double total = 0;
+    Vec3 moment = Vec3::Zero();
+    external.setZero();
+    for (std::size_t k = 0; k < patch->nodes.size(); ++k) {
+      external[3 * patch->nodes[k] + 2] = -load * patch->weights[k];
+      total += patch->weights[k];
+      moment += patch->weights[k] * (mesh.points[patch->nodes[k]] - p);
+    }
+    EXPECT_NEAR(total, 1.0, 1e-12) << "the nodal forces sum to the load";
+    EXPECT_LT(moment.norm(), 1e-14) << "and have no moment about its point";
+    solveLinearStatics(*scene, fixed, external);
+    spread_u.push_back(p.z() - patch->position(dofs(*scene).x()).z());
+    std::printf("  %6d %10zu %16.3f %16.3f\n", n, mesh.tetrahedra.size(), 1e3 * point_u.back(),
+                1e3 * spread_u.back());
+  }
+  EXPECT_GT(point_u[2], 1.3 * point_u[1]) << "a point load sinks deeper at every refinement";
+  EXPECT_GT(point_u[1], 1.3 * point_u[0]);
+  const double first = std::abs(spread_u[1] - spread_u[0]);
+  const double second = std::abs(spread_u[2] - spread_u[1]);
+  EXPECT_LT(second, 0.5 * first) << "the spread load's displacement converges";
+  EXPECT_LT(second, 0.05 * spread_u[2]);
 }
 
 TEST_F(TetrahedronFemTest, LargeDeformationStaysStableAndCorotationConservesVolume) {

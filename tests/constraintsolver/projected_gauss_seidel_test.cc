@@ -1,9 +1,11 @@
 // The constraint laws and the projected Gauss-Seidel solver against exact answers: enumerated
-// active sets for the (box-)LCP rows, direct solves for bilateral rows, closed-form friction cases.
+// active sets for the (box-)LCP rows, direct solves for bilateral rows, closed-form friction cases;
+// the active-set refinement that finishes a solve exactly.
 
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
 #include <cstdint>
 #include <limits>
 #include <memory>
@@ -15,6 +17,7 @@
 #include <Eigen/Cholesky>
 #include <Eigen/Dense>
 
+#include "components/constraintsolver/active_set_refinement.h"
 #include "components/constraintsolver/constraint_resolution.h"
 #include "components/constraintsolver/projected_gauss_seidel.h"
 
@@ -594,6 +597,92 @@ TEST(ProjectedGaussSeidel, ComplementarityResidualMeasuresTheDeepestViolation) {
       makeProblem(random.compliance(3), Eigen::Vector3d(-0.002, 0.01, -0.007), std::move(blocks));
   EXPECT_DOUBLE_EQ(complementarityResidual(problem, Eigen::Vector3d::Zero()), 0.007);
   EXPECT_LT(complementarityResidual(problem, solve(problem)), 1e-13);
+}
+
+TEST(ActiveSetRefinement, FromAFewSweepsItMatchesEnumeration) {
+  Random random(37);
+  using Sides = ThresholdResolution::Sides;
+  for (int trial = 0; trial < 30; ++trial) {
+    const double t0 = random.uniform(0.5, 5), t1 = random.uniform(0.5, 5);
+    const double t2 = random.uniform(0.5, 5), cap = random.uniform(0.5, 5);
+    Blocks blocks;
+    blocks.push_back(std::make_unique<ThresholdResolution>(t0));
+    blocks.push_back(std::make_unique<ThresholdResolution>(t1, Sides::kPositiveOnly));
+    blocks.push_back(std::make_unique<ThresholdResolution>(t2, Sides::kNegativeOnly));
+    blocks.push_back(std::make_unique<UnilateralResolution>(cap));
+    blocks.push_back(std::make_unique<BilateralResolution>(1));
+    ConstraintProblem problem =
+        makeProblem(random.compliance(5), random.vector(5, -0.01, 0.01), std::move(blocks));
+    RowBounds bounds{Eigen::VectorXd(5), Eigen::VectorXd(5)};
+    bounds.lower << -t0, 0, -t2, 0, -kInfinity;
+    bounds.upper << t0, t1, 0, cap, kInfinity;
+    const std::optional<Eigen::VectorXd> exact = enumerateBoxLcp(problem.W, problem.d_free, bounds);
+    ASSERT_TRUE(exact.has_value());
+    Eigen::VectorXd lambda = Eigen::VectorXd::Zero(5);
+    solveProjectedGaussSeidel(problem, lambda, 2, 0.0);
+    const ActiveSetResult refined = refineActiveSet(problem, lambda);
+    EXPECT_TRUE(refined.exact) << "trial " << trial;
+    EXPECT_EQ(refined.box_rows, 5);
+    EXPECT_LE(refined.iterations, 6);
+    EXPECT_LT((lambda - *exact).cwiseAbs().maxCoeff(), 1e-9) << "trial " << trial;
+  }
+}
+
+TEST(ActiveSetRefinement, NearlyRedundantRowsThatStallGaussSeidelAreSolvedExactly) {
+  // 60 rows on 80 degrees of freedom, the blocks in pairs 1e-2 apart (two needle points in one
+  // element of tissue): W = H Hᵀ is nearly singular and Gauss-Seidel crawls along its weak directions. The
+  // free violations are those of a motion of the degrees of freedom (d_free = H u), as a
+  // simulation's are.
+  Random random(41);
+  const Eigen::Index rows = 60, dofs = 80;
+  Eigen::MatrixXd h(rows, dofs);
+  for (Eigen::Index i = 0; i < rows; i += 6)  // blocks of 3 rows, each pair of blocks alike
+    for (Eigen::Index r = 0; r < 3; ++r) {
+      h.row(i + r) = random.vector(dofs, -1, 1).transpose();
+      h.row(i + 3 + r) = h.row(i + r) + 1e-2 * random.vector(dofs, -1, 1).transpose();
+    }
+  h /= std::sqrt(static_cast<double>(dofs));
+  const Eigen::MatrixXd w = 1e-3 * h * h.transpose();
+  Blocks blocks;
+  for (Eigen::Index i = 0; i < rows; i += 3) {
+    blocks.push_back(std::make_unique<BilateralResolution>(2));
+    blocks.push_back(std::make_unique<ThresholdResolution>(0.05));
+  }
+  const ConstraintProblem problem =
+      makeProblem(w, 1e-3 * h * random.vector(dofs, -1, 1), std::move(blocks));
+  Eigen::VectorXd lambda = Eigen::VectorXd::Zero(rows);
+  const GaussSeidelResult sweeps = solveProjectedGaussSeidel(problem, lambda, 1000, 1e-10);
+  EXPECT_FALSE(sweeps.converged) << "the case is meant to be hard for Gauss-Seidel";
+  const double before = complementarityResidual(problem, lambda);
+  const ActiveSetResult refined = refineActiveSet(problem, lambda);
+  ASSERT_TRUE(refined.exact);
+  const double after = complementarityResidual(problem, lambda);
+  std::printf("  1000 sweeps: residual %.3g m; %d active-set iterations: %.3g m\n", before,
+              refined.iterations, after);
+  EXPECT_LT(after, 1e-12);
+  EXPECT_LT(after, 1e-3 * before);
+  // And Gauss-Seidel agrees: from the refined forces one sweep changes nothing.
+  const GaussSeidelResult check = solveProjectedGaussSeidel(problem, lambda, 10, 1e-10);
+  EXPECT_TRUE(check.converged);
+  EXPECT_EQ(check.iterations, 1);
+}
+
+TEST(ActiveSetRefinement, FrictionConesKeepTheirForcesForTheSweeps) {
+  Random random(43);
+  const ConstraintProblem problem = mixedProblem(random);
+  Eigen::VectorXd lambda = Eigen::VectorXd::Zero(10);
+  solveProjectedGaussSeidel(problem, lambda, 3, 0.0);
+  const Eigen::VectorXd swept = lambda;
+  const ActiveSetResult refined = refineActiveSet(problem, lambda);
+  EXPECT_EQ(refined.box_rows, 4);
+  EXPECT_TRUE(refined.exact);
+  EXPECT_EQ(lambda.segment<3>(0), swept.segment<3>(0));
+  EXPECT_EQ(lambda.segment<3>(7), swept.segment<3>(7));
+  // The sweeps from there reach the solution of the whole problem.
+  const GaussSeidelResult rest =
+      solveProjectedGaussSeidel(problem, lambda, kManyIterations, kTightTolerance);
+  EXPECT_TRUE(rest.converged);
+  EXPECT_LT(complementarityResidual(problem, lambda), 1e-12);
 }
 
 }  // namespace

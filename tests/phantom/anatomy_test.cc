@@ -91,7 +91,13 @@ TEST_P(AnatomyTest, VesselsLieInsideTheLiverAndTheLiverBelowTheWall) {
     for (const auto& branch : tree.branches)
       for (const Point& p : branch.centreline)
         EXPECT_GT(phantom::skinDistance(a.wall, p), a.wall.thickness);
-  EXPECT_EQ(a.fixed.size(), 3u);
+  // Four small anchors, each centred in or on the liver (the ligament's on its surface).
+  ASSERT_EQ(a.fixed.size(), 4u);
+  for (const auto& r : a.fixed) {
+    EXPECT_LE(a.liver.implicit(r.centre), 1.0 + 1e-6) << r.name;
+    EXPECT_GT(r.radius, 0.005) << r.name;
+    EXPECT_LE(r.radius, 0.02) << r.name;
+  }
 }
 
 INSTANTIATE_TEST_SUITE_P(Patients, AnatomyTest, ::testing::Values(1, 2, 3, 4));

@@ -287,6 +287,7 @@ Anatomy makeAnatomy(std::uint32_t seed, int patient) {
   const double inner = a.wall.outer_radius - a.wall.thickness - gap;
   double lowest = std::numeric_limits<double>::infinity();
   Point lo{1e9, 1e9, 1e9}, hi{-1e9, -1e9, -1e9};
+  Point rightmost{1e9, 0, 0};  // the surface's point of least x: the right lobe's end
   for (int i = 0; i <= 100; ++i)
     for (int j = 0; j < 200; ++j) {
       const double th = kPi * i / 100, ph = 2 * kPi * j / 200;
@@ -299,9 +300,11 @@ Anatomy makeAnatomy(std::uint32_t seed, int patient) {
       lowest =
           std::min(lowest, std::sqrt(inner * inner - w[1] * w[1]) - a.wall.outer_radius - w[2]);
       for (int k = 0; k < 3; ++k) lo[k] = std::min(lo[k], w[k]), hi[k] = std::max(hi[k], w[k]);
+      if (w[0] < rightmost[0]) rightmost = w;
     }
   liver.offset[2] = lowest;
   lo[2] += lowest, hi[2] += lowest;
+  rightmost[2] += lowest;
 
   // Ribs in this body's wall.
   a.ribs.slab = a.wall;
@@ -354,24 +357,16 @@ Anatomy makeAnatomy(std::uint32_t seed, int patient) {
     a.vessels[spec.tree].branches.push_back(std::move(branch));
   }
 
-  // Fixed regions: the hilum (the portal vein's entry), along the vena cava (the hepatic veins'
-  // exit and the coronary ligament's bare area behind it), the right lobe's end (the right
-  // triangular ligament).
-  const Point hilum = a.vessels[0].branches[0].centreline.front();
-  a.fixed.push_back({"hilum",
-                     {hilum[0] - 0.02, hilum[1] - 0.02, hilum[2] - 0.02},
-                     {hilum[0] + 0.02, hilum[1] + 0.02, hilum[2] + 0.02}});
-  Point cmin{1e9, 1e9, 1e9}, cmax{-1e9, -1e9, -1e9};
-  for (const Point& p : a.vessels[2].branches[0].centreline)
-    for (int k = 0; k < 3; ++k)
-      cmin[k] = std::min(cmin[k], p[k]), cmax[k] = std::max(cmax[k], p[k]);
-  const double margin = 0.0085 + 0.012;
-  a.fixed.push_back({"vena_cava",
-                     {cmin[0] - margin, cmin[1] - margin, cmin[2] - margin},
-                     {cmax[0] + margin, cmax[1] + margin, cmax[2] + margin}});
-  a.fixed.push_back({"right_triangular_ligament",
-                     {lo[0] - 0.01, lo[1] - 0.01, lo[2] - 0.01},
-                     {lo[0] + 0.02, hi[1] + 0.01, hi[2] + 0.01}});
+  // Fixed regions, balls where the paper anchors the liver (§5.1): the hilum (the portal vein's
+  // entry), both ends of the vena cava (the hepatic veins' outlet at the top, the infrahepatic
+  // cava at the bottom) and the right lobe's end (the right triangular ligament). About 3% of the
+  // nodes: the organ can turn and shift about them.
+  constexpr double kVesselAnchor = 0.015, kLigamentAnchor = 0.02;  // m
+  const auto& cava = a.vessels[2].branches[0].centreline;
+  a.fixed.push_back({"hilum", a.vessels[0].branches[0].centreline.front(), kVesselAnchor});
+  a.fixed.push_back({"hepatic_veins_outlet", cava.back(), kVesselAnchor});
+  a.fixed.push_back({"infrahepatic_vena_cava", cava.front(), kVesselAnchor});
+  a.fixed.push_back({"right_triangular_ligament", rightmost, kLigamentAnchor});
 
   // Tumours: rejection sampling, each constraint checked on 162 points of the surface.
   const std::vector<Point> probe = mesh::icosphere(2).points;

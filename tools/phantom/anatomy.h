@@ -57,10 +57,13 @@ struct VesselTree {
   std::vector<VesselBranch> branches;
 };
 
-/// An axis-aligned box of the liver held fixed (where the large vessels enter, the ligaments).
+/// A ball of the liver held fixed (where a large vessel enters or leaves it, a ligament). The
+/// paper anchors the liver in such small regions only (§5.1), so that it can also move and turn as
+/// a whole under the needle.
 struct FixedRegion {
   std::string name;
-  Point min{}, max{};  // m, world frame
+  Point centre{};     // m, world frame
+  double radius = 0;  // m
 };
 
 /// The liver: the organ shape of `haystack mesh organ` with per-patient parameters, turned by

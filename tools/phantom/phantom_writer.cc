@@ -84,8 +84,9 @@ std::string datasetScene(const Anatomy& a, const Tumour& t) {
   s.wall_mesh = patient + "abdominal_wall.msh";
   s.liver_mesh = patient + "liver.msh";
   s.tumour_mesh = "tumour.msh";
-  for (const FixedRegion& r : a.fixed) s.fixed_boxes.push_back({r.min, r.max});
-  s.fixed_comment = "the hilum (portal vein), along the vena cava, the right lobe's end";
+  for (const FixedRegion& r : a.fixed) s.fixed_balls.push_back({r.centre, r.radius});
+  s.fixed_comment =
+      "balls at the hilum (portal vein), both ends of the vena cava, the right lobe's end";
   s.mapped = {{"PortalVein", patient + "portal_vein.msh"},
               {"HepaticVeins", patient + "hepatic_veins.msh"},
               {"VenaCava", patient + "vena_cava.msh"}};
@@ -151,14 +152,14 @@ void writePatient(const Anatomy& a, const PhantomOptions& options, std::ostream&
     std::size_t n = 0;
     for (std::size_t i = 0; i < liver.points.size(); ++i) {
       const Point& p = liver.points[i];
-      bool inside = true;
-      for (int k = 0; k < 3; ++k) inside &= p[k] >= r.min[k] && p[k] <= r.max[k];
+      const bool inside = std::hypot(p[0] - r.centre[0], p[1] - r.centre[1],
+                                     p[2] - r.centre[2]) <= r.radius;
       n += inside;
       if (inside && !is_fixed[i]) is_fixed[i] = true, ++fixed_total;
     }
     if (n == 0) throw PhantomError("liver: the fixed region " + r.name + " holds no node");
     fixed.push_back(
-        {{"name", r.name}, {"min", jpoint(r.min)}, {"max", jpoint(r.max)}, {"nodes", n}});
+        {{"name", r.name}, {"centre", jpoint(r.centre)}, {"radius", r.radius}, {"nodes", n}});
   }
   statistics["liver"]["fixed_nodes"] = fixed_total;
 
