@@ -57,6 +57,15 @@ class ConstraintResolution {
                          Eigen::Ref<Eigen::VectorXd> /*hi*/) const {
     return false;
   }
+  /// For a law that is not a box: the box it is locally at forces f (size()), if any, e.g. a
+  /// frictional contact that sticks (inside its cone) is a capped contact with free tangential
+  /// rows there. The active-set solve treats the block as that box; the sweeps that follow
+  /// correct it should the forces leave the region where it holds. The default: none.
+  virtual bool localBoxBounds(const Eigen::Ref<const Eigen::VectorXd>& /*f*/,
+                              Eigen::Ref<Eigen::VectorXd> /*lo*/,
+                              Eigen::Ref<Eigen::VectorXd> /*hi*/) const {
+    return false;
+  }
 
  private:
   int size_;

@@ -64,11 +64,11 @@ class TopologyContainer;
 /// rotation DoFs of the frames get no entries (the frame origins carry the shaft).
 ///
 /// Spread (spreadRadius R > 0): every row's tissue side acts on the nodes within R of its point,
-/// with weights that make the nodal forces statically equivalent to the point force (tissue_patch.h),
-/// instead of the 4 nodes of one tetrahedron (or 3 of a triangle): the load of a needle on
-/// a capsule, and along a shaft, is carried by a region of tissue, not a point; with R fixed the
-/// response converges as the mesh is refined, where a point load's grows without bound. The
-/// weights are computed when the point is created (at the positions of that moment) and then
+/// with weights that make the nodal forces statically equivalent to the point force
+/// (tissue_patch.h), instead of the 4 nodes of one tetrahedron (or 3 of a triangle): the load of a
+/// needle on a capsule, and along a shaft, is carried by a region of tissue, not a point; with R
+/// fixed the response converges as the mesh is refined, where a point load's grows without bound.
+/// The weights are computed when the point is created (at the positions of that moment) and then
 /// kept, as the barycentric ones are.
 ///
 /// - exit: when the tip, advancing, is in no tetrahedron any more, it has come out through the

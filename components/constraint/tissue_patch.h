@@ -29,7 +29,6 @@ struct TissuePatch {
 /// be negative. std::nullopt when fewer than 4 nodes fall in the ball or they are nearly coplanar
 /// (M's reciprocal condition number below 1e-8): the caller keeps the barycentric point.
 /// x: node positions, m; p: the point, m; radius > 0, m.
-std::optional<TissuePatch> spreadOverBall(const std::vector<Vec3>& x, const Vec3& p,
-                                          double radius);
+std::optional<TissuePatch> spreadOverBall(const std::vector<Vec3>& x, const Vec3& p, double radius);
 
 }  // namespace haystack::components

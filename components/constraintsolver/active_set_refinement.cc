@@ -19,7 +19,9 @@ ActiveSetResult refineActiveSet(const ConstraintProblemView& problem, Eigen::Vec
   Eigen::Index row = 0;
   for (const auto& block : problem.blocks) {
     const int size = block->size();
-    if (block->boxBounds(lo.segment(row, size), hi.segment(row, size)))
+    if (block->boxBounds(lo.segment(row, size), hi.segment(row, size)) ||
+        block->localBoxBounds(lambda.segment(row, size), lo.segment(row, size),
+                              hi.segment(row, size)))
       for (int r = 0; r < size; ++r)
         box[static_cast<std::size_t>(row + r)] = problem.W(row + r, row + r) > 0;
     row += size;
@@ -84,6 +86,13 @@ ActiveSetResult refineActiveSet(const ConstraintProblemView& problem, Eigen::Vec
       // Free rows may sit up to kSlack outside their bounds.
       for (Eigen::Index i = 0; i < n; ++i)
         if (box[static_cast<std::size_t>(i)]) trial[i] = std::clamp(trial[i], lo[i], hi[i]);
+      // A block taken as its local box (a sticking contact) may have left the region where that
+      // holds: back onto its law's admissible forces.
+      row = 0;
+      for (const auto& block : problem.blocks) {
+        block->project(trial.segment(row, block->size()));
+        row += block->size();
+      }
       lambda = trial;
       return result;
     }

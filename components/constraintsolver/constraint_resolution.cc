@@ -178,6 +178,16 @@ bool UnilateralResolution::boxBounds(Eigen::Ref<Eigen::VectorXd> lo,
   return true;
 }
 
+bool UnilateralWithFrictionResolution::localBoxBounds(const Eigen::Ref<const Eigen::VectorXd>& f,
+                                                      Eigen::Ref<Eigen::VectorXd> lo,
+                                                      Eigen::Ref<Eigen::VectorXd> hi) const {
+  if (!(f[0] > 0) || !(f.tail<2>().norm() < mu_ * f[0])) return false;
+  lo << 0, -std::numeric_limits<double>::infinity(), -std::numeric_limits<double>::infinity();
+  hi << max_force_, std::numeric_limits<double>::infinity(),
+      std::numeric_limits<double>::infinity();
+  return true;
+}
+
 bool BilateralResolution::boxBounds(Eigen::Ref<Eigen::VectorXd> lo,
                                     Eigen::Ref<Eigen::VectorXd> hi) const {
   lo.setConstant(-std::numeric_limits<double>::infinity());

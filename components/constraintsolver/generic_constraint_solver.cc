@@ -54,14 +54,16 @@ bool GenericConstraintSolver::solveConstraints(const Eigen::MatrixXd& w, const C
   }
   const ConstraintProblemView problem(*compliance, set.violations(), set.blocks());
   last_refined_ = last_refinement_exact_ = false;
-  const int first = *refine_after_ > 0 ? std::min(*refine_after_, *max_iterations_)
-                                       : *max_iterations_;
-  last_ = solveProjectedGaussSeidel(problem, lambda, first, tolerance, *sor_);
-  if (!last_.converged && first < *max_iterations_) {
+  // Sweeps in rounds of refineAfter, each unconverged round finished by an active-set solve (a
+  // contact that slides, held by one refinement, may stick in the next).
+  const int round = *refine_after_ > 0 ? *refine_after_ : *max_iterations_;
+  last_ = solveProjectedGaussSeidel(problem, lambda, std::min(round, *max_iterations_), tolerance,
+                                    *sor_);
+  while (!last_.converged && *refine_after_ > 0 && last_.iterations < *max_iterations_) {
     last_refined_ = true;
     last_refinement_exact_ = refineActiveSet(problem, lambda).exact;
-    const GaussSeidelResult rest =
-        solveProjectedGaussSeidel(problem, lambda, *max_iterations_ - first, tolerance, *sor_);
+    const GaussSeidelResult rest = solveProjectedGaussSeidel(
+        problem, lambda, std::min(round, *max_iterations_ - last_.iterations), tolerance, *sor_);
     last_.iterations += rest.iterations;
     last_.residual = rest.residual;
     last_.converged = rest.converged;

@@ -17,10 +17,12 @@ namespace haystack::components {
 /// points of a needle path in one tetrahedron, then converge in a few sweeps instead of stalling,
 /// at the price of a violation of at most ε λ per row.
 ///
-/// refineAfter K > 0: when K sweeps have not converged, an active-set solve of the box rows
-/// (active_set_refinement.h) replaces the slow tail of the sweeps, and the sweeps go on from its
-/// forces (the first of them then checks the solution: its error is the tolerance's measure).
-/// Nearly redundant rows, which stall Gauss-Seidel for hundreds of sweeps, cost it nothing.
+/// refineAfter K > 0: the sweeps go in rounds of K; after each round that has not converged, an
+/// active-set solve of the box rows (active_set_refinement.h) replaces the slow tail of the
+/// sweeps, and the next round starts from its forces (its first sweep then checks the solution:
+/// its error is the tolerance's measure; a sliding contact held by one refinement may stick in
+/// the next). Nearly redundant rows, which stall Gauss-Seidel for hundreds of sweeps, cost it
+/// nothing.
 class GenericConstraintSolver : public BaseConstraintSolver {
  public:
   GenericConstraintSolver();

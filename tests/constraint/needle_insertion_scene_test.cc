@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "components/constraint/needle_insertion_constraint.h"
+#include "components/constraintsolver/generic_constraint_solver.h"
 #include "components/controller/needle_insertion_controller.h"
 #include "framework/base_mechanical_state.h"
 #include "framework/scene_loader.h"
@@ -18,6 +19,7 @@
 namespace haystack {
 namespace {
 
+using components::GenericConstraintSolver;
 using components::InsertionStatus;
 using components::NeedleInsertionConstraint;
 using components::NeedleInsertionController;
@@ -70,9 +72,6 @@ TEST_F(NeedleInsertionSceneTest, ForceAgainstDepthShowsPunctureCuttingAndFrictio
 TEST_F(NeedleInsertionSceneTest, ThroughTheWallAndTheLiverToTheTumour) {
   auto scene = loadScene(std::string(HAYSTACK_SCENES_DIR) + "/insertion/needle_wall_liver.scn",
                          testing::testFactory());
-  // Gauss-Seidel stops unconverged in some solves (about 50 of 450, errors up to 1e-5 m: the
-  // lateral rows of neighbouring points nearly repeat each other): reported once.
-  expectDiagnostic("Gauss-Seidel stopped unconverged");
   auto* wall =
       dynamic_cast<NeedleInsertionConstraint*>(scene->root().findComponent("wallInsertion"));
   auto* liver =
@@ -118,8 +117,8 @@ TEST_F(NeedleInsertionSceneTest, ThroughTheWallAndTheLiverToTheTumour) {
   EXPECT_TRUE(wall->tipOutside());
   EXPECT_GE(wall->shaftPoints().size(), 3u);
   ASSERT_TRUE(liver->punctured());
-  EXPECT_GT(liver_peak, 0.12) << "the last contact force before the puncture (0.15 N)";
-  EXPECT_LE(liver_peak, 0.15);
+  EXPECT_GT(liver_peak, 0.4) << "the last contact force before the puncture (0.5 N)";
+  EXPECT_LE(liver_peak, 0.5);
   EXPECT_GT(liver_depth, wall_depth + 0.01) << "the 1 cm gap between the organs";
   EXPECT_GE(liver->shaftPoints().size(), 3u);
   // Ended by going through the tumour, before the maximal depth.
@@ -128,7 +127,9 @@ TEST_F(NeedleInsertionSceneTest, ThroughTheWallAndTheLiverToTheTumour) {
   EXPECT_LT(controller.depth(), 0.1);
   // The needle went in nearly straight (entry at (2.1, 1.7) mm), and the liver was pushed.
   EXPECT_LT(std::hypot(tip.x() - 0.0021, tip.y() - 0.0017), 2e-3);
-  EXPECT_GT((centre() - centre0).norm(), 5e-4);
+  EXPECT_GT((centre() - centre0).norm(), 5e-3) << "the forces, spread, move the tumour";
+  // Every constraint solve converged (the active-set refinement finishes the slow ones).
+  EXPECT_EQ(scene->root().get<GenericConstraintSolver>(Search::kDown)->unconvergedSteps(), 0);
   // Reset and rerun: the same trajectory, bit for bit.
   scene->reset();
   EXPECT_FALSE(wall->punctured());

@@ -5,8 +5,8 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
-#include <cstdio>
 #include <cstdint>
+#include <cstdio>
 #include <limits>
 #include <memory>
 #include <optional>
@@ -630,9 +630,9 @@ TEST(ActiveSetRefinement, FromAFewSweepsItMatchesEnumeration) {
 
 TEST(ActiveSetRefinement, NearlyRedundantRowsThatStallGaussSeidelAreSolvedExactly) {
   // 60 rows on 80 degrees of freedom, the blocks in pairs 1e-2 apart (two needle points in one
-  // element of tissue): W = H Hᵀ is nearly singular and Gauss-Seidel crawls along its weak directions. The
-  // free violations are those of a motion of the degrees of freedom (d_free = H u), as a
-  // simulation's are.
+  // element of tissue): W = H Hᵀ is nearly singular and Gauss-Seidel crawls along its weak
+  // directions. The free violations are those of a motion of the degrees of freedom (d_free = H u),
+  // as a simulation's are.
   Random random(41);
   const Eigen::Index rows = 60, dofs = 80;
   Eigen::MatrixXd h(rows, dofs);
@@ -667,17 +667,24 @@ TEST(ActiveSetRefinement, NearlyRedundantRowsThatStallGaussSeidelAreSolvedExactl
   EXPECT_EQ(check.iterations, 1);
 }
 
-TEST(ActiveSetRefinement, FrictionConesKeepTheirForcesForTheSweeps) {
+TEST(ActiveSetRefinement, StickingConesAreLocalBoxesAndTheSweepsSettleTheRest) {
+  // A frictional contact is a box only where it sticks: a capped normal row, free tangents.
+  UnilateralWithFrictionResolution cone(0.5, 2.0);
+  Eigen::Vector3d lo, hi;
+  EXPECT_TRUE(cone.localBoxBounds(Eigen::Vector3d(1.0, 0.2, -0.1), lo, hi));
+  EXPECT_EQ(lo[0], 0.0);
+  EXPECT_EQ(hi[0], 2.0);
+  EXPECT_EQ(lo[1], -kInfinity);
+  EXPECT_EQ(hi[2], kInfinity);
+  EXPECT_FALSE(cone.localBoxBounds(Eigen::Vector3d(1.0, 0.5, 0.0), lo, hi)) << "on the cone";
+  EXPECT_FALSE(cone.localBoxBounds(Eigen::Vector3d(0.0, 0.0, 0.0), lo, hi)) << "separated";
+
   Random random(43);
   const ConstraintProblem problem = mixedProblem(random);
   Eigen::VectorXd lambda = Eigen::VectorXd::Zero(10);
   solveProjectedGaussSeidel(problem, lambda, 3, 0.0);
-  const Eigen::VectorXd swept = lambda;
   const ActiveSetResult refined = refineActiveSet(problem, lambda);
-  EXPECT_EQ(refined.box_rows, 4);
-  EXPECT_TRUE(refined.exact);
-  EXPECT_EQ(lambda.segment<3>(0), swept.segment<3>(0));
-  EXPECT_EQ(lambda.segment<3>(7), swept.segment<3>(7));
+  EXPECT_GE(refined.box_rows, 4) << "the bilateral, unilateral and threshold rows at least";
   // The sweeps from there reach the solution of the whole problem.
   const GaussSeidelResult rest =
       solveProjectedGaussSeidel(problem, lambda, kManyIterations, kTightTolerance);

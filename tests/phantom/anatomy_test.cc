@@ -91,8 +91,8 @@ TEST_P(AnatomyTest, VesselsLieInsideTheLiverAndTheLiverBelowTheWall) {
     for (const auto& branch : tree.branches)
       for (const Point& p : branch.centreline)
         EXPECT_GT(phantom::skinDistance(a.wall, p), a.wall.thickness);
-  // Four small anchors, each centred in or on the liver (the ligament's on its surface).
-  ASSERT_EQ(a.fixed.size(), 4u);
+  // Five small anchors, each centred in or on the liver (the ligaments' on its surface).
+  ASSERT_EQ(a.fixed.size(), 5u);
   for (const auto& r : a.fixed) {
     EXPECT_LE(a.liver.implicit(r.centre), 1.0 + 1e-6) << r.name;
     EXPECT_GT(r.radius, 0.005) << r.name;

@@ -60,8 +60,9 @@ TEST_F(ShippedDatasetsTest, PatientMeshesHaveThePapersSizesAndQuality) {
                             0.15);
     const auto j = nlohmann::json::parse(testing::readFile(dir + "patient.json"));
     const std::size_t fixed = j["meshes"]["liver"]["fixed_nodes"];
+    // Small anchors (the paper's vessel entries and ligaments), not a large part of the organ.
     EXPECT_GT(fixed, 30u);
-    EXPECT_LT(fixed, testing::topologyOf(*liver).positions().size() / 4);
+    EXPECT_LT(fixed, testing::topologyOf(*liver).positions().size() / 15);
   }
 }
 

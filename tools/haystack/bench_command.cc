@@ -132,12 +132,20 @@ struct BenchCommand : Command {
   std::vector<int> sizes{2000, 5000, 10000, 20000, 50000, 100000};
   bool table = true;
   CLI::App* insertion_app = nullptr;
-  InsertionBenchOptions insertion{HAYSTACK_SOURCE_DIR "/scenes/insertion/needle_wall_liver.scn"};
+  InsertionBenchOptions insertion{
+      HAYSTACK_SOURCE_DIR "/scenes/insertion/needle_wall_liver.scn", {}, {}, {}};
   CLI::App* plan_app = nullptr;
   PlanBenchOptions plan;
 
   int run() override {
-    if (insertion_app && insertion_app->parsed()) return benchInsertion(insertion, *factory);
+    if (insertion_app && insertion_app->parsed()) {
+      if (std::find(insertion.datasets.begin(), insertion.datasets.end(), "all") !=
+          insertion.datasets.end()) {
+        insertion.datasets.clear();
+        for (int k = 1; k <= 12; ++k) insertion.datasets.push_back("DS" + std::to_string(k));
+      }
+      return benchInsertion(insertion, *factory);
+    }
     if (plan_app && plan_app->parsed()) {
       if (plan.budget == 0) {
         std::fprintf(stderr, "haystack bench plan: error: --budget must be at least 1\n");
@@ -326,6 +334,21 @@ std::unique_ptr<Command> addBenchCommand(CLI::App& app) {
   insertion->add_option("--trace", command->insertion.trace_every,
                         "print the tip and the constraints every N steps");
   insertion->add_flag("!--no-half-step", command->insertion.convergence, "skip the rerun at dt/2");
+  command->insertion.datasets_dir = HAYSTACK_SOURCE_DIR "/scenes/datasets";
+  insertion
+      ->add_option("--datasets", command->insertion.datasets,
+                   "datasets instead of --scene, e.g. DS1,DS5, or all: each one's default straight "
+                   "insertion, as the paper's Fig. 7")
+      ->delimiter(',')
+      ->check(CLI::IsMember({"all", "DS1", "DS2", "DS3", "DS4", "DS5", "DS6", "DS7", "DS8", "DS9",
+                             "DS10", "DS11", "DS12"}));
+  insertion
+      ->add_option("--datasets-dir", command->insertion.datasets_dir, "folder holding DSk/DSk.scn")
+      ->capture_default_str();
+  insertion->add_flag("--half-step", command->insertion.half_step,
+                      "with --datasets: rerun each at dt/2 and print the tip's distance");
+  insertion->add_option("--out", command->insertion.out,
+                        "with --datasets: folder for bench_insertion.json and fig7_insertion.png");
   insertion
       ->add_option("--threads", command->insertion.threads,
                    "threads for the work inside a step (parallelODESolving); 0: one per core")

@@ -1,21 +1,33 @@
-// `haystack bench insertion`: one full needle insertion in the wall-and-liver scene, timed by
-// phase, with the tip's end position at dt and dt/2.
+// `haystack bench insertion`: one full needle insertion, timed by phase, with the tip's end
+// position at dt and dt/2; or the default straight insertion of each dataset, as the paper's
+// Fig. 7 (the tumour's centre and the needle's tip displacements) with the solver's convergence
+// and the tissue elements' worst volume change.
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <limits>
 #include <map>
 #include <optional>
 #include <stdexcept>
 #include <string>
 #include <vector>
 
+#include <nlohmann/json.hpp>
+
 #include "components/constraint/needle_insertion_constraint.h"
 #include "components/constraintsolver/generic_constraint_solver.h"
 #include "components/controller/needle_insertion_controller.h"
+#include "components/topology/topology_algorithms.h"
+#include "components/topology/topology_container.h"
 #include "framework/base_mechanical_state.h"
+#include "framework/node.h"
 #include "framework/scene_loader.h"
 #include "tools/haystack/bench_insertion.h"
+#include "tools/render/chart.h"
 
 namespace haystack::tools {
 
@@ -26,10 +38,57 @@ using components::GenericConstraintSolver;
 using components::InsertionStatus;
 using components::NeedleInsertionConstraint;
 using components::NeedleInsertionController;
+using components::TopologyContainer;
 
 const char* statusName(InsertionStatus s) {
   return s == InsertionStatus::kInserting ? "still inserting (step limit)"
                                           : components::insertionStatusName(s);
+}
+
+/// The tetrahedra of one tissue and their rest volumes, to follow their volume change.
+struct TissueVolumes {
+  std::string name;  // its node's
+  const Vec3State* state = nullptr;
+  const std::vector<Tetrahedron>* tetrahedra = nullptr;
+  std::vector<double> rest;      // m³
+  double least_ratio = 1;        // the least V / V0 of any element at any step
+  long inverted = 0;             // element-steps with V <= 0
+  std::size_t worst = 0;         // the element of least_ratio
+  Vec3 worst_at = Vec3::Zero();  // its centroid then, m
+
+  static double volume(const std::vector<Vec3>& x, const Tetrahedron& t) {
+    return components::signedVolume(x[t[0]], x[t[1]], x[t[2]], x[t[3]]);
+  }
+  void measure() {
+    const auto& x = state->x();
+    for (std::size_t i = 0; i < tetrahedra->size(); ++i) {
+      const auto& t = (*tetrahedra)[i];
+      const double ratio = volume(x, t) / rest[i];
+      if (ratio < least_ratio) {
+        least_ratio = ratio;
+        worst = i;
+        worst_at = (x[t[0]] + x[t[1]] + x[t[2]] + x[t[3]]) / 4;
+      }
+      inverted += ratio <= 0;
+    }
+  }
+};
+
+/// Every tetrahedral tissue that a needle cuts: the tissues of the insertion constraints.
+std::vector<TissueVolumes> tissues(Node& root) {
+  std::vector<TissueVolumes> out;
+  for (auto* topology : root.getAll<TopologyContainer>(Search::kDown)) {
+    if (topology->tetrahedra().empty()) continue;
+    auto* state = dynamic_cast<const Vec3State*>(topology->node()->get<BaseMechanicalState>());
+    if (!state || state->size() != topology->positions().size()) continue;
+    TissueVolumes t;
+    t.name = topology->node()->name();
+    t.state = state;
+    t.tetrahedra = &topology->tetrahedra();
+    for (const auto& tet : *t.tetrahedra) t.rest.push_back(TissueVolumes::volume(state->x0(), tet));
+    out.push_back(std::move(t));
+  }
+  return out;
 }
 
 struct Run {
@@ -41,17 +100,33 @@ struct Run {
   std::map<std::string, TimingStats::Entry> phases;
   std::vector<std::pair<std::string, bool>> punctures;
   double target_motion = 0;  // m, of the target's centroid
+  double tip_deviation = 0;  // m, from where a rigid needle's tip would be after the same travel
+  double tip_lateral = 0;    // m, the part of it across the initial axis
+  double closest = 0;        // m, from the moved target's centroid to the needle's polyline
+  double peak_force = 0;     // N, the largest axial force on the needle
   double dt = 0;             // s
   long sweeps = 0;           // Gauss-Seidel sweeps, all steps
   int most_sweeps = 0;
   long unconverged = 0;    // steps stopped at maxIterations
   double worst_error = 0;  // m, the largest error of those
+  long refined = 0;        // steps finished by the active-set refinement
+  std::vector<TissueVolumes> volumes;
 };
 
 Vec3 centroid(const std::vector<Vec3>& points) {
   Vec3 c = Vec3::Zero();
   for (const auto& p : points) c += p;
   return points.empty() ? c : Vec3(c / static_cast<double>(points.size()));
+}
+
+double distanceToPolyline(const Vec3& p, const std::vector<Vec3>& line) {
+  double best = std::numeric_limits<double>::infinity();
+  for (std::size_t i = 0; i + 1 < line.size(); ++i) {
+    const Vec3 a = line[i], ab = line[i + 1] - a;
+    const double t = std::clamp((p - a).dot(ab) / ab.squaredNorm(), 0.0, 1.0);
+    best = std::min(best, (a + t * ab - p).norm());
+  }
+  return best;
 }
 
 Run insert(const std::string& path, double dt, int max_steps, int trace_every, int threads,
@@ -68,15 +143,26 @@ Run insert(const std::string& path, double dt, int max_steps, int trace_every, i
   const Vec3 target_start = target ? centroid(target->points()) : Vec3::Zero();
   Run run;
   run.dt = scene->root().dt();
-  const auto start = Clock::now();
+  run.volumes = tissues(scene->root());
   auto* needle = dynamic_cast<BaseMechanicalState*>(scene->root().findComponent("/Needle/frames"));
+  Vec3 tip_start = Vec3::Zero(), axis = Vec3::UnitZ();
+  if (needle && needle->size() >= 2) {
+    const auto points = needle->points();
+    tip_start = points.back();
+    axis = (points.back() - points[points.size() - 2]).normalized();
+  }
   auto* gauss_seidel = scene->root().get<GenericConstraintSolver>(Search::kDown);
+  const auto start = Clock::now();
   while (controller->status() == InsertionStatus::kInserting && run.steps < max_steps) {
     scene->step();
     ++run.steps;
+    for (auto& v : run.volumes) v.measure();
+    for (auto* c : constraints)
+      run.peak_force = std::max(run.peak_force, c->punctured() ? c->axialForce() : 0.0);
     if (gauss_seidel) {
       run.sweeps += gauss_seidel->lastResult().iterations;
       run.most_sweeps = std::max(run.most_sweeps, gauss_seidel->lastResult().iterations);
+      run.refined += gauss_seidel->lastRefined();
     }
     if (trace_every > 0 && run.steps % trace_every == 0 && needle) {
       const Vec3 tip = needle->points().back();
@@ -86,6 +172,11 @@ Run insert(const std::string& path, double dt, int max_steps, int trace_every, i
         std::printf("  | %s: %s %.3f N, %zu points", c->name().c_str(),
                     c->punctured() ? (c->tipOutside() ? "through" : "in") : "contact",
                     c->punctured() ? c->axialForce() : c->contactForce(), c->shaftPoints().size());
+      for (const auto& v : run.volumes)
+        std::printf("  | %s V >= %.0f%%", v.name.c_str(), 100 * v.least_ratio);
+      if (gauss_seidel)
+        std::printf("  | %d sweeps%s", gauss_seidel->lastResult().iterations,
+                    gauss_seidel->lastResult().converged ? "" : " (unconverged)");
       std::printf("\n");
     }
   }
@@ -93,7 +184,15 @@ Run insert(const std::string& path, double dt, int max_steps, int trace_every, i
   run.status = controller->status();
   run.hit = controller->obstacleHit();
   run.phases = scene->timing().entries();
-  if (needle) run.tip = needle->points().back();
+  if (needle) {
+    const auto points = needle->points();
+    run.tip = points.back();
+    const Vec3 rigid = tip_start + controller->depth() * axis;
+    run.tip_deviation = (run.tip - rigid).norm();
+    const Vec3 moved = run.tip - tip_start;
+    run.tip_lateral = (moved - moved.dot(axis) * axis).norm();
+    if (target) run.closest = distanceToPolyline(centroid(target->points()), points);
+  }
   for (auto* c : constraints) run.punctures.emplace_back(c->name(), c->punctured());
   if (target) run.target_motion = (centroid(target->points()) - target_start).norm();
   if (gauss_seidel) {
@@ -103,47 +202,171 @@ Run insert(const std::string& path, double dt, int max_steps, int trace_every, i
   return run;
 }
 
+void printSolver(const Run& run) {
+  std::printf(
+      "  Gauss-Seidel: %.1f sweeps per step (at most %d), %ld step(s) finished by the active-set "
+      "refinement; %ld step(s) stopped unconverged (largest error %.3g m)\n",
+      static_cast<double>(run.sweeps) / std::max(run.steps, 1), run.most_sweeps, run.refined,
+      run.unconverged, run.worst_error);
+}
+
+void printVolumes(const Run& run) {
+  for (const auto& v : run.volumes)
+    std::printf(
+        "  %-16s least volume of an element %.1f%% of its rest volume (element %zu, then at "
+        "(%.1f, %.1f, %.1f) mm); %ld inverted element-steps\n",
+        v.name.c_str(), 100 * v.least_ratio, v.worst, 1e3 * v.worst_at.x(), 1e3 * v.worst_at.y(),
+        1e3 * v.worst_at.z(), v.inverted);
+}
+
+int benchOne(const InsertionBenchOptions& options, const Factory& factory) {
+  std::printf("haystack bench insertion: %s\n", options.scene.c_str());
+  const Run run =
+      insert(options.scene, 0, options.max_steps, options.trace_every, options.threads, factory);
+  std::printf("  %d steps, %.2f s wall time, %.1f ms per step; ended: %s\n", run.steps, run.seconds,
+              1e3 * run.seconds / std::max(run.steps, 1), statusName(run.status));
+  if (run.hit)
+    std::printf("  obstacle %s met at (%.2f, %.2f, %.2f) mm, %.1f mm behind the tip\n",
+                run.hit->path.c_str(), 1e3 * run.hit->point.x(), 1e3 * run.hit->point.y(),
+                1e3 * run.hit->point.z(), 1e3 * run.hit->from_tip);
+  for (const auto& [name, punctured] : run.punctures)
+    std::printf("  %-24s %s\n", name.c_str(), punctured ? "punctured" : "not punctured");
+  std::printf(
+      "  tip at (%.2f, %.2f, %.2f) mm, %.2f mm from a rigid needle's (%.2f mm across the axis); "
+      "the target's centre moved %.2f mm and ends %.2f mm from the needle; largest axial force "
+      "%.2f N\n",
+      1e3 * run.tip.x(), 1e3 * run.tip.y(), 1e3 * run.tip.z(), 1e3 * run.tip_deviation,
+      1e3 * run.tip_lateral, 1e3 * run.target_motion, 1e3 * run.closest, run.peak_force);
+  printSolver(run);
+  printVolumes(run);
+  std::printf("  time per step by phase:\n");
+  for (const auto& [phase, entry] : run.phases)
+    std::printf("    %-40s %9.3f ms/step  (%ld calls)\n", phase.c_str(),
+                entry.seconds * 1e3 / std::max(run.steps, 1), entry.calls);
+  if (options.convergence) {
+    const double dt = run.dt;
+    const Run half =
+        insert(options.scene, dt / 2, 2 * options.max_steps, 0, options.threads, factory);
+    std::printf(
+        "  at dt/2 = %g s: %d steps, %.2f s; tip at (%.2f, %.2f, %.2f) mm, %.3f mm from "
+        "the dt run; the target's centre moved %.2f mm; ended: %s\n",
+        dt / 2, half.steps, half.seconds, 1e3 * half.tip.x(), 1e3 * half.tip.y(),
+        1e3 * half.tip.z(), 1e3 * (half.tip - run.tip).norm(), 1e3 * half.target_motion,
+        statusName(half.status));
+  }
+  return 0;
+}
+
+/// The paper's Fig. 7 ranges (§5.2): the tumour's centre moved up to 25 mm, the tip up to 9 mm
+/// from its statically planned position.
+constexpr double kPaperTargetMax = 25, kPaperTipMax = 9;  // mm
+
+int benchDatasets(const InsertionBenchOptions& options, const Factory& factory) {
+  std::printf(
+      "haystack bench insertion: the default straight insertion of %zu dataset(s) (the paper's "
+      "Fig. 7)\n",
+      options.datasets.size());
+  std::printf("  %-5s %5s %7s  %-14s %8s %8s %8s %8s %7s %6s %5s %5s %7s %7s%s\n", "", "steps", "s",
+              "ended", "target", "tip", "across", "miss", "force", "sweeps", "max", "unconv",
+              "liver V", "wall V", options.half_step ? "  dt/2 tip" : "");
+  std::printf("  %-5s %5s %7s  %-14s %8s %8s %8s %8s %7s %6s %5s %5s %7s %7s%s\n", "", "", "", "",
+              "mm", "mm", "mm", "mm", "N", "/step", "", "", "least", "least",
+              options.half_step ? "    mm" : "");
+  nlohmann::json rows = nlohmann::json::array();
+  std::vector<double> targets, tips;
+  long unconverged = 0;
+  int missed = 0;
+  double least_volume = 1;
+  for (const std::string& dataset : options.datasets) {
+    const std::string path = options.datasets_dir + "/" + dataset + "/" + dataset + ".scn";
+    const Run run = insert(path, 0, options.max_steps, 0, options.threads, factory);
+    std::optional<Run> half;
+    if (options.half_step)
+      half = insert(path, run.dt / 2, 2 * options.max_steps, 0, options.threads, factory);
+    auto least = [&](const char* name) {
+      for (const auto& v : run.volumes)
+        if (v.name == name) return v.least_ratio;
+      return std::numeric_limits<double>::quiet_NaN();
+    };
+    const double liver = least("Liver"), wall = least("AbdominalWall");
+    std::printf(
+        "  %-5s %5d %7.1f  %-14s %8.1f %8.1f %8.1f %8.1f %7.2f %6.1f %5d %5ld %6.0f%% %6.0f%%",
+        dataset.c_str(), run.steps, run.seconds, statusName(run.status), 1e3 * run.target_motion,
+        1e3 * run.tip_deviation, 1e3 * run.tip_lateral, 1e3 * run.closest, run.peak_force,
+        static_cast<double>(run.sweeps) / std::max(run.steps, 1), run.most_sweeps, run.unconverged,
+        100 * liver, 100 * wall);
+    if (half) std::printf("  %8.2f", 1e3 * (half->tip - run.tip).norm());
+    std::printf("\n");
+    std::fflush(stdout);
+    targets.push_back(1e3 * run.target_motion);
+    tips.push_back(1e3 * run.tip_deviation);
+    unconverged += run.unconverged;
+    missed += run.status != InsertionStatus::kLeftTarget;
+    for (const auto& v : run.volumes) least_volume = std::min(least_volume, v.least_ratio);
+    nlohmann::json row = {
+        {"dataset", dataset},
+        {"steps", run.steps},
+        {"seconds", run.seconds},
+        {"ended", statusName(run.status)},
+        {"target_motion_mm", 1e3 * run.target_motion},
+        {"tip_deviation_mm", 1e3 * run.tip_deviation},
+        {"tip_lateral_mm", 1e3 * run.tip_lateral},
+        {"target_to_needle_mm", 1e3 * run.closest},
+        {"peak_axial_force_n", run.peak_force},
+        {"sweeps_per_step", static_cast<double>(run.sweeps) / std::max(run.steps, 1)},
+        {"most_sweeps", run.most_sweeps},
+        {"refined_steps", run.refined},
+        {"unconverged_steps", run.unconverged},
+        {"least_volume_ratio", {{"liver", liver}, {"wall", wall}}}};
+    if (half) row["half_step_tip_distance_mm"] = 1e3 * (half->tip - run.tip).norm();
+    rows.push_back(row);
+  }
+  auto median = [](std::vector<double> v) {
+    std::sort(v.begin(), v.end());
+    return v.empty()      ? 0.0
+           : v.size() % 2 ? v[v.size() / 2]
+                          : (v[v.size() / 2 - 1] + v[v.size() / 2]) / 2;
+  };
+  const double target_max = targets.empty() ? 0 : *std::max_element(targets.begin(), targets.end());
+  const double tip_max = tips.empty() ? 0 : *std::max_element(tips.begin(), tips.end());
+  std::printf(
+      "  target's centre: median %.1f mm, largest %.1f mm (the paper: up to %.0f mm); tip from a "
+      "rigid needle's: median %.1f mm, largest %.1f mm (the paper: up to %.0f mm)\n",
+      median(targets), target_max, kPaperTargetMax, median(tips), tip_max, kPaperTipMax);
+  std::printf(
+      "  %d of %zu straight insertions do not go through the tumour; %ld step(s) unconverged in "
+      "all; the least element volume %.0f%% of its rest volume\n",
+      missed, options.datasets.size(), unconverged, 100 * least_volume);
+  if (!options.out.empty()) {
+    std::filesystem::create_directories(options.out);
+    const std::string json_path = options.out + "/bench_insertion.json";
+    std::ofstream(json_path) << nlohmann::json{{"datasets", rows},
+                                               {"paper",
+                                                {{"target_motion_max_mm", kPaperTargetMax},
+                                                 {"tip_deviation_max_mm", kPaperTipMax}}}}
+                                    .dump(2)
+                             << "\n";
+    render::PointChart chart;
+    chart.title = "the default straight insertion: displacements (the paper's Fig. 7)";
+    chart.y_label = "mm";
+    chart.categories = options.datasets;
+    chart.series = {{"target centre", targets, {40, 160, 70}, render::Marker::kCircle},
+                    {"needle tip", tips, {215, 40, 30}, render::Marker::kSquare}};
+    render::writePointChart(chart, options.out + "/fig7_insertion.png", 1000, 480);
+    std::printf("  wrote %s and %s/fig7_insertion.png\n", json_path.c_str(), options.out.c_str());
+  }
+  return 0;
+}
+
 }  // namespace
 
 int benchInsertion(const InsertionBenchOptions& options, const Factory& factory) {
   try {
-    std::printf("haystack bench insertion: %s\n", options.scene.c_str());
-    const Run run =
-        insert(options.scene, 0, options.max_steps, options.trace_every, options.threads, factory);
-    std::printf("  %d steps, %.2f s wall time, %.1f ms per step; ended: %s\n", run.steps,
-                run.seconds, 1e3 * run.seconds / std::max(run.steps, 1), statusName(run.status));
-    if (run.hit)
-      std::printf("  obstacle %s met at (%.2f, %.2f, %.2f) mm, %.1f mm behind the tip\n",
-                  run.hit->path.c_str(), 1e3 * run.hit->point.x(), 1e3 * run.hit->point.y(),
-                  1e3 * run.hit->point.z(), 1e3 * run.hit->from_tip);
-    for (const auto& [name, punctured] : run.punctures)
-      std::printf("  %-24s %s\n", name.c_str(), punctured ? "punctured" : "not punctured");
-    std::printf("  tip at (%.2f, %.2f, %.2f) mm; the target's centre moved %.2f mm\n",
-                1e3 * run.tip.x(), 1e3 * run.tip.y(), 1e3 * run.tip.z(), 1e3 * run.target_motion);
-    std::printf(
-        "  Gauss-Seidel: %.1f sweeps per step (at most %d); %ld step(s) stopped unconverged "
-        "(largest error %.3g m)\n",
-        static_cast<double>(run.sweeps) / std::max(run.steps, 1), run.most_sweeps, run.unconverged,
-        run.worst_error);
-    std::printf("  time per step by phase:\n");
-    for (const auto& [phase, entry] : run.phases)
-      std::printf("    %-40s %9.3f ms/step  (%ld calls)\n", phase.c_str(),
-                  entry.seconds * 1e3 / std::max(run.steps, 1), entry.calls);
-    if (options.convergence) {
-      const double dt = run.dt;
-      const Run half =
-          insert(options.scene, dt / 2, 2 * options.max_steps, 0, options.threads, factory);
-      std::printf(
-          "  at dt/2 = %g s: %d steps, %.2f s; tip at (%.2f, %.2f, %.2f) mm, %.3f mm from "
-          "the dt run; ended: %s\n",
-          dt / 2, half.steps, half.seconds, 1e3 * half.tip.x(), 1e3 * half.tip.y(),
-          1e3 * half.tip.z(), 1e3 * (half.tip - run.tip).norm(), statusName(half.status));
-    }
+    return options.datasets.empty() ? benchOne(options, factory) : benchDatasets(options, factory);
   } catch (const std::exception& e) {
     std::fprintf(stderr, "haystack bench insertion: %s\n", e.what());
     return 1;
   }
-  return 0;
 }
 
 }  // namespace haystack::tools

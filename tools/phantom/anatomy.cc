@@ -288,6 +288,7 @@ Anatomy makeAnatomy(std::uint32_t seed, int patient) {
   double lowest = std::numeric_limits<double>::infinity();
   Point lo{1e9, 1e9, 1e9}, hi{-1e9, -1e9, -1e9};
   Point rightmost{1e9, 0, 0};  // the surface's point of least x: the right lobe's end
+  Point leftmost{-1e9, 0, 0};  // of largest x: the left lobe's end
   for (int i = 0; i <= 100; ++i)
     for (int j = 0; j < 200; ++j) {
       const double th = kPi * i / 100, ph = 2 * kPi * j / 200;
@@ -301,10 +302,12 @@ Anatomy makeAnatomy(std::uint32_t seed, int patient) {
           std::min(lowest, std::sqrt(inner * inner - w[1] * w[1]) - a.wall.outer_radius - w[2]);
       for (int k = 0; k < 3; ++k) lo[k] = std::min(lo[k], w[k]), hi[k] = std::max(hi[k], w[k]);
       if (w[0] < rightmost[0]) rightmost = w;
+      if (w[0] > leftmost[0]) leftmost = w;
     }
   liver.offset[2] = lowest;
   lo[2] += lowest, hi[2] += lowest;
   rightmost[2] += lowest;
+  leftmost[2] += lowest;
 
   // Ribs in this body's wall.
   a.ribs.slab = a.wall;
@@ -359,14 +362,15 @@ Anatomy makeAnatomy(std::uint32_t seed, int patient) {
 
   // Fixed regions, balls where the paper anchors the liver (§5.1): the hilum (the portal vein's
   // entry), both ends of the vena cava (the hepatic veins' outlet at the top, the infrahepatic
-  // cava at the bottom) and the right lobe's end (the right triangular ligament). About 3% of the
-  // nodes: the organ can turn and shift about them.
+  // cava at the bottom) and the lobes' ends (the right and left triangular ligaments). About 4% of
+  // the nodes: the organ can turn and shift about them.
   constexpr double kVesselAnchor = 0.015, kLigamentAnchor = 0.02;  // m
   const auto& cava = a.vessels[2].branches[0].centreline;
   a.fixed.push_back({"hilum", a.vessels[0].branches[0].centreline.front(), kVesselAnchor});
   a.fixed.push_back({"hepatic_veins_outlet", cava.back(), kVesselAnchor});
   a.fixed.push_back({"infrahepatic_vena_cava", cava.front(), kVesselAnchor});
   a.fixed.push_back({"right_triangular_ligament", rightmost, kLigamentAnchor});
+  a.fixed.push_back({"left_triangular_ligament", leftmost, kLigamentAnchor});
 
   // Tumours: rejection sampling, each constraint checked on 162 points of the surface.
   const std::vector<Point> probe = mesh::icosphere(2).points;

@@ -74,8 +74,8 @@ std::string datasetScene(const Anatomy& a, const Tumour& t) {
           << "the figures). The scene of scenes/insertion/needle_wall_liver.scn on this anatomy: "
           << "the needle enters the skin above the tumour along the skin's normal (a default "
           << "straight approach, for the planner to improve); the wall is fixed farther than 10 "
-          << "cm from the entry, the liver where the large vessels enter and at the right "
-          << "triangular ligament; the tumour and the vessels follow the liver; the ribs are "
+          << "cm from the entry, the liver in small balls where the large vessels enter and at "
+          << "the triangular ligaments; the tumour and the vessels follow the liver; the ribs are "
           << "obstacles. The needle is placed by the URDF guide ../" << scene::kNeedleGuideFile
           << " (a copy of scenes/needle/needle_guide.urdf); the PlanningProblem at the end says "
           << "what the planner needs.";
@@ -86,7 +86,8 @@ std::string datasetScene(const Anatomy& a, const Tumour& t) {
   s.tumour_mesh = "tumour.msh";
   for (const FixedRegion& r : a.fixed) s.fixed_balls.push_back({r.centre, r.radius});
   s.fixed_comment =
-      "balls at the hilum (portal vein), both ends of the vena cava, the right lobe's end";
+      "balls at the hilum (portal vein), both ends of the vena cava, the ends of the lobes "
+      "(triangular ligaments)";
   s.mapped = {{"PortalVein", patient + "portal_vein.msh"},
               {"HepaticVeins", patient + "hepatic_veins.msh"},
               {"VenaCava", patient + "vena_cava.msh"}};
@@ -152,8 +153,8 @@ void writePatient(const Anatomy& a, const PhantomOptions& options, std::ostream&
     std::size_t n = 0;
     for (std::size_t i = 0; i < liver.points.size(); ++i) {
       const Point& p = liver.points[i];
-      const bool inside = std::hypot(p[0] - r.centre[0], p[1] - r.centre[1],
-                                     p[2] - r.centre[2]) <= r.radius;
+      const bool inside =
+          std::hypot(p[0] - r.centre[0], p[1] - r.centre[1], p[2] - r.centre[2]) <= r.radius;
       n += inside;
       if (inside && !is_fixed[i]) is_fixed[i] = true, ++fixed_total;
     }
