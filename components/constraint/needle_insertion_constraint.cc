@@ -484,12 +484,17 @@ void NeedleInsertionConstraint::advance() {
     return axis.dot(position(p.tissue) - tip) > 1e-3 * spacing;
   });
   for (auto& p : shaft_) p.sigma = std::min(project(position(p.tissue)), length);
-  // A new point each time the tip has advanced pointSpacing past the newest one (or the entry).
+  // A new point each time the tip has advanced pointSpacing past the newest one (or the entry),
+  // placed on the cut path exactly pointSpacing past it rather than at the tip: where the points
+  // fall, and so the friction, then does not depend on the time step (at the tip they would lie
+  // up to one step's advance too far).
   const Vec3 newest = shaft_.empty() ? position(entry_) : position(shaft_.back().tissue);
-  if (!tip_outside_ && axis.dot(tip - newest) >= spacing) {
+  const double ahead = axis.dot(tip - newest);
+  if (!tip_outside_ && ahead >= spacing) {
+    const Vec3 at = tip - (ahead - spacing) * axis;
     ShaftPoint p;
-    p.tissue = spread(nearest(tip, tip_point_.tetrahedron));
-    p.sigma = length;
+    p.tissue = spread(nearest(at, tip_point_.tetrahedron));
+    p.sigma = std::min(project(at), length);
     shaft_.push_back(p);
   }
 }

@@ -24,10 +24,10 @@ struct ActiveSetResult {
 /// guess, however nearly redundant the rows are: each iteration takes the rows whose local update
 /// λ_i − d_i / W_ii would leave [lo_i, hi_i] as held at that bound, solves W_FF λ_F = −d_F for the
 /// others (dense LDLᵀ, with 1e-12 of W's largest diagonal entry added against exact
-/// redundancy), and stops when the partition repeats. A block that is not a box but is one
-/// locally at its current forces (ConstraintResolution::localBoxBounds: a sticking frictional
-/// contact) is solved as that box, then projected back onto its law; other blocks (a sliding
-/// contact) keep their forces. The Gauss-Seidel sweeps that follow settle both.
+/// redundancy), and stops when the partition repeats. A block that is not a box but has a local
+/// box at its current forces (ConstraintResolution::localBoxBounds: a frictional contact that
+/// sticks) is solved as that box, then projected back onto its law; other blocks (a sliding
+/// contact) keep their forces. The Gauss-Seidel sweeps that follow settle them.
 ///
 /// lambda (n, N): in, the current forces (a few Gauss-Seidel sweeps' worth); out, the refined
 /// ones when the partition settled within max_iterations, else unchanged.

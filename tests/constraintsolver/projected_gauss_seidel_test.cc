@@ -668,7 +668,7 @@ TEST(ActiveSetRefinement, NearlyRedundantRowsThatStallGaussSeidelAreSolvedExactl
 }
 
 TEST(ActiveSetRefinement, StickingConesAreLocalBoxesAndTheSweepsSettleTheRest) {
-  // A frictional contact is a box only where it sticks: a capped normal row, free tangents.
+  // Sticking: a capped normal row, free tangents.
   UnilateralWithFrictionResolution cone(0.5, 2.0);
   Eigen::Vector3d lo, hi;
   EXPECT_TRUE(cone.localBoxBounds(Eigen::Vector3d(1.0, 0.2, -0.1), lo, hi));

@@ -111,7 +111,30 @@ struct Run {
   double worst_error = 0;  // m, the largest error of those
   long refined = 0;        // steps finished by the active-set refinement
   std::vector<TissueVolumes> volumes;
+  std::vector<std::pair<double, Vec3>> path;  // (the base's travel, m; the tip, m) per step
 };
+
+/// The tip of `run` when its base had travelled `depth` (m), interpolated between steps.
+Vec3 tipAtDepth(const Run& run, double depth) {
+  const auto& path = run.path;
+  if (path.empty()) return run.tip;
+  if (depth <= path.front().first) return path.front().second;
+  for (std::size_t i = 1; i < path.size(); ++i)
+    if (path[i].first >= depth) {
+      const double t = (depth - path[i - 1].first) / (path[i].first - path[i - 1].first);
+      return path[i - 1].second + t * (path[i].second - path[i - 1].second);
+    }
+  return path.back().second;
+}
+
+/// How far the tips of a run and of its rerun at dt/2 are at the same travel of the base: the
+/// lesser of their final travels (the stop rule may end them a step apart, or on different sides
+/// of the target's edge), m.
+double halfStepDistance(const Run& run, const Run& half) {
+  if (run.path.empty() || half.path.empty()) return (half.tip - run.tip).norm();
+  const double depth = std::min(run.path.back().first, half.path.back().first);
+  return (tipAtDepth(half, depth) - tipAtDepth(run, depth)).norm();
+}
 
 Vec3 centroid(const std::vector<Vec3>& points) {
   Vec3 c = Vec3::Zero();
@@ -157,6 +180,7 @@ Run insert(const std::string& path, double dt, int max_steps, int trace_every, i
     scene->step();
     ++run.steps;
     for (auto& v : run.volumes) v.measure();
+    if (needle) run.path.emplace_back(controller->depth(), needle->points().back());
     for (auto* c : constraints)
       run.peak_force = std::max(run.peak_force, c->punctured() ? c->axialForce() : 0.0);
     if (gauss_seidel) {
@@ -249,10 +273,11 @@ int benchOne(const InsertionBenchOptions& options, const Factory& factory) {
         insert(options.scene, dt / 2, 2 * options.max_steps, 0, options.threads, factory);
     std::printf(
         "  at dt/2 = %g s: %d steps, %.2f s; tip at (%.2f, %.2f, %.2f) mm, %.3f mm from "
-        "the dt run; the target's centre moved %.2f mm; ended: %s\n",
+        "the dt run's (%.3f mm at the same travel of the base); the target's centre moved %.2f "
+        "mm; ended: %s\n",
         dt / 2, half.steps, half.seconds, 1e3 * half.tip.x(), 1e3 * half.tip.y(),
-        1e3 * half.tip.z(), 1e3 * (half.tip - run.tip).norm(), 1e3 * half.target_motion,
-        statusName(half.status));
+        1e3 * half.tip.z(), 1e3 * (half.tip - run.tip).norm(), 1e3 * halfStepDistance(run, half),
+        1e3 * half.target_motion, statusName(half.status));
   }
   return 0;
 }
@@ -295,7 +320,7 @@ int benchDatasets(const InsertionBenchOptions& options, const Factory& factory) 
         1e3 * run.tip_deviation, 1e3 * run.tip_lateral, 1e3 * run.closest, run.peak_force,
         static_cast<double>(run.sweeps) / std::max(run.steps, 1), run.most_sweeps, run.unconverged,
         100 * liver, 100 * wall);
-    if (half) std::printf("  %8.2f", 1e3 * (half->tip - run.tip).norm());
+    if (half) std::printf("  %8.2f", 1e3 * halfStepDistance(run, *half));
     std::printf("\n");
     std::fflush(stdout);
     targets.push_back(1e3 * run.target_motion);
@@ -318,7 +343,10 @@ int benchDatasets(const InsertionBenchOptions& options, const Factory& factory) 
         {"refined_steps", run.refined},
         {"unconverged_steps", run.unconverged},
         {"least_volume_ratio", {{"liver", liver}, {"wall", wall}}}};
-    if (half) row["half_step_tip_distance_mm"] = 1e3 * (half->tip - run.tip).norm();
+    if (half) {
+      row["half_step_tip_distance_mm"] = 1e3 * halfStepDistance(run, *half);
+      row["half_step_ended"] = statusName(half->status);
+    }
     rows.push_back(row);
   }
   auto median = [](std::vector<double> v) {
