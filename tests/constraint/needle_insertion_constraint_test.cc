@@ -23,6 +23,7 @@ using testing::BoxMesh;
 
 struct Forces {
   double puncture = 0.2, cutting = 0.1, friction = 0.02, spacing = 0.004;
+  double spread = 0;  // spreadRadius, m
 };
 
 /// The block: turned about the z axis through the entry point (the face x = 0 then meets the
@@ -89,7 +90,7 @@ class NeedleInsertionTest : public testing::DiagnosticsTest {
         << "<NeedleInsertionConstraint name=\"insertion\" needle=\"@needle/frames\" "
            "tissue=\"@tissue/dofs\" punctureForce=\""
         << f.puncture << "\" cuttingForce=\"" << f.cutting << "\" frictionForce=\"" << f.friction
-        << "\" pointSpacing=\"" << f.spacing << "\"/></Node>";
+        << "\" pointSpacing=\"" << f.spacing << "\" spreadRadius=\"" << f.spread << "\"/></Node>";
     return loadText(xml.str(), "needle.scn");
   }
   static Rigid3State& needle(Scene& s) {
@@ -356,30 +357,38 @@ TEST_F(NeedleInsertionTest, JacobiansMatchFiniteDifferences) {
   // coincide, and misses dir'·(X − P), at most 2 |X − P| / (element length) per unit of
   // displacement (|X − P| ≤ √3 max |d| over the point's rows), elsewhere.
   auto bound = [](double violation) { return 4 * violation / kSegment + 1e-7; };
-  auto s = scene({}, kY, kZ);
-  auto& c = insertion(*s);
-  int k = 0, rows = 0;
-  double d = 0;
-  for (; k < 60; ++k) {
-    drive(*s, k);
-    if (c.contactForce() > 0.05) break;
+  // Barycentric points, and points spread over the nodes within 8 mm (the rows then act on a
+  // patch of nodes with moving-least-squares weights: the same form, more nodes).
+  for (double spread : {0.0, 0.008}) {
+    SCOPED_TRACE(spread);
+    Forces forces;
+    forces.spread = spread;
+    auto s = scene(forces, kY, kZ);
+    auto& c = insertion(*s);
+    int k = 0, rows = 0;
+    double d = 0;
+    for (; k < 60; ++k) {
+      drive(*s, k);
+      if (c.contactForce() > 0.05) break;
+    }
+    ASSERT_FALSE(c.punctured());
+    ASSERT_TRUE(c.inContact()) << "pressing: the tip holds a material point of the surface";
+    const double puncture = jacobianError(c, needle(*s), tissue(*s), RowKind::kPuncture, rows, d);
+    EXPECT_EQ(rows, 3);
+    EXPECT_LT(puncture, bound(d)) << "the tip and its surface point, directions fixed";
+    for (; k < 200 && c.shaftPoints().size() < 3; ++k) drive(*s, k);
+    ASSERT_GE(c.shaftPoints().size(), 3u);
+    const double tip = jacobianError(c, needle(*s), tissue(*s), RowKind::kTip, rows, d);
+    EXPECT_GE(rows, 1);
+    EXPECT_LT(tip, bound(d));
+    const double tip_d = d;
+    const double shaft = jacobianError(c, needle(*s), tissue(*s), RowKind::kShaft, rows, d);
+    EXPECT_GE(rows, 9);
+    EXPECT_LT(shaft, bound(d));
+    std::printf(
+        "spread %.3f m: FD errors: puncture %.2g, tip %.2g (|d| %.2g m), shaft %.2g (|d| %.2g m)\n",
+        spread, puncture, tip, tip_d, shaft, d);
   }
-  ASSERT_FALSE(c.punctured());
-  ASSERT_TRUE(c.inContact()) << "pressing: the tip holds a material point of the surface";
-  const double puncture = jacobianError(c, needle(*s), tissue(*s), RowKind::kPuncture, rows, d);
-  EXPECT_EQ(rows, 3);
-  EXPECT_LT(puncture, bound(d)) << "the tip and its surface point, directions fixed";
-  for (; k < 200 && c.shaftPoints().size() < 3; ++k) drive(*s, k);
-  ASSERT_GE(c.shaftPoints().size(), 3u);
-  const double tip = jacobianError(c, needle(*s), tissue(*s), RowKind::kTip, rows, d);
-  EXPECT_GE(rows, 1);
-  EXPECT_LT(tip, bound(d));
-  const double tip_d = d;
-  const double shaft = jacobianError(c, needle(*s), tissue(*s), RowKind::kShaft, rows, d);
-  EXPECT_GE(rows, 9);
-  EXPECT_LT(shaft, bound(d));
-  std::printf("FD errors: puncture %.2g, tip %.2g (|d| %.2g m), shaft %.2g (|d| %.2g m)\n",
-              puncture, tip, tip_d, shaft, d);
 }
 
 TEST_F(NeedleInsertionTest, ResetAndRerunAreBitIdentical) {
