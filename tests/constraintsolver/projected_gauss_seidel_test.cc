@@ -317,23 +317,31 @@ TEST(ProjectedGaussSeidel, MaximalForceCapsAUnilateralContact) {
   EXPECT_NEAR(solve(holds)[0], 10.0, 1e-12);
 }
 
+/// Five one-row laws with random thresholds (both sides, positive, negative), a capped contact
+/// and a bilateral row; `bounds` gets their admissible intervals.
+ConstraintProblem thresholdsAndCappedContact(Random& random, RowBounds& bounds) {
+  using Sides = ThresholdResolution::Sides;
+  const double t0 = random.uniform(0.5, 5), t1 = random.uniform(0.5, 5);
+  const double t2 = random.uniform(0.5, 5), cap = random.uniform(0.5, 5);
+  Blocks blocks;
+  blocks.push_back(std::make_unique<ThresholdResolution>(t0));
+  blocks.push_back(std::make_unique<ThresholdResolution>(t1, Sides::kPositiveOnly));
+  blocks.push_back(std::make_unique<ThresholdResolution>(t2, Sides::kNegativeOnly));
+  blocks.push_back(std::make_unique<UnilateralResolution>(cap));
+  blocks.push_back(std::make_unique<BilateralResolution>(1));
+  ConstraintProblem problem =
+      makeProblem(random.compliance(5), random.vector(5, -0.01, 0.01), std::move(blocks));
+  bounds = {Eigen::VectorXd(5), Eigen::VectorXd(5)};
+  bounds.lower << -t0, 0, -t2, 0, -kInfinity;
+  bounds.upper << t0, t1, 0, cap, kInfinity;
+  return problem;
+}
+
 TEST(ProjectedGaussSeidel, ThresholdsAndCappedContactsMatchEnumeration) {
   Random random(5);
-  using Sides = ThresholdResolution::Sides;
   for (int trial = 0; trial < 30; ++trial) {
-    const double t0 = random.uniform(0.5, 5), t1 = random.uniform(0.5, 5);
-    const double t2 = random.uniform(0.5, 5), cap = random.uniform(0.5, 5);
-    Blocks blocks;
-    blocks.push_back(std::make_unique<ThresholdResolution>(t0));
-    blocks.push_back(std::make_unique<ThresholdResolution>(t1, Sides::kPositiveOnly));
-    blocks.push_back(std::make_unique<ThresholdResolution>(t2, Sides::kNegativeOnly));
-    blocks.push_back(std::make_unique<UnilateralResolution>(cap));
-    blocks.push_back(std::make_unique<BilateralResolution>(1));
-    ConstraintProblem problem =
-        makeProblem(random.compliance(5), random.vector(5, -0.01, 0.01), std::move(blocks));
-    RowBounds bounds{Eigen::VectorXd(5), Eigen::VectorXd(5)};
-    bounds.lower << -t0, 0, -t2, 0, -kInfinity;
-    bounds.upper << t0, t1, 0, cap, kInfinity;
+    RowBounds bounds;
+    const ConstraintProblem problem = thresholdsAndCappedContact(random, bounds);
     const std::optional<Eigen::VectorXd> exact = enumerateBoxLcp(problem.W, problem.d_free, bounds);
     ASSERT_TRUE(exact.has_value());
     const Eigen::VectorXd lambda = solve(problem);
@@ -601,21 +609,9 @@ TEST(ProjectedGaussSeidel, ComplementarityResidualMeasuresTheDeepestViolation) {
 
 TEST(ActiveSetRefinement, FromAFewSweepsItMatchesEnumeration) {
   Random random(37);
-  using Sides = ThresholdResolution::Sides;
   for (int trial = 0; trial < 30; ++trial) {
-    const double t0 = random.uniform(0.5, 5), t1 = random.uniform(0.5, 5);
-    const double t2 = random.uniform(0.5, 5), cap = random.uniform(0.5, 5);
-    Blocks blocks;
-    blocks.push_back(std::make_unique<ThresholdResolution>(t0));
-    blocks.push_back(std::make_unique<ThresholdResolution>(t1, Sides::kPositiveOnly));
-    blocks.push_back(std::make_unique<ThresholdResolution>(t2, Sides::kNegativeOnly));
-    blocks.push_back(std::make_unique<UnilateralResolution>(cap));
-    blocks.push_back(std::make_unique<BilateralResolution>(1));
-    ConstraintProblem problem =
-        makeProblem(random.compliance(5), random.vector(5, -0.01, 0.01), std::move(blocks));
-    RowBounds bounds{Eigen::VectorXd(5), Eigen::VectorXd(5)};
-    bounds.lower << -t0, 0, -t2, 0, -kInfinity;
-    bounds.upper << t0, t1, 0, cap, kInfinity;
+    RowBounds bounds;
+    const ConstraintProblem problem = thresholdsAndCappedContact(random, bounds);
     const std::optional<Eigen::VectorXd> exact = enumerateBoxLcp(problem.W, problem.d_free, bounds);
     ASSERT_TRUE(exact.has_value());
     Eigen::VectorXd lambda = Eigen::VectorXd::Zero(5);
