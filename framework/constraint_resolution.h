@@ -57,15 +57,13 @@ class ConstraintResolution {
                          Eigen::Ref<Eigen::VectorXd> /*hi*/) const {
     return false;
   }
-  /// For a law that is not a box: the box it is locally at forces f (size()), if any, e.g. a
-  /// frictional contact that sticks (inside its cone) is a capped contact with free tangential
-  /// rows there. The active-set solve treats the block as that box; the sweeps that follow
-  /// correct it should the forces leave the region where it holds. The default: none.
-  virtual bool localBoxBounds(const Eigen::Ref<const Eigen::VectorXd>& /*f*/,
-                              Eigen::Ref<Eigen::VectorXd> /*lo*/,
-                              Eigen::Ref<Eigen::VectorXd> /*hi*/) const {
-    return false;
-  }
+  /// Whether the law is a Coulomb contact: three rows, the normal then two tangents (the
+  /// tangential violations being the slip), 0 ≤ λ_n ≤ λ_max (d_n ≥ 0 at 0, d_n ≤ 0 at λ_max,
+  /// d_n = 0 between), |λ_t| ≤ μ λ_n, the slip zero inside the disc (sticking) and opposite to λ_t
+  /// on its boundary (sliding). The active-set solve (active_set_refinement.h) then takes the
+  /// block as apart, sticking or sliding along a direction and updates that state from the forces
+  /// and the slip; it fills mu (μ, dimensionless) and max_normal (λ_max, N). The default: not one.
+  virtual bool coulombContact(double& /*mu*/, double& /*max_normal*/) const { return false; }
 
  private:
   int size_;

@@ -178,15 +178,9 @@ bool UnilateralResolution::boxBounds(Eigen::Ref<Eigen::VectorXd> lo,
   return true;
 }
 
-bool UnilateralWithFrictionResolution::localBoxBounds(const Eigen::Ref<const Eigen::VectorXd>& f,
-                                                      Eigen::Ref<Eigen::VectorXd> lo,
-                                                      Eigen::Ref<Eigen::VectorXd> hi) const {
-  // Only where it sticks: holding a sliding contact's tangential forces while its normal one is
-  // solved with the other rows made more solves stall on DS1-DS12, not fewer.
-  if (!(f[0] > 0) || !(f.tail<2>().norm() < mu_ * f[0])) return false;
-  lo << 0, -std::numeric_limits<double>::infinity(), -std::numeric_limits<double>::infinity();
-  hi << max_force_, std::numeric_limits<double>::infinity(),
-      std::numeric_limits<double>::infinity();
+bool UnilateralWithFrictionResolution::coulombContact(double& mu, double& max_normal) const {
+  mu = mu_;
+  max_normal = max_force_;
   return true;
 }
 

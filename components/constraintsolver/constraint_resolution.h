@@ -61,10 +61,7 @@ class UnilateralWithFrictionResolution final : public ConstraintResolution {
   void resolve(const Eigen::Ref<const Eigen::MatrixXd>& w_block,
                const Eigen::Ref<const Eigen::VectorXd>& d, Eigen::Ref<Eigen::VectorXd> f) override;
   void project(Eigen::Ref<Eigen::VectorXd> f) const override;
-  /// Where the contact sticks (λ_n > 0, |λ_t| < μ λ_n): the normal row in [0, λ_max], the
-  /// tangents free. Elsewhere (sliding, separated) none.
-  bool localBoxBounds(const Eigen::Ref<const Eigen::VectorXd>& f, Eigen::Ref<Eigen::VectorXd> lo,
-                      Eigen::Ref<Eigen::VectorXd> hi) const override;
+  bool coulombContact(double& mu, double& max_normal) const override;
 
  private:
   double mu_;

@@ -35,8 +35,8 @@ GenericConstraintSolver::GenericConstraintSolver()
                       "added to the diagonal of the compliance W (nearly redundant rows)",
                       check::nonNegativeNumber),
       refine_after_(this, "refineAfter", 0, "1",
-                    "after this many unconverged sweeps, solve the box rows' active set exactly "
-                    "and sweep on from there (0: never)",
+                    "after this many unconverged sweeps, solve the active set of the box rows "
+                    "and frictional contacts exactly and sweep on from there (0: never)",
                     check::nonNegativeInteger) {
   addFieldAlias(&max_iterations_, "maxIt");
 }
@@ -54,8 +54,9 @@ bool GenericConstraintSolver::solveConstraints(const Eigen::MatrixXd& w, const C
   }
   const ConstraintProblemView problem(*compliance, set.violations(), set.blocks());
   last_refined_ = last_refinement_exact_ = false;
-  // Sweeps in rounds of refineAfter, each unconverged round finished by an active-set solve (a
-  // contact that slides, held by one refinement, may stick in the next).
+  // Sweeps in rounds of refineAfter, each unconverged round finished by an active-set solve (the
+  // sweeps after it check it; should it not have settled, the next round tries again from
+  // there).
   const int round = *refine_after_ > 0 ? *refine_after_ : *max_iterations_;
   last_ = solveProjectedGaussSeidel(problem, lambda, std::min(round, *max_iterations_), tolerance,
                                     *sor_);

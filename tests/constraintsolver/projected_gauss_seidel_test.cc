@@ -7,10 +7,13 @@
 #include <cmath>
 #include <cstdint>
 #include <cstdio>
+#include <fstream>
 #include <limits>
 #include <memory>
 #include <optional>
 #include <random>
+#include <sstream>
+#include <string>
 #include <utility>
 #include <vector>
 
@@ -618,7 +621,7 @@ TEST(ActiveSetRefinement, FromAFewSweepsItMatchesEnumeration) {
     solveProjectedGaussSeidel(problem, lambda, 2, 0.0);
     const ActiveSetResult refined = refineActiveSet(problem, lambda);
     EXPECT_TRUE(refined.exact) << "trial " << trial;
-    EXPECT_EQ(refined.box_rows, 5);
+    EXPECT_EQ(refined.solved_rows, 5);
     EXPECT_LE(refined.iterations, 6);
     EXPECT_LT((lambda - *exact).cwiseAbs().maxCoeff(), 1e-9) << "trial " << trial;
   }
@@ -663,29 +666,128 @@ TEST(ActiveSetRefinement, NearlyRedundantRowsThatStallGaussSeidelAreSolvedExactl
   EXPECT_EQ(check.iterations, 1);
 }
 
-TEST(ActiveSetRefinement, StickingConesAreLocalBoxesAndTheSweepsSettleTheRest) {
-  // Sticking: a capped normal row, free tangents.
+TEST(ActiveSetRefinement, CoulombContactsStickingOrSlidingAreSolvedExactly) {
   UnilateralWithFrictionResolution cone(0.5, 2.0);
-  Eigen::Vector3d lo, hi;
-  EXPECT_TRUE(cone.localBoxBounds(Eigen::Vector3d(1.0, 0.2, -0.1), lo, hi));
-  EXPECT_EQ(lo[0], 0.0);
-  EXPECT_EQ(hi[0], 2.0);
-  EXPECT_EQ(lo[1], -kInfinity);
-  EXPECT_EQ(hi[2], kInfinity);
-  EXPECT_FALSE(cone.localBoxBounds(Eigen::Vector3d(1.0, 0.5, 0.0), lo, hi)) << "on the cone";
-  EXPECT_FALSE(cone.localBoxBounds(Eigen::Vector3d(0.0, 0.0, 0.0), lo, hi)) << "separated";
+  double mu = 0, max_normal = 0;
+  EXPECT_TRUE(cone.coulombContact(mu, max_normal));
+  EXPECT_EQ(mu, 0.5);
+  EXPECT_EQ(max_normal, 2.0);
+  EXPECT_FALSE(UnilateralResolution().coulombContact(mu, max_normal));
 
+  // Random problems with two frictional contacts (μ from 0.05 to 2, one capped) among box rows:
+  // from three sweeps the refinement alone, with no sweep after it, reaches the solution, whether
+  // the contacts stick, slide or give way.
   Random random(43);
-  const ConstraintProblem problem = mixedProblem(random);
-  Eigen::VectorXd lambda = Eigen::VectorXd::Zero(10);
-  solveProjectedGaussSeidel(problem, lambda, 3, 0.0);
+  int sliding = 0, sticking = 0;
+  for (int trial = 0; trial < 60; ++trial) {
+    const Eigen::Vector2d mus = random.vector(2, 0.05, 2.0);
+    Blocks blocks;
+    blocks.push_back(std::make_unique<UnilateralWithFrictionResolution>(mus[0]));        // 0-2
+    blocks.push_back(std::make_unique<BilateralResolution>(2));                          // 3-4
+    blocks.push_back(std::make_unique<UnilateralResolution>());                          // 5
+    blocks.push_back(std::make_unique<ThresholdResolution>(2.0));                        // 6
+    blocks.push_back(std::make_unique<UnilateralWithFrictionResolution>(mus[1], 15.0));  // 7-9
+    Eigen::VectorXd d_free = random.vector(10, -0.01, 0.01);
+    d_free[0] = d_free[7] = -0.01;  // both frictional contacts pressed
+    const ConstraintProblem problem = makeProblem(random.compliance(10), d_free, std::move(blocks));
+    const Eigen::VectorXd solution = solve(problem);
+    Eigen::VectorXd lambda = Eigen::VectorXd::Zero(10);
+    solveProjectedGaussSeidel(problem, lambda, 3, 0.0);
+    const ActiveSetResult refined = refineActiveSet(problem, lambda);
+    ASSERT_TRUE(refined.exact) << "trial " << trial;
+    EXPECT_EQ(refined.solved_rows, 10);
+    EXPECT_LE(refined.iterations, 10) << "trial " << trial;
+    EXPECT_LT(complementarityResidual(problem, lambda), 1e-12) << "trial " << trial;
+    EXPECT_LT((lambda - solution).cwiseAbs().maxCoeff(), 1e-8) << "trial " << trial;
+    for (const Eigen::Index c : {Eigen::Index{0}, Eigen::Index{7}}) {
+      const double mu_c = mus[c == 0 ? 0 : 1];
+      if (solution[c] <= 0) continue;
+      const bool on_cone = solution.segment<2>(c + 1).norm() > mu_c * solution[c] * (1 - 1e-9);
+      (on_cone ? sliding : sticking)++;
+    }
+  }
+  std::printf("  contacts at the solution: %d sliding, %d sticking\n", sliding, sticking);
+  EXPECT_GE(sliding, 10) << "the case is meant to exercise sliding contacts";
+  EXPECT_GE(sticking, 10) << "and sticking ones";
+}
+
+/// A constraint problem written out by the solver (tests/data/constraint/*.txt): a "blocks" line
+/// (bilateral:SIZE, threshold:T, friction:MU:MAX), then "rows N", W row by row, "d_free ...",
+/// "warm_start ...".
+struct RecordedProblem {
+  ConstraintProblem problem;
+  Eigen::VectorXd warm_start;
+};
+
+RecordedProblem readRecordedProblem(const std::string& path) {
+  std::ifstream in(path);
+  EXPECT_TRUE(in.good()) << path;
+  RecordedProblem recorded;
+  std::string line, word;
+  Eigen::Index n = 0;
+  while (std::getline(in, line)) {
+    if (line.empty() || line[0] == '#') continue;
+    std::istringstream fields(line);
+    fields >> word;
+    if (word == "blocks") {
+      while (fields >> word) {
+        std::vector<double> values;
+        std::istringstream parts(word.substr(word.find(':') + 1));
+        for (std::string part; std::getline(parts, part, ':');) values.push_back(std::stod(part));
+        const std::string law = word.substr(0, word.find(':'));
+        if (law == "bilateral")
+          recorded.problem.blocks.push_back(
+              std::make_unique<BilateralResolution>(static_cast<int>(values[0])));
+        if (law == "threshold")
+          recorded.problem.blocks.push_back(std::make_unique<ThresholdResolution>(values[0]));
+        if (law == "friction")
+          recorded.problem.blocks.push_back(
+              std::make_unique<UnilateralWithFrictionResolution>(values[0], values[1]));
+      }
+    } else if (word == "rows") {
+      fields >> n;
+      recorded.problem.W.resize(n, n);
+      for (Eigen::Index r = 0; r < n; ++r)
+        for (Eigen::Index c = 0; c < n; ++c) in >> recorded.problem.W(r, c);
+    } else if (word == "d_free" || word == "warm_start") {
+      Eigen::VectorXd& v = word == "d_free" ? recorded.problem.d_free : recorded.warm_start;
+      v.resize(n);
+      for (Eigen::Index r = 0; r < n; ++r) fields >> v[r];
+    }
+  }
+  return recorded;
+}
+
+TEST(ActiveSetRefinement, ATipContactSlidingAtTheEdgeOfItsConeConvergesInOneRound) {
+  const RecordedProblem recorded = readRecordedProblem(std::string(HAYSTACK_TEST_DATA_DIR) +
+                                                       "/constraint/ds10_capsule_contact.txt");
+  const ConstraintProblem& problem = recorded.problem;
+  ASSERT_EQ(problem.W.rows(), 15);
+  ASSERT_EQ(problem.d_free.size(), 15);
+  ASSERT_EQ(problem.blocks.size(), 9u);
+  const double tolerance = 1e-8 * 15;  // the insertion scenes' tolerance, scaled by the rows
+
+  Eigen::VectorXd sweeps_only = recorded.warm_start;
+  const GaussSeidelResult plain = solveProjectedGaussSeidel(problem, sweeps_only, 1000, tolerance);
+  EXPECT_FALSE(plain.converged) << "the case is meant to be hard for Gauss-Seidel";
+
+  // GenericConstraintSolver's rounds: 20 sweeps, then the refinement, then sweeps again.
+  Eigen::VectorXd lambda = recorded.warm_start;
+  GaussSeidelResult first = solveProjectedGaussSeidel(problem, lambda, 20, tolerance);
+  ASSERT_FALSE(first.converged);
   const ActiveSetResult refined = refineActiveSet(problem, lambda);
-  EXPECT_GE(refined.box_rows, 4) << "the bilateral, unilateral and threshold rows at least";
-  // The sweeps from there reach the solution of the whole problem.
-  const GaussSeidelResult rest =
-      solveProjectedGaussSeidel(problem, lambda, kManyIterations, kTightTolerance);
-  EXPECT_TRUE(rest.converged);
-  EXPECT_LT(complementarityResidual(problem, lambda), 1e-12);
+  ASSERT_TRUE(refined.exact);
+  EXPECT_LT(complementarityResidual(problem, lambda), 1e-15);
+  const GaussSeidelResult check = solveProjectedGaussSeidel(problem, lambda, 20, tolerance);
+  EXPECT_TRUE(check.converged);
+  EXPECT_EQ(check.iterations, 1);
+  // The tip slides: its tangential force on the cone (μ = 1), its normal one below the puncture.
+  const Eigen::Vector3d tip = lambda.tail<3>();
+  EXPECT_GT(tip[0], 0.0);
+  EXPECT_LT(tip[0], 0.5);
+  EXPECT_NEAR(tip.tail<2>().norm(), tip[0], 1e-12);
+  std::printf("  1000 sweeps: error %.3g m; 20 sweeps + %d active-set iterations: %.3g m\n",
+              plain.residual, refined.iterations, complementarityResidual(problem, lambda));
 }
 
 }  // namespace
