@@ -1,6 +1,7 @@
 #include "components/forcefield/beam_fem_force_field.h"
 #include "components/forcefield/constant_force_field.h"
 #include "components/forcefield/mesh_spring_force_field.h"
+#include "components/forcefield/rest_shape_springs_force_field.h"
 #include "components/forcefield/spring_force_field.h"
 #include "components/forcefield/tetrahedron_fem_force_field.h"
 #include "components/register_components.h"
@@ -15,6 +16,8 @@ void registerForceFieldComponents(Factory& factory) {
                                      "linear springs with axial damping");
   factory.add<SpringForceField>("SpringForceField", "Vec3d", "linear springs with axial damping");
   factory.add<MeshSpringForceField>("MeshSpringForceField", "Vec3d", "springs on mesh edges");
+  factory.add<RestShapeSpringsForceField>("RestShapeSpringsForceField", "Vec3d",
+                                          "springs pulling nodes back to their rest positions");
   factory.add<TetrahedronFEMForceField>("TetrahedronFEMForceField", "Vec3d",
                                         "linear or corotational elasticity on tetrahedra");
   factory.addAlias("TetrahedralCorotationalFEMForceField", "TetrahedronFEMForceField");

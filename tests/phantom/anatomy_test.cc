@@ -91,13 +91,19 @@ TEST_P(AnatomyTest, VesselsLieInsideTheLiverAndTheLiverBelowTheWall) {
     for (const auto& branch : tree.branches)
       for (const Point& p : branch.centreline)
         EXPECT_GT(phantom::skinDistance(a.wall, p), a.wall.thickness);
-  // Five small anchors, each centred in or on the liver (the ligaments' on its surface).
+  // Five small anchors, each centred in or on the liver (the ligaments' on its surface): the
+  // vessels' entries fixed, the two ligaments by springs.
   ASSERT_EQ(a.fixed.size(), 5u);
+  int sprung = 0;
   for (const auto& r : a.fixed) {
     EXPECT_LE(a.liver.implicit(r.centre), 1.0 + 1e-6) << r.name;
     EXPECT_GT(r.radius, 0.005) << r.name;
     EXPECT_LE(r.radius, 0.02) << r.name;
+    EXPECT_GE(r.stiffness, 0.0) << r.name;
+    sprung += r.stiffness > 0;
+    EXPECT_EQ(r.stiffness > 0, r.name.find("ligament") != std::string::npos) << r.name;
   }
+  EXPECT_EQ(sprung, 2);
 }
 
 INSTANTIATE_TEST_SUITE_P(Patients, AnatomyTest, ::testing::Values(1, 2, 3, 4));

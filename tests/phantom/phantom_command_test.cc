@@ -83,7 +83,11 @@ TEST_F(PhantomCommandTest, SameSeedGivesTheSameFilesAndTheMeshesAreGood) {
   EXPECT_NEAR(json["tumour"]["diameter"].get<double>(), 0.014, 0.0014);
   EXPECT_EQ(json["table1"]["close_to_skin"], true);
   EXPECT_EQ(json["meshes"]["liver"]["tetrahedra"], topologyOf(*liver).tetrahedra().size());
-  EXPECT_GT(json["meshes"]["liver"]["fixed_nodes"].get<int>(), 10);
+  // Anchored: some nodes fixed (the vessels' entries), more with the ligaments' springs.
+  EXPECT_GE(json["meshes"]["liver"]["fixed_nodes"].get<int>(), 3);
+  EXPECT_GT(json["meshes"]["liver"]["fixed_nodes"].get<int>() +
+                json["meshes"]["liver"]["sprung_nodes"].get<int>(),
+            10);
 }
 
 TEST_F(PhantomCommandTest, DatasetSceneLoadsAndSteps) {

@@ -98,6 +98,33 @@ TEST(InsertionSceneTest, TheNeedleIsPlacedByTheGuideAndThePlanningProblemLinksTh
             std::string::npos);
 }
 
+TEST(InsertionSceneTest, BallsWithAStiffnessAreHeldBySpringsTheOthersAreFixed) {
+  InsertionScene s = minimalScene();
+  s.fixed_balls = {{{0, 0, -0.1}, 0.015}, {{0.1, 0, -0.1}, 0.02, 20}, {{-0.1, 0, -0.1}, 0.02, 20}};
+  const std::string xml = insertionSceneXml(s);
+  EXPECT_NE(xml.find("<SphereROI name=\"roi\" centers=\"0 0 -0.1\"\n"
+                     "                            radii=\"0.015\"/>\n"
+                     "    <FixedConstraint name=\"fixed\" indices=\"@roi.indices\"/>"),
+            std::string::npos)
+      << xml;
+  EXPECT_NE(xml.find("<SphereROI name=\"ligaments\" centers=\"0.1 0 -0.1\n"
+                     "                            -0.1 0 -0.1\"\n"
+                     "                            radii=\"0.02 0.02\"/>\n"
+                     "    <RestShapeSpringsForceField name=\"ligamentSprings\" "
+                     "points=\"@ligaments.indices\" stiffness=\"20\"/>"),
+            std::string::npos)
+      << xml;
+  // Only springs: no FixedConstraint in the liver.
+  s.fixed_balls = {{{0.1, 0, -0.1}, 0.02, 20}};
+  const std::string sprung = insertionSceneXml(s);
+  EXPECT_EQ(sprung.find("indices=\"@roi.indices\""), std::string::npos);
+  // Springs of different stiffnesses, or a negative one, are refused.
+  s.fixed_balls = {{{0.1, 0, -0.1}, 0.02, 20}, {{-0.1, 0, -0.1}, 0.02, 30}};
+  EXPECT_THROW(insertionSceneXml(s), std::invalid_argument);
+  s.fixed_balls = {{{0.1, 0, -0.1}, 0.02, -1}};
+  EXPECT_THROW(insertionSceneXml(s), std::invalid_argument);
+}
+
 TEST(InsertionSceneTest, InconsistentScenesAreRejected) {
   EXPECT_NO_THROW(insertionSceneXml(minimalScene()));
   InsertionScene no_skin = minimalScene();

@@ -363,14 +363,17 @@ Anatomy makeAnatomy(std::uint32_t seed, int patient) {
   // Fixed regions, balls where the paper anchors the liver (§5.1): the hilum (the portal vein's
   // entry), both ends of the vena cava (the hepatic veins' outlet at the top, the infrahepatic
   // cava at the bottom) and the lobes' ends (the right and left triangular ligaments). About 4% of
-  // the nodes: the organ can turn and shift about them.
+  // the nodes: the organ can turn and shift about them. The ligaments hold by springs of 20 N/m
+  // per node (400-1,100 N/m per ligament with its 20-56 nodes: a few mm under the needle's 1 N;
+  // our choice, docs/deformation.md §2).
   constexpr double kVesselAnchor = 0.015, kLigamentAnchor = 0.02;  // m
+  constexpr double kLigamentStiffness = 20;                        // N/m per node
   const auto& cava = a.vessels[2].branches[0].centreline;
   a.fixed.push_back({"hilum", a.vessels[0].branches[0].centreline.front(), kVesselAnchor});
   a.fixed.push_back({"hepatic_veins_outlet", cava.back(), kVesselAnchor});
   a.fixed.push_back({"infrahepatic_vena_cava", cava.front(), kVesselAnchor});
-  a.fixed.push_back({"right_triangular_ligament", rightmost, kLigamentAnchor});
-  a.fixed.push_back({"left_triangular_ligament", leftmost, kLigamentAnchor});
+  a.fixed.push_back({"right_triangular_ligament", rightmost, kLigamentAnchor, kLigamentStiffness});
+  a.fixed.push_back({"left_triangular_ligament", leftmost, kLigamentAnchor, kLigamentStiffness});
 
   // Tumours: rejection sampling, each constraint checked on 162 points of the surface.
   const std::vector<Point> probe = mesh::icosphere(2).points;

@@ -57,13 +57,16 @@ struct VesselTree {
   std::vector<VesselBranch> branches;
 };
 
-/// A ball of the liver held fixed (where a large vessel enters or leaves it, a ligament). The
-/// paper anchors the liver in such small regions only (§5.1), so that it can also move and turn as
-/// a whole under the needle.
+/// A ball of the liver where it is anchored (where a large vessel enters or leaves it, a
+/// ligament). The paper anchors the liver in such small regions only (§5.1), so that it can also
+/// move and turn as a whole under the needle. A vessel's entry is held rigidly; a ligament, a
+/// fold of peritoneum, by springs to the rest positions (stiffness > 0): a rigid ball there
+/// gathered the strain of a pushed lobe in the elements at its edge (docs/deformation.md §2).
 struct FixedRegion {
   std::string name;
-  Point centre{};     // m, world frame
-  double radius = 0;  // m
+  Point centre{};        // m, world frame
+  double radius = 0;     // m
+  double stiffness = 0;  // N/m per node; 0: held rigidly
 };
 
 /// The liver: the organ shape of `haystack mesh organ` with per-patient parameters, turned by

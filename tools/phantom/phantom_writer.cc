@@ -74,8 +74,9 @@ std::string datasetScene(const Anatomy& a, const Tumour& t) {
           << "the figures). The scene of scenes/insertion/needle_wall_liver.scn on this anatomy: "
           << "the needle enters the skin above the tumour along the skin's normal (a default "
           << "straight approach, for the planner to improve); the wall is fixed farther than 10 "
-          << "cm from the entry, the liver in small balls where the large vessels enter and at "
-          << "the triangular ligaments; the tumour and the vessels follow the liver; the ribs are "
+          << "cm from the entry, the liver in small balls where the large vessels enter (fixed) "
+          << "and at the triangular ligaments (springs); the tumour and the vessels follow the "
+             "liver; the ribs are "
           << "obstacles. The needle is placed by the URDF guide ../" << scene::kNeedleGuideFile
           << " (a copy of scenes/needle/needle_guide.urdf); the PlanningProblem at the end says "
           << "what the planner needs.";
@@ -84,10 +85,10 @@ std::string datasetScene(const Anatomy& a, const Tumour& t) {
   s.wall_mesh = patient + "abdominal_wall.msh";
   s.liver_mesh = patient + "liver.msh";
   s.tumour_mesh = "tumour.msh";
-  for (const FixedRegion& r : a.fixed) s.fixed_balls.push_back({r.centre, r.radius});
+  for (const FixedRegion& r : a.fixed) s.fixed_balls.push_back({r.centre, r.radius, r.stiffness});
   s.fixed_comment =
-      "balls at the hilum (portal vein), both ends of the vena cava, the ends of the lobes "
-      "(triangular ligaments)";
+      "anchors: balls held fixed at the hilum (portal vein) and both ends of the vena cava; balls "
+      "held by springs at the ends of the lobes (triangular ligaments)";
   s.mapped = {{"PortalVein", patient + "portal_vein.msh"},
               {"HepaticVeins", patient + "hepatic_veins.msh"},
               {"VenaCava", patient + "vena_cava.msh"}};
@@ -147,7 +148,7 @@ void writePatient(const Anatomy& a, const PhantomOptions& options, std::ostream&
     throw PhantomError(error);
 
   json fixed = json::array();
-  std::size_t fixed_total = 0;
+  std::size_t fixed_total = 0, sprung_total = 0;
   std::vector<bool> is_fixed(liver.points.size(), false);
   for (const FixedRegion& r : a.fixed) {
     std::size_t n = 0;
@@ -156,13 +157,18 @@ void writePatient(const Anatomy& a, const PhantomOptions& options, std::ostream&
       const bool inside =
           std::hypot(p[0] - r.centre[0], p[1] - r.centre[1], p[2] - r.centre[2]) <= r.radius;
       n += inside;
-      if (inside && !is_fixed[i]) is_fixed[i] = true, ++fixed_total;
+      if (inside && !is_fixed[i])
+        is_fixed[i] = true, ++(r.stiffness > 0 ? sprung_total : fixed_total);
     }
     if (n == 0) throw PhantomError("liver: the fixed region " + r.name + " holds no node");
-    fixed.push_back(
-        {{"name", r.name}, {"centre", jpoint(r.centre)}, {"radius", r.radius}, {"nodes", n}});
+    fixed.push_back({{"name", r.name},
+                     {"centre", jpoint(r.centre)},
+                     {"radius", r.radius},
+                     {"spring_stiffness_per_node", r.stiffness},
+                     {"nodes", n}});
   }
   statistics["liver"]["fixed_nodes"] = fixed_total;
+  statistics["liver"]["sprung_nodes"] = sprung_total;
 
   writeSurface(dir / "ribs.msh", mesh::generateRibs(a.ribs));
   json vessels = json::object();

@@ -15,28 +15,58 @@ std::string triple(const Point& p) {
   return sceneNumber(p[0]) + " " + sceneNumber(p[1]) + " " + sceneNumber(p[2]);
 }
 
-/// The ROI element that selects the liver's fixed nodes, named "roi".
-std::string fixedRoi(const InsertionScene& s) {
-  const std::string indent = "\n                            ";  // under the first box
-  std::string out;
-  if (!s.fixed_boxes.empty()) {
-    for (const FixedBox& b : s.fixed_boxes)
-      out += (out.empty() ? "" : indent) + triple(b.min) + "  " + triple(b.max);
-    return "<BoxROI name=\"roi\" box=\"" + out + "\"/>";
-  }
-  std::string radii;
-  for (const FixedBall& b : s.fixed_balls) {
-    out += (out.empty() ? "" : indent) + triple(b.centre);
+/// A SphereROI element over `balls`.
+std::string sphereRoi(const std::string& name, const std::vector<FixedBall>& balls) {
+  const std::string indent = "\n                            ";  // under the first centre
+  std::string centres, radii;
+  for (const FixedBall& b : balls) {
+    centres += (centres.empty() ? "" : indent) + triple(b.centre);
     radii += (radii.empty() ? "" : " ") + sceneNumber(b.radius);
   }
-  return "<SphereROI name=\"roi\" centers=\"" + out + "\"" + indent + "radii=\"" + radii + "\"/>";
+  return "<SphereROI name=\"" + name + "\" centers=\"" + centres + "\"" + indent + "radii=\"" +
+         radii + "\"/>";
+}
+
+/// The liver's anchors: the nodes held fixed (a ROI named "roi" and a FixedConstraint), and those
+/// held by springs (a ROI named "ligaments" and a RestShapeSpringsForceField), in `indent`.
+std::string anchors(const InsertionScene& s, const std::string& indent) {
+  if (!s.fixed_boxes.empty()) {
+    const std::string under = "\n                            ";  // under the first box
+    std::string boxes;
+    for (const FixedBox& b : s.fixed_boxes)
+      boxes += (boxes.empty() ? "" : under) + triple(b.min) + "  " + triple(b.max);
+    return indent + "<BoxROI name=\"roi\" box=\"" + boxes + "\"/>\n" + indent +
+           "<FixedConstraint name=\"fixed\" indices=\"@roi.indices\"/>\n";
+  }
+  std::vector<FixedBall> rigid, sprung;
+  for (const FixedBall& b : s.fixed_balls) (b.stiffness > 0 ? sprung : rigid).push_back(b);
+  std::string out;
+  if (!rigid.empty())
+    out += indent + sphereRoi("roi", rigid) + "\n" + indent +
+           "<FixedConstraint name=\"fixed\" indices=\"@roi.indices\"/>\n";
+  if (!sprung.empty()) {
+    out += indent + sphereRoi("ligaments", sprung) + "\n" + indent +
+           "<RestShapeSpringsForceField name=\"ligamentSprings\" points=\"@ligaments.indices\" "
+           "stiffness=\"" +
+           sceneNumber(sprung.front().stiffness) + "\"/>\n";
+  }
+  return out;
 }
 
 void check(const InsertionScene& s) {
   if (s.fixed_boxes.empty() == s.fixed_balls.empty())
     throw std::invalid_argument("insertion scene: give the liver's fixed boxes or balls");
-  for (const FixedBall& b : s.fixed_balls)
+  for (const FixedBall& b : s.fixed_balls) {
     if (!(b.radius > 0)) throw std::invalid_argument("insertion scene: a fixed ball's radius <= 0");
+    if (!(b.stiffness >= 0))
+      throw std::invalid_argument("insertion scene: a ball's spring stiffness < 0");
+    // One stiffness for every spring: one per point would need each ball's node count, known
+    // only once the ROI has run.
+    for (const FixedBall& other : s.fixed_balls)
+      if (b.stiffness > 0 && other.stiffness > 0 && b.stiffness != other.stiffness)
+        throw std::invalid_argument(
+            "insertion scene: the sprung balls must share one stiffness (N/m per node)");
+  }
   const double n = std::hypot(s.direction[0], s.direction[1], s.direction[2]);
   if (!(std::abs(n - 1) < 1e-9))
     throw std::invalid_argument("insertion scene: the direction is not a unit vector");
@@ -151,9 +181,7 @@ std::string insertionSceneXml(const InsertionScene& scene) {
     << "    <TetrahedronFEMForceField name=\"FEM\" method=\"large\" youngModulus=\"1000\" "
        "poissonRatio=\"0.49\"/>\n"
     << "    <!-- " << scene.fixed_comment << " -->\n"
-    << "    " << fixedRoi(scene) << "\n"
-    << "    <FixedConstraint name=\"fixed\" indices=\"@roi.indices\"/>\n"
-    << "    <LinearSolverConstraintCorrection/>\n"
+    << anchors(scene, "    ") << "    <LinearSolverConstraintCorrection/>\n"
     << "    <Node name=\"Tumour\">\n"
     << "      <MeshGmshLoader name=\"loader\" filename=\"" << scene.tumour_mesh << "\"/>\n"
     << "      <MeshTopology name=\"topology\" src=\"@loader\"/>\n"

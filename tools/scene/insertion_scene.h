@@ -21,10 +21,12 @@ using Point = std::array<double, 3>;
 struct FixedBox {
   Point min{}, max{};
 };
-/// A ball of liver nodes held fixed, m, world frame.
+/// A ball of liver nodes, m, world frame, held fixed or, with a stiffness, by springs to their
+/// rest positions (a compliant anchor: a ligament).
 struct FixedBall {
   Point centre{};
-  double radius = 0;  // m, > 0
+  double radius = 0;     // m, > 0
+  double stiffness = 0;  // N/m per node, >= 0; 0: held rigidly
 };
 
 /// A triangulated surface of the scene: a Node `name` holding the mesh `file`.
