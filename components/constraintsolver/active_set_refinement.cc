@@ -2,9 +2,8 @@
 
 #include <algorithm>
 #include <cmath>
-#include <cstdio>
-#include <cstdlib>
 #include <limits>
+#include <numbers>
 #include <vector>
 
 #include <Eigen/Cholesky>
@@ -21,7 +20,6 @@ constexpr double kInfinity = std::numeric_limits<double>::infinity();
 constexpr double kSlack = 1e-10;
 // A sliding contact whose angle changes by less than this (rad) in a Newton step has settled.
 constexpr double kAngleTolerance = 1e-10;
-constexpr double kPi = 3.14159265358979323846;
 
 /// Where a bounded row is: -1 held at its lower bound, +1 at its upper one, 0 between (solved
 /// for). local = λ_i − d_i / W_ii, the force that would zero the row's violation on its own.
@@ -124,8 +122,8 @@ ActiveSetResult refineActiveSet(const ConstraintProblemView& problem, Eigen::Vec
   result.solved_rows += 3 * static_cast<Eigen::Index>(contacts.size());
   if (result.solved_rows == 0) return result;
 
-  // The first partition, from the current forces: box rows non-box rows that are not contacts are
-  // held at their current forces throughout.
+  // The first partition, from the current forces. Rows of other laws (neither boxes nor Coulomb
+  // contacts) are held at their current forces throughout.
   Eigen::VectorXd trial = lambda;
   Eigen::VectorXd d = problem.d_free + problem.W * trial;
   std::vector<int> state(static_cast<std::size_t>(n), 0);
@@ -219,7 +217,8 @@ ActiveSetResult refineActiveSet(const ConstraintProblemView& problem, Eigen::Vec
         const Unknown& u = unknowns[static_cast<std::size_t>(k)];
         if (u.angle_of != nullptr) {
           // Newton on an angle may overshoot: at most a quarter turn per step.
-          const double turn = std::clamp(step[k], -0.25 * kPi, 0.25 * kPi);
+          const double turn =
+              std::clamp(step[k], -0.25 * std::numbers::pi, 0.25 * std::numbers::pi);
           u.angle_of->state.angle += turn;
           angle_steps.push_back(turn);
         } else {
