@@ -1,6 +1,7 @@
 #pragma once
 
 #include <string>
+#include <vector>
 
 #include "framework/base_mechanical_state.h"
 #include "framework/component.h"
@@ -44,6 +45,19 @@ Topology* findTopology(const Component& component, Link<Topology>& link) {
       return t;
     }
   return nullptr;
+}
+
+/// Whether every entry of `indices` (the value of `field`) names a node of `state`; reports the
+/// first that does not, against the field.
+inline bool indicesInRange(const Component& component, const BaseData& field,
+                           const std::vector<Index>& indices, const BaseMechanicalState& state) {
+  for (const Index i : indices)
+    if (i >= state.size()) {
+      component.error(field, "index " + std::to_string(i) + " is out of range: " + state.path() +
+                                 " has " + std::to_string(state.size()) + " nodes");
+      return false;
+    }
+  return true;
 }
 
 }  // namespace haystack

@@ -191,7 +191,7 @@ ActiveSetResult refineActiveSet(const ConstraintProblemView& problem, Eigen::Vec
                           &contact});
     }
     const auto m = static_cast<Eigen::Index>(unknowns.size());
-    std::vector<double> angle_steps;
+    double largest_turn = 0;  // rad, of the sliding contacts' angles in this step
     if (m > 0) {
       // The Newton step J Δx = −R: R the equations' values, J their derivatives (W through the
       // columns, plus the extra terms).
@@ -220,7 +220,7 @@ ActiveSetResult refineActiveSet(const ConstraintProblemView& problem, Eigen::Vec
           const double turn =
               std::clamp(step[k], -0.25 * std::numbers::pi, 0.25 * std::numbers::pi);
           u.angle_of->state.angle += turn;
-          angle_steps.push_back(turn);
+          largest_turn = std::max(largest_turn, std::abs(turn));
         } else {
           trial.segment(u.column.first, u.column.size) +=
               step[k] * u.column.weights.head(u.column.size);
@@ -235,8 +235,7 @@ ActiveSetResult refineActiveSet(const ConstraintProblemView& problem, Eigen::Vec
     d = problem.d_free + problem.W * trial;
 
     // The next partition.
-    bool same = true;
-    for (const double turn : angle_steps) same = same && std::abs(turn) <= kAngleTolerance;
+    bool same = largest_turn <= kAngleTolerance;
     for (Eigen::Index i = 0; i < n; ++i) {
       const auto k = static_cast<std::size_t>(i);
       if (!box[k]) continue;

@@ -24,12 +24,7 @@ void ConstantForceField<DataTypes>::init() {
   applied_indices_ = *indices_;
   if (applied_indices_.empty())
     for (Index i = 0; i < state->size(); ++i) applied_indices_.push_back(i);
-  for (Index i : applied_indices_)
-    if (i >= state->size()) {
-      error(indices_, "index " + std::to_string(i) + " is out of range: " + state->path() +
-                          " has " + std::to_string(state->size()) + " nodes");
-      return;
-    }
+  if (!indicesInRange(*this, indices_, applied_indices_, *state)) return;
   const std::size_t n = applied_indices_.size();
   if (forces_.isSet()) {
     if (forces_->size() != n) {

@@ -1,27 +1,16 @@
 #include "components/forcefield/rest_shape_springs_force_field.h"
 
-#include <optional>
 #include <string>
 
 #include "framework/state_access.h"
 
 namespace haystack::components {
 
-namespace {
-
-std::optional<std::string> nonNegativeValues(const std::vector<double>& values) {
-  for (const double v : values)
-    if (!(v >= 0)) return "expected stiffnesses >= 0, got " + std::to_string(v);
-  return std::nullopt;
-}
-
-}  // namespace
-
 RestShapeSpringsForceField::RestShapeSpringsForceField()
     : points_(this, "points", {}, "", "nodes pulled back to their rest positions (empty: all)"),
       stiffness_(this, "stiffness", {1.0}, "N/m",
                  "spring stiffness: one value for every point, or one per point",
-                 nonNegativeValues),
+                 check::nonNegativeNumbers),
       mstate_(this, "mstate", "MechanicalObject", "the state (default: the node's)") {}
 
 void RestShapeSpringsForceField::init() {
@@ -32,12 +21,7 @@ void RestShapeSpringsForceField::init() {
   std::vector<Index> nodes = *points_;
   if (nodes.empty())
     for (Index i = 0; i < state->size(); ++i) nodes.push_back(i);
-  for (const Index i : nodes)
-    if (i >= state->size()) {
-      error(points_, "index " + std::to_string(i) + " is out of range: " + state->path() + " has " +
-                         std::to_string(state->size()) + " nodes");
-      return;
-    }
+  if (!indicesInRange(*this, points_, nodes, *state)) return;
   const std::vector<double>& k = *stiffness_;
   if (k.size() != 1 && k.size() != nodes.size()) {
     error(stiffness_, "expected 1 stiffness or " + std::to_string(nodes.size()) +

@@ -14,13 +14,7 @@ template <class DataTypes>
 void FixedConstraint<DataTypes>::init() {
   auto* state = findState<DataTypes>(*this, mstate_);
   if (!state) return;
-  for (Index i : *indices_) {
-    if (i >= state->size()) {
-      error(indices_, "index " + std::to_string(i) + " is out of range: " + state->path() +
-                          " has " + std::to_string(state->size()) + " nodes");
-      return;
-    }
-  }
+  indicesInRange(*this, indices_, *indices_, *state);
 }
 
 template <class DataTypes>

@@ -76,8 +76,8 @@ std::string datasetScene(const Anatomy& a, const Tumour& t) {
           << "straight approach, for the planner to improve); the wall is fixed farther than 10 "
           << "cm from the entry, the liver in small balls where the large vessels enter (fixed) "
           << "and at the triangular ligaments (springs); the tumour and the vessels follow the "
-             "liver; the ribs are "
-          << "obstacles. The needle is placed by the URDF guide ../" << scene::kNeedleGuideFile
+          << "liver; the ribs are obstacles. The needle is placed by the URDF guide ../"
+          << scene::kNeedleGuideFile
           << " (a copy of scenes/needle/needle_guide.urdf); the PlanningProblem at the end says "
           << "what the planner needs.";
   scene::InsertionScene s;

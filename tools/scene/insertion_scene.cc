@@ -56,16 +56,17 @@ std::string anchors(const InsertionScene& s, const std::string& indent) {
 void check(const InsertionScene& s) {
   if (s.fixed_boxes.empty() == s.fixed_balls.empty())
     throw std::invalid_argument("insertion scene: give the liver's fixed boxes or balls");
+  // One stiffness for every spring: one per point would need each ball's node count, known
+  // only once the ROI has run.
+  double spring_stiffness = 0;  // N/m per node, of the first sprung ball
   for (const FixedBall& b : s.fixed_balls) {
     if (!(b.radius > 0)) throw std::invalid_argument("insertion scene: a fixed ball's radius <= 0");
     if (!(b.stiffness >= 0))
       throw std::invalid_argument("insertion scene: a ball's spring stiffness < 0");
-    // One stiffness for every spring: one per point would need each ball's node count, known
-    // only once the ROI has run.
-    for (const FixedBall& other : s.fixed_balls)
-      if (b.stiffness > 0 && other.stiffness > 0 && b.stiffness != other.stiffness)
-        throw std::invalid_argument(
-            "insertion scene: the sprung balls must share one stiffness (N/m per node)");
+    if (b.stiffness > 0 && spring_stiffness > 0 && b.stiffness != spring_stiffness)
+      throw std::invalid_argument(
+          "insertion scene: the sprung balls must share one stiffness (N/m per node)");
+    if (spring_stiffness == 0) spring_stiffness = b.stiffness;
   }
   const double n = std::hypot(s.direction[0], s.direction[1], s.direction[2]);
   if (!(std::abs(n - 1) < 1e-9))
