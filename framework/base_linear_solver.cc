@@ -15,4 +15,15 @@ bool BaseLinearSolver::addJMInvJt(const Eigen::SparseMatrix<double, Eigen::RowMa
   return true;
 }
 
+bool BaseLinearSolver::solveColumns(const Eigen::MatrixXd& b, Eigen::MatrixXd& x) {
+  x.resize(b.rows(), b.cols());
+  Eigen::VectorXd column, solution;
+  for (Eigen::Index c = 0; c < b.cols(); ++c) {
+    column = b.col(c);
+    if (!solve(column, solution)) return false;
+    x.col(c) = solution;
+  }
+  return true;
+}
+
 }  // namespace haystack

@@ -35,6 +35,10 @@ class BaseLinearSolver : public Component {
   /// Solves with the current operator; may be called many times per setSystem().
   /// Returns false and reports an error if it could not.
   virtual bool solve(const Eigen::VectorXd& b, Eigen::VectorXd& x) = 0;
+  /// Solves for every column of b at once (x gets b's shape). The default solves column by
+  /// column; a direct solver reads its factor once for all of them (blocked triangular solves),
+  /// and an iterative one runs the columns' iterations side by side with such solves.
+  virtual bool solveColumns(const Eigen::MatrixXd& b, Eigen::MatrixXd& x);
   /// Iterations and residual of the last solve, for logs and benchmarks.
   virtual std::string lastSolveSummary() const { return ""; }
 

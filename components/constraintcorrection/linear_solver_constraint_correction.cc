@@ -84,14 +84,19 @@ void LinearSolverConstraintCorrection::restoreState(const StateArchive& in) {
 bool LinearSolverConstraintCorrection::solvePerRow(BaseLinearSolver& solver) {
   ScopedTiming s(node()->timing(), "constraint correction: solve per row");
   MechanicalSystem& system = *ode_solver_->system();
-  columns_.resize(system.numDofs(), hs_.rows());
-  Eigen::VectorXd force, u;
-  for (long a = 0; a < hs_.rows(); ++a) {
-    force = hs_.row(a).transpose();
-    system.project(force);
-    if (!solver.solve(force, u)) return false;
-    system.project(u);
-    columns_.col(a) = u;
+  // All the rows' solves at once (an iterative solver iterates them side by side).
+  Eigen::MatrixXd forces = Eigen::MatrixXd(hs_.transpose());
+  Eigen::VectorXd column;
+  for (long a = 0; a < forces.cols(); ++a) {
+    column = forces.col(a);
+    system.project(column);
+    forces.col(a) = column;
+  }
+  if (!solver.solveColumns(forces, columns_)) return false;
+  for (long a = 0; a < columns_.cols(); ++a) {
+    column = columns_.col(a);
+    system.project(column);
+    columns_.col(a) = column;
   }
   has_columns_ = true;
   return true;

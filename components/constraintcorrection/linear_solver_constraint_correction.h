@@ -48,7 +48,7 @@ class LinearSolverConstraintCorrection : public BaseConstraintCorrection {
 
  private:
   BaseLinearSolver* linearSolver() const;
-  /// columns_ = A⁻¹ hs_ᵀ, one solve per row with `solver`.
+  /// columns_ = A⁻¹ hs_ᵀ: a solve per row with `solver`, all the rows side by side.
   bool solvePerRow(BaseLinearSolver& solver);
   /// Forgets the step's rows, W block and columns.
   void clearStep();

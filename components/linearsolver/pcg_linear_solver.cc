@@ -1,6 +1,8 @@
 #include "components/linearsolver/pcg_linear_solver.h"
 
+#include <algorithm>
 #include <cmath>
+#include <vector>
 
 #include "framework/node.h"
 #include "framework/timing.h"
@@ -147,6 +149,78 @@ bool PCGLinearSolver::solve(const Eigen::VectorXd& b, Eigen::VectorXd& x) {
     rz = rz_next;
   }
   if (*warm_start_) previous_ = x;
+  if (*refresh_iterations_ > 0 && last_iterations_ > *refresh_iterations_) refresh_next_ = true;
+  return true;
+}
+
+bool PCGLinearSolver::solveColumns(const Eigen::MatrixXd& b, Eigen::MatrixXd& x) {
+  const Eigen::Index n = b.rows();
+  const bool precondition = *use_preconditioner_ && preconditioner_;
+  x.setZero(n, b.cols());
+  Eigen::MatrixXd r = b, z(n, b.cols()), p(n, b.cols());
+  std::vector<Eigen::Index> active;  // the columns still iterating
+  std::vector<double> norm_b(static_cast<std::size_t>(b.cols())), rz(norm_b.size()),
+      ratios(norm_b.size(), 0.0);
+  for (Eigen::Index c = 0; c < b.cols(); ++c) {
+    const auto k = static_cast<std::size_t>(c);
+    norm_b[k] = b.col(c).norm();
+    if (norm_b[k] > 0 && norm_b[k] > *absolute_tolerance_) active.push_back(c);
+  }
+  // z = M⁻¹ r on the active columns, in one preconditioner solve.
+  Eigen::MatrixXd in, out;
+  auto apply_preconditioner = [&] {
+    if (!precondition) {
+      for (const Eigen::Index c : active) z.col(c) = r.col(c);
+      return true;
+    }
+    ScopedTiming t(node()->timing(), "pcg: preconditioner solves");
+    in.resize(n, static_cast<Eigen::Index>(active.size()));
+    for (std::size_t k = 0; k < active.size(); ++k)
+      in.col(static_cast<Eigen::Index>(k)) = r.col(active[k]);
+    if (!preconditioner_->solveColumns(in, out)) return false;
+    for (std::size_t k = 0; k < active.size(); ++k)
+      z.col(active[k]) = out.col(static_cast<Eigen::Index>(k));
+    return true;
+  };
+  last_iterations_ = 0;
+  last_ratio_ = 0;
+  if (active.empty()) return true;
+  if (!apply_preconditioner()) return false;
+  for (const Eigen::Index c : active) {
+    p.col(c) = z.col(c);
+    rz[static_cast<std::size_t>(c)] = r.col(c).dot(z.col(c));
+  }
+  Eigen::VectorXd direction;
+  for (int it = 1; it <= *iterations_ && !active.empty(); ++it) {
+    std::vector<Eigen::Index> still;
+    for (const Eigen::Index c : active) {
+      const auto k = static_cast<std::size_t>(c);
+      direction = p.col(c);
+      {
+        ScopedTiming t(node()->timing(), "pcg: operator products");
+        system_->multiply(direction, q_);
+      }
+      const double den = direction.dot(q_);
+      if (den == 0) continue;
+      const double alpha = rz[k] / den;
+      x.col(c) += alpha * direction;
+      r.col(c) -= alpha * q_;
+      const double ratio = ratios[k] = r.col(c).norm() / norm_b[k];
+      last_iterations_ = std::max(last_iterations_, it);
+      if (ratio <= *tolerance_ || ratio * norm_b[k] <= *absolute_tolerance_) continue;
+      still.push_back(c);
+    }
+    active = std::move(still);
+    if (active.empty()) break;
+    if (!apply_preconditioner()) return false;
+    for (const Eigen::Index c : active) {
+      const auto k = static_cast<std::size_t>(c);
+      const double rz_next = r.col(c).dot(z.col(c));
+      p.col(c) = z.col(c) + (rz_next / rz[k]) * p.col(c);
+      rz[k] = rz_next;
+    }
+  }
+  last_ratio_ = *std::max_element(ratios.begin(), ratios.end());
   if (*refresh_iterations_ > 0 && last_iterations_ > *refresh_iterations_) refresh_next_ = true;
   return true;
 }

@@ -28,6 +28,10 @@ class PCGLinearSolver : public BaseLinearSolver {
   void restoreState(const StateArchive& in) override;
   void setSystem(const LinearSystem& system) override;
   bool solve(const Eigen::VectorXd& b, Eigen::VectorXd& x) override;
+  /// Each column's iterations as solve()'s from zero (no warm start), side by side: one
+  /// preconditioner solve per iteration for all the columns still above the tolerance. The
+  /// figures of the last solve become the slowest column's.
+  bool solveColumns(const Eigen::MatrixXd& b, Eigen::MatrixXd& x) override;
   std::string lastSolveSummary() const override;
   /// Constraint corrections use the preconditioner's A⁻¹ (SOFA's choice with a PCG): W and the
   /// corrective motion from one factorisation, consistent with each other.

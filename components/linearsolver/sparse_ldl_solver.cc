@@ -45,6 +45,8 @@ struct SparseLDLSolver::Cholmod {
 /// its own (CHOLMOD's default allocator is the process's malloc).
 struct SparseLDLSolver::Factor {
   cholmod_factor* l = nullptr;
+  // The matrix values it factorises (the pattern is its analysis's); empty before it has any.
+  std::vector<double> values;
   explicit Factor(cholmod_factor* factor) : l(factor) {}
   Factor(const Factor&) = delete;
   Factor& operator=(const Factor&) = delete;
@@ -81,6 +83,7 @@ void SparseLDLSolver::init() {
   ready_ = false;
   use_ldlt_ = false;
   factorization_count_ = 0;
+  reused_count_ = 0;
 }
 
 void SparseLDLSolver::saveState(StateArchive& out) const {
@@ -89,6 +92,7 @@ void SparseLDLSolver::saveState(StateArchive& out) const {
   out.save(ready_);
   out.save(use_ldlt_);
   out.save(factorization_count_);
+  out.save(reused_count_);
 }
 
 void SparseLDLSolver::restoreState(const StateArchive& in) {
@@ -101,6 +105,7 @@ void SparseLDLSolver::restoreState(const StateArchive& in) {
   in.restore(ready_);
   in.restore(use_ldlt_);
   in.restore(factorization_count_);
+  in.restore(reused_count_);
 }
 
 namespace {
@@ -173,9 +178,12 @@ bool SparseLDLSolver::factorize() {
     factor_ = std::make_shared<Factor>(copy);
   }
   cholmod_sparse a = viewUpper(matrix_);
+  factor_->values.clear();
   cholmod_factorize(&a, factor_->l, &c);
   ++factorization_count_;
-  return c.status == CHOLMOD_OK;
+  if (c.status != CHOLMOD_OK) return false;
+  factor_->values.assign(matrix_.valuePtr(), matrix_.valuePtr() + matrix_.nonZeros());
+  return true;
 }
 
 void SparseLDLSolver::setSystem(const LinearSystem& system) {
@@ -187,6 +195,16 @@ void SparseLDLSolver::setSystem(const LinearSystem& system) {
   }
   ready_ = false;
   if (!(analysis_ && analysis_->fits(matrix_, use_ldlt_)) && !analyze()) return;
+  // The same matrix as the factor's, bit for bit (a linear body's system: constant while its
+  // fixed DoFs are): the factor stands.
+  if (factor_ && factor_->values.size() == static_cast<std::size_t>(matrix_.nonZeros()) &&
+      analysis_->ldlt == use_ldlt_ &&
+      std::memcmp(factor_->values.data(), matrix_.valuePtr(),
+                  factor_->values.size() * sizeof(double)) == 0) {
+    ++reused_count_;
+    ready_ = true;
+    return;
+  }
   if (factorize()) {
     ready_ = true;
     return;
@@ -206,14 +224,21 @@ void SparseLDLSolver::setSystem(const LinearSystem& system) {
 }
 
 bool SparseLDLSolver::solve(const Eigen::VectorXd& b, Eigen::VectorXd& x) {
+  Eigen::MatrixXd solution;
+  if (!solveColumns(b, solution)) return false;
+  x = solution.col(0);
+  return true;
+}
+
+bool SparseLDLSolver::solveColumns(const Eigen::MatrixXd& b, Eigen::MatrixXd& x) {
   if (!ready_) return false;
   ScopedTiming t(node()->timing(), "sparse LDL: triangular solves");
   auto& c = cholmod_->common;
   cholmod_dense rhs{};
-  rhs.nrow = static_cast<size_t>(b.size());
-  rhs.ncol = 1;
+  rhs.nrow = static_cast<size_t>(b.rows());
+  rhs.ncol = static_cast<size_t>(b.cols());
   rhs.nzmax = static_cast<size_t>(b.size());
-  rhs.d = static_cast<size_t>(b.size());
+  rhs.d = static_cast<size_t>(b.rows());
   rhs.x = const_cast<double*>(b.data());
   rhs.xtype = CHOLMOD_REAL;
   rhs.dtype = CHOLMOD_DOUBLE;
@@ -222,7 +247,8 @@ bool SparseLDLSolver::solve(const Eigen::VectorXd& b, Eigen::VectorXd& x) {
     error("CHOLMOD could not solve (status " + std::to_string(c.status) + ")");
     return false;
   }
-  x = Eigen::Map<const Eigen::VectorXd>(static_cast<const double*>(solution->x), b.size());
+  x = Eigen::Map<const Eigen::MatrixXd>(static_cast<const double*>(solution->x), b.rows(),
+                                        b.cols());
   cholmod_free_dense(&solution, &c);
   return true;
 }
@@ -284,7 +310,7 @@ std::string SparseLDLSolver::lastSolveSummary() const {
   return "SparseLDL: " + std::to_string(rows) +
          " rows, nnz(L) = " + std::to_string(static_cast<long>(factorNonZeros())) + ", " +
          std::to_string(analysis_count_) + " analyses, " + std::to_string(factorization_count_) +
-         " factorisations";
+         " factorisations, " + std::to_string(reused_count_) + " reused for an unchanged matrix";
 }
 
 }  // namespace haystack::components

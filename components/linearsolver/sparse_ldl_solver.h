@@ -13,7 +13,9 @@ namespace haystack::components {
 
 /// Sparse direct solver on SuiteSparse CHOLMOD (SOFA's SparseLDLSolver): the matrix is assembled,
 /// its symbolic analysis (fill-reducing ordering, elimination tree) is kept while the sparsity
-/// pattern stays the same, and the numeric factorisation is redone at each setSystem().
+/// pattern stays the same, and the numeric factorisation is redone at each setSystem() whose
+/// matrix differs from the factor's (a linear body's system, the same bits at every step while
+/// its fixed DoFs and dt stay, is factorised once).
 /// CHOLMOD chooses a supernodal LLᵀ for large matrices; if the matrix is not positive definite the
 /// step is redone with a simplicial LDLᵀ, which accepts symmetric indefinite matrices without
 /// zero pivots.
@@ -38,6 +40,8 @@ class SparseLDLSolver : public BaseLinearSolver {
   void restoreState(const StateArchive& in) override;
   void setSystem(const LinearSystem& system) override;
   bool solve(const Eigen::VectorXd& b, Eigen::VectorXd& x) override;
+  /// All the columns in one CHOLMOD solve (supernodal: BLAS level 3 on the factor, read once).
+  bool solveColumns(const Eigen::MatrixXd& b, Eigen::MatrixXd& x) override;
   /// With A = Pᵀ L D Lᵀ P: J A⁻¹ Jᵀ = Yᵀ D⁻¹ Y, Y = L⁻¹ P Jᵀ by forward solves on all of J's
   /// rows at once (dense, blocked); A⁻¹ is never formed.
   bool addJMInvJt(const Eigen::SparseMatrix<double, Eigen::RowMajor>& j, double factor,
@@ -48,6 +52,9 @@ class SparseLDLSolver : public BaseLinearSolver {
   /// restored), and how many numeric factorisations the run made since init (state).
   int analysisCount() const { return analysis_count_; }
   int factorizationCount() const { return factorization_count_; }
+  /// How many setSystem() calls since init kept the factor: the matrix was the factor's, bit for
+  /// bit (state).
+  int reuseCount() const { return reused_count_; }
   /// Whether a numeric factor is held (false after init, before the first system).
   bool hasFactor() const { return factor_ != nullptr; }
   /// Bytes of the numeric factor's values and indices (0 without one).
@@ -71,6 +78,7 @@ class SparseLDLSolver : public BaseLinearSolver {
   bool use_ldlt_ = false;
   int analysis_count_ = 0;
   int factorization_count_ = 0;
+  int reused_count_ = 0;  // setSystem() calls that kept the factor (the same matrix)
 };
 
 }  // namespace haystack::components

@@ -107,6 +107,25 @@ bool WarpPreconditioner::solve(const Eigen::VectorXd& b, Eigen::VectorXd& x) {
   return true;
 }
 
+bool WarpPreconditioner::solveColumns(const Eigen::MatrixXd& b, Eigen::MatrixXd& x) {
+  if (!inner_) return false;
+  Eigen::MatrixXd turned(b.rows(), b.cols()), solution;
+  Eigen::VectorXd column, rotated;
+  for (Eigen::Index c = 0; c < b.cols(); ++c) {
+    column = b.col(c);
+    rotate(column, rotated, true);
+    turned.col(c) = rotated;
+  }
+  if (!inner_->solveColumns(turned, solution)) return false;
+  x.resize(b.rows(), b.cols());
+  for (Eigen::Index c = 0; c < b.cols(); ++c) {
+    column = solution.col(c);
+    rotate(column, rotated, false);
+    x.col(c) = rotated;
+  }
+  return true;
+}
+
 bool WarpPreconditioner::addJMInvJt(const Eigen::SparseMatrix<double, Eigen::RowMajor>& j,
                                     double factor, Eigen::MatrixXd& w) {
   if (!inner_) return false;

@@ -30,6 +30,8 @@ class WarpPreconditioner : public BaseLinearSolver {
   void setSystem(const LinearSystem& system) override;
   void followSystem(const LinearSystem& system) override;
   bool solve(const Eigen::VectorXd& b, Eigen::VectorXd& x) override;
+  /// Every column turned, then one solve of the inner solver for all of them.
+  bool solveColumns(const Eigen::MatrixXd& b, Eigen::MatrixXd& x) override;
   std::string lastSolveSummary() const override;
   /// J Q A_f⁻¹ Qᵀ Jᵀ: J's rows turned by the node rotations, then the inner solver's.
   bool addJMInvJt(const Eigen::SparseMatrix<double, Eigen::RowMajor>& j, double factor,

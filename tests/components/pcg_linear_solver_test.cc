@@ -94,6 +94,40 @@ TEST_F(PcgLinearSolverTest, ARightHandSideUnderTheAbsoluteToleranceCostsNoIterat
   EXPECT_LE(solver->lastResidualRatio(), 1e-9) << "a real load: the relative tolerance decides";
 }
 
+TEST_F(PcgLinearSolverTest, SolvesColumnsSideBySideAsOneByOne) {
+  // A stale factor (of the first step's matrix) and a corotational beam: several iterations,
+  // a different number per column; a zero column costs none.
+  auto pcg = sagging(
+      "<PCGLinearSolver name=\"pcg\" iterations=\"100\" tolerance=\"1e-9\" "
+      "update_step=\"1000\" preconditioner=\"@ldl\"/><SparseLDLSolver name=\"ldl\"/>");
+  auto* solver = dynamic_cast<components::PCGLinearSolver*>(pcg->root().findComponent("/body/pcg"));
+  ASSERT_NE(solver, nullptr);
+  pcg->step(5);
+  auto* dofs = dynamic_cast<Vec3State*>(pcg->root().findComponent("/body/dofs"));
+  const auto n = static_cast<long>(3 * dofs->size());
+  Eigen::MatrixXd b(n, 4);
+  b.col(0) = Eigen::VectorXd::LinSpaced(n, -1e-3, 1e-3);
+  b.col(1) = Eigen::VectorXd::LinSpaced(n, 0, 1).array().sin() * 1e-3;
+  b.col(2).setZero();
+  b.col(3) = Eigen::VectorXd::LinSpaced(n, 0, 40).array().cos() * 1e-2;
+  Eigen::MatrixXd together;
+  ASSERT_TRUE(solver->solveColumns(b, together));
+  const int most = solver->lastIterations();
+  EXPECT_LE(solver->lastResidualRatio(), 1e-9);
+  int slowest = 0;
+  for (long c = 0; c < b.cols(); ++c) {
+    Eigen::VectorXd alone;
+    ASSERT_TRUE(solver->solve(b.col(c), alone));
+    slowest = std::max(slowest, solver->lastIterations());
+    // The same iterations; the blocked triangular solves round differently from one-column ones.
+    EXPECT_LE((together.col(c) - alone).norm(), 1e-10 * std::max(alone.norm(), 1e-30))
+        << "column " << c;
+  }
+  EXPECT_GE(slowest, 3) << "the stale factor needs iterations";
+  EXPECT_EQ(most, slowest) << "the figures are the slowest column's";
+  EXPECT_EQ(together.col(2), Eigen::VectorXd::Zero(n));
+}
+
 TEST_F(PcgLinearSolverTest, NeedsAPreconditionerOrSaysSo) {
   const std::string error = loadError(
       "<Node name=\"root\"><EulerImplicitSolver/>\n<PCGLinearSolver name=\"pcg\"/>"

@@ -345,6 +345,10 @@ std::unique_ptr<Command> addBenchCommand(CLI::App& app) {
   insertion
       ->add_option("--datasets-dir", command->insertion.datasets_dir, "folder holding DSk/DSk.scn")
       ->capture_default_str();
+  insertion->add_flag("--tight", command->insertion.tight,
+                      "also run each insertion with tight solves (PCG to 1e-10, refreshed every "
+                      "step; Gauss-Seidel to 1e-12 m) and print how far the tip and the target's "
+                      "centre end from it");
   insertion->add_flag("--half-step", command->insertion.half_step,
                       "with --datasets: rerun each at dt/2 and print the tip's distance");
   insertion->add_option("--out", command->insertion.out,

@@ -21,8 +21,10 @@
 #include "components/constraint/needle_insertion_constraint.h"
 #include "components/constraintsolver/generic_constraint_solver.h"
 #include "components/controller/needle_insertion_controller.h"
+#include "components/linearsolver/pcg_linear_solver.h"
 #include "components/topology/topology_algorithms.h"
 #include "components/topology/topology_container.h"
+#include "framework/base_linear_solver.h"
 #include "framework/base_mechanical_state.h"
 #include "framework/node.h"
 #include "framework/scene_loader.h"
@@ -38,6 +40,7 @@ using components::GenericConstraintSolver;
 using components::InsertionStatus;
 using components::NeedleInsertionConstraint;
 using components::NeedleInsertionController;
+using components::PCGLinearSolver;
 using components::TopologyContainer;
 
 const char* statusName(InsertionStatus s) {
@@ -99,7 +102,8 @@ struct Run {
   std::optional<components::ObstacleHit> hit;
   std::map<std::string, TimingStats::Entry> phases;
   std::vector<std::pair<std::string, bool>> punctures;
-  double target_motion = 0;  // m, of the target's centroid
+  double target_motion = 0;        // m, of the target's centroid
+  Vec3 target_end = Vec3::Zero();  // m, the target's centroid at the end
   double tip_deviation = 0;  // m, from where a rigid needle's tip would be after the same travel
   double tip_lateral = 0;    // m, the part of it across the initial axis
   double closest = 0;        // m, from the moved target's centroid to the needle's polyline
@@ -112,6 +116,8 @@ struct Run {
   long refined = 0;        // steps finished by the active-set refinement
   std::vector<TissueVolumes> volumes;
   std::vector<std::pair<double, Vec3>> path;  // (the base's travel, m; the tip, m) per step
+  std::vector<Vec3> target_path;              // the target's centroid per step, m
+  std::vector<std::pair<std::string, std::string>> solvers;  // (path, summary) per linear solver
 };
 
 /// The tip of `run` when its base had travelled `depth` (m), interpolated between steps.
@@ -136,6 +142,17 @@ double halfStepDistance(const Run& run, const Run& half) {
   return (tipAtDepth(half, depth) - tipAtDepth(run, depth)).norm();
 }
 
+/// How far the tips and the targets' centres of two runs at the same dt are at their last common
+/// step (the stop rule may end one a step before the other), m.
+std::pair<double, double> sameStepDistances(const Run& a, const Run& b) {
+  const std::size_t n = std::min(a.path.size(), b.path.size());
+  if (n == 0) return {(a.tip - b.tip).norm(), (a.target_end - b.target_end).norm()};
+  const double tip = (a.path[n - 1].second - b.path[n - 1].second).norm();
+  const std::size_t m = std::min(a.target_path.size(), b.target_path.size());
+  const double target = m == 0 ? 0.0 : (a.target_path[m - 1] - b.target_path[m - 1]).norm();
+  return {tip, target};
+}
+
 Vec3 centroid(const std::vector<Vec3>& points) {
   Vec3 c = Vec3::Zero();
   for (const auto& p : points) c += p;
@@ -152,12 +169,26 @@ double distanceToPolyline(const Vec3& p, const std::vector<Vec3>& line) {
   return best;
 }
 
+/// Makes every iterative linear solve of the scene tight (the reference the speed work is held
+/// to): PCG to |r|/|b| = 1e-10 with its preconditioner refreshed at every step, Gauss-Seidel to
+/// 1e-12 m.
+void tightenSolves(Node& root) {
+  for (auto* pcg : root.getAll<PCGLinearSolver>(Search::kDown)) {
+    static_cast<Data<double>*>(pcg->findField("tolerance"))->setValue(1e-10);
+    static_cast<Data<int>*>(pcg->findField("iterations"))->setValue(1000);
+    static_cast<Data<int>*>(pcg->findField("update_step"))->setValue(1);
+  }
+  for (auto* solver : root.getAll<GenericConstraintSolver>(Search::kDown))
+    static_cast<Data<double>*>(solver->findField("tolerance"))->setValue(1e-12);
+}
+
 Run insert(const std::string& path, double dt, int max_steps, int trace_every, int threads,
-           const Factory& factory) {
+           const Factory& factory, bool tight = false) {
   SceneOptions options;
   options.pool = std::make_shared<ThreadPool>(threads);
   auto scene = loadScene(path, factory, options);
   if (dt > 0) static_cast<Data<double>*>(scene->root().findField("dt"))->setValue(dt);
+  if (tight) tightenSolves(scene->root());
   auto* controller = scene->root().get<NeedleInsertionController>(Search::kDown);
   if (!controller) throw std::runtime_error(path + ": no NeedleInsertionController in the scene");
   auto constraints = scene->root().getAll<NeedleInsertionConstraint>(Search::kDown);
@@ -181,6 +212,7 @@ Run insert(const std::string& path, double dt, int max_steps, int trace_every, i
     ++run.steps;
     for (auto& v : run.volumes) v.measure();
     if (needle) run.path.emplace_back(controller->depth(), needle->points().back());
+    if (target) run.target_path.push_back(centroid(target->points()));
     for (auto* c : constraints)
       run.peak_force = std::max(run.peak_force, c->punctured() ? c->axialForce() : 0.0);
     if (gauss_seidel) {
@@ -208,6 +240,9 @@ Run insert(const std::string& path, double dt, int max_steps, int trace_every, i
   run.status = controller->status();
   run.hit = controller->obstacleHit();
   run.phases = scene->timing().entries();
+  for (auto* solver : scene->root().getAll<BaseLinearSolver>(Search::kDown))
+    if (const std::string summary = solver->lastSolveSummary(); !summary.empty())
+      run.solvers.emplace_back(solver->path(), summary);
   if (needle) {
     const auto points = needle->points();
     run.tip = points.back();
@@ -218,7 +253,10 @@ Run insert(const std::string& path, double dt, int max_steps, int trace_every, i
     if (target) run.closest = distanceToPolyline(centroid(target->points()), points);
   }
   for (auto* c : constraints) run.punctures.emplace_back(c->name(), c->punctured());
-  if (target) run.target_motion = (centroid(target->points()) - target_start).norm();
+  if (target) {
+    run.target_end = centroid(target->points());
+    run.target_motion = (run.target_end - target_start).norm();
+  }
   if (gauss_seidel) {
     run.unconverged = gauss_seidel->unconvergedSteps();
     run.worst_error = gauss_seidel->largestUnconvergedError();
@@ -263,10 +301,24 @@ int benchOne(const InsertionBenchOptions& options, const Factory& factory) {
       1e3 * run.tip_lateral, 1e3 * run.target_motion, 1e3 * run.closest, run.peak_force);
   printSolver(run);
   printVolumes(run);
+  std::printf("  linear solvers:\n");
+  for (const auto& [path, summary] : run.solvers)
+    std::printf("    %-28s %s\n", path.c_str(), summary.c_str());
   std::printf("  time per step by phase:\n");
   for (const auto& [phase, entry] : run.phases)
     std::printf("    %-40s %9.3f ms/step  (%ld calls)\n", phase.c_str(),
                 entry.seconds * 1e3 / std::max(run.steps, 1), entry.calls);
+  if (options.tight) {
+    const Run tight =
+        insert(options.scene, 0, options.max_steps, 0, options.threads, factory, /*tight=*/true);
+    const auto [tip, target] = sameStepDistances(run, tight);
+    std::printf(
+        "  with tight solves (PCG to 1e-10, its preconditioner refreshed every step; Gauss-Seidel "
+        "to 1e-12 m): %d steps, %.2f s (%.1f ms per step, %.2fx this run's time); the tip %.4f "
+        "mm and the target's centre %.4f mm from this run's (the speed work's bound: 0.1 mm)\n",
+        tight.steps, tight.seconds, 1e3 * tight.seconds / std::max(tight.steps, 1),
+        tight.seconds / std::max(run.seconds, 1e-9), 1e3 * tip, 1e3 * target);
+  }
   if (options.convergence) {
     const double dt = run.dt;
     const Run half =
@@ -291,23 +343,27 @@ int benchDatasets(const InsertionBenchOptions& options, const Factory& factory) 
       "haystack bench insertion: the default straight insertion of %zu dataset(s) (the paper's "
       "Fig. 7)\n",
       options.datasets.size());
-  std::printf("  %-5s %5s %7s  %-14s %8s %8s %8s %8s %7s %6s %5s %5s %7s %7s%s\n", "", "steps", "s",
-              "ended", "target", "tip", "across", "miss", "force", "sweeps", "max", "unconv",
-              "liver V", "wall V", options.half_step ? "  dt/2 tip" : "");
-  std::printf("  %-5s %5s %7s  %-14s %8s %8s %8s %8s %7s %6s %5s %5s %7s %7s%s\n", "", "", "", "",
+  std::printf("  %-5s %5s %7s  %-14s %8s %8s %8s %8s %7s %6s %5s %5s %7s %7s%s%s\n", "", "steps",
+              "s", "ended", "target", "tip", "across", "miss", "force", "sweeps", "max", "unconv",
+              "liver V", "wall V", options.half_step ? "  dt/2 tip" : "",
+              options.tight ? "  tight: tip   target       s" : "");
+  std::printf("  %-5s %5s %7s  %-14s %8s %8s %8s %8s %7s %6s %5s %5s %7s %7s%s%s\n", "", "", "", "",
               "mm", "mm", "mm", "mm", "N", "/step", "", "", "least", "least",
-              options.half_step ? "    mm" : "");
+              options.half_step ? "    mm" : "", options.tight ? "            mm       mm" : "");
   nlohmann::json rows = nlohmann::json::array();
   std::vector<double> targets, tips;
   long unconverged = 0;
   int missed = 0;
+  double tight_tip = 0, tight_target = 0, seconds = 0;  // m, m, s
   double least_volume = 1;
   for (const std::string& dataset : options.datasets) {
     const std::string path = options.datasets_dir + "/" + dataset + "/" + dataset + ".scn";
     const Run run = insert(path, 0, options.max_steps, 0, options.threads, factory);
-    std::optional<Run> half;
+    std::optional<Run> half, tight;
     if (options.half_step)
       half = insert(path, run.dt / 2, 2 * options.max_steps, 0, options.threads, factory);
+    if (options.tight)
+      tight = insert(path, 0, options.max_steps, 0, options.threads, factory, /*tight=*/true);
     auto least = [&](const char* name) {
       for (const auto& v : run.volumes)
         if (v.name == name) return v.least_ratio;
@@ -321,10 +377,17 @@ int benchDatasets(const InsertionBenchOptions& options, const Factory& factory) 
         static_cast<double>(run.sweeps) / std::max(run.steps, 1), run.most_sweeps, run.unconverged,
         100 * liver, 100 * wall);
     if (half) std::printf("  %8.2f", 1e3 * halfStepDistance(run, *half));
+    if (tight) {
+      const auto [tip, target] = sameStepDistances(run, *tight);
+      std::printf("  %8.3f %8.3f %7.1f", 1e3 * tip, 1e3 * target, tight->seconds);
+      tight_tip = std::max(tight_tip, tip);
+      tight_target = std::max(tight_target, target);
+    }
     std::printf("\n");
     std::fflush(stdout);
     targets.push_back(1e3 * run.target_motion);
     tips.push_back(1e3 * run.tip_deviation);
+    seconds += run.seconds;
     unconverged += run.unconverged;
     missed += run.status != InsertionStatus::kLeftTarget;
     for (const auto& v : run.volumes) least_volume = std::min(least_volume, v.least_ratio);
@@ -347,6 +410,12 @@ int benchDatasets(const InsertionBenchOptions& options, const Factory& factory) 
       row["half_step_tip_distance_mm"] = 1e3 * halfStepDistance(run, *half);
       row["half_step_ended"] = statusName(half->status);
     }
+    if (tight) {
+      const auto [tip, target] = sameStepDistances(run, *tight);
+      row["tight_tip_distance_mm"] = 1e3 * tip;
+      row["tight_target_distance_mm"] = 1e3 * target;
+      row["tight_seconds"] = tight->seconds;
+    }
     rows.push_back(row);
   }
   auto median = [](std::vector<double> v) {
@@ -365,6 +434,13 @@ int benchDatasets(const InsertionBenchOptions& options, const Factory& factory) 
       "  %d of %zu straight insertions do not go through the tumour; %ld step(s) unconverged in "
       "all; the least element volume %.0f%% of its rest volume\n",
       missed, options.datasets.size(), unconverged, 100 * least_volume);
+  std::printf("  time per insertion: %.2f s on average (the goal: 1 s)\n",
+              seconds / static_cast<double>(std::max<std::size_t>(options.datasets.size(), 1)));
+  if (options.tight)
+    std::printf(
+        "  against tight solves (PCG to 1e-10 refreshed every step, Gauss-Seidel to 1e-12 m): the "
+        "tip at most %.3f mm, the target's centre at most %.3f mm away (the bound: 0.1 mm)\n",
+        1e3 * tight_tip, 1e3 * tight_target);
   if (!options.out.empty()) {
     std::filesystem::create_directories(options.out);
     const std::string json_path = options.out + "/bench_insertion.json";

@@ -17,6 +17,7 @@ struct InsertionBenchOptions {
   int max_steps = 1000;
   bool convergence = true;  // rerun at dt/2 (a single scene; with datasets only if half_step)
   bool half_step = false;   // with datasets: rerun each at dt/2
+  bool tight = false;       // also run each with tight linear and constraint solves, compare
   int trace_every = 0;      // print the state every this many steps (0: never)
   int threads = 0;          // threads for the work inside a step (0: one per core)
 };
