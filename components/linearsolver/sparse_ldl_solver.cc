@@ -4,6 +4,8 @@
 
 #include <dlfcn.h>
 
+#include <algorithm>
+#include <cmath>
 #include <cstring>
 #include <mutex>
 
@@ -65,6 +67,14 @@ struct SparseLDLSolver::Analysis {
   std::vector<int> outer, inner;     // the pattern analysed
   bool ldlt = false;                 // simplicial LDLᵀ (else CHOLMOD's choice, LLᵀ)
   double lnz = 0, flops = 0;         // non-zeros of L, flops of a factorisation
+  // A supernodal factor's tree, for forward solves of sparse right-hand sides (empty if the
+  // factor is simplicial): the row of P b for each row of b, the supernode of each column of L,
+  // each supernode's parent (-1: a root), and the factor entries each supernode holds.
+  std::vector<int> permuted_row, supernode_of, parent;
+  std::vector<double> entries;
+  double total_entries = 0;
+
+  void makeSupernodalTree(const cholmod_factor& l);
 
   bool fits(const Eigen::SparseMatrix<double>& m, bool use_ldlt) const {
     return ldlt == use_ldlt && outer.size() == static_cast<std::size_t>(m.outerSize() + 1) &&
@@ -138,6 +148,45 @@ void configure(cholmod_common& c, bool ldlt) {
 
 }  // namespace
 
+namespace {
+
+template <class T>
+const T* as(const void* p) {
+  return static_cast<const T*>(p);
+}
+
+}  // namespace
+
+void SparseLDLSolver::Analysis::makeSupernodalTree(const cholmod_factor& l) {
+  Analysis& analysis = *this;
+  if (!l.is_super || l.itype != CHOLMOD_INT || !l.Perm) return;
+  const auto n = static_cast<int>(l.n);
+  const auto nsuper = static_cast<int>(l.nsuper);
+  const int* perm = as<int>(l.Perm);
+  const int* super = as<int>(l.super);
+  const int* pi = as<int>(l.pi);
+  const int* rows = as<int>(l.s);
+  analysis.permuted_row.assign(static_cast<std::size_t>(n), 0);
+  for (int k = 0; k < n; ++k) analysis.permuted_row[static_cast<std::size_t>(perm[k])] = k;
+  analysis.supernode_of.assign(static_cast<std::size_t>(n), 0);
+  analysis.parent.assign(static_cast<std::size_t>(nsuper), -1);
+  analysis.entries.assign(static_cast<std::size_t>(nsuper), 0);
+  for (int s = 0; s < nsuper; ++s)
+    for (int j = super[s]; j < super[s + 1]; ++j)
+      analysis.supernode_of[static_cast<std::size_t>(j)] = s;
+  analysis.total_entries = 0;
+  for (int s = 0; s < nsuper; ++s) {
+    const int columns = super[s + 1] - super[s];
+    const int height = pi[s + 1] - pi[s];
+    // The parent holds the first row below the diagonal block.
+    if (height > columns)
+      analysis.parent[static_cast<std::size_t>(s)] =
+          analysis.supernode_of[static_cast<std::size_t>(rows[pi[s] + columns])];
+    analysis.entries[static_cast<std::size_t>(s)] = static_cast<double>(height) * columns;
+    analysis.total_entries += analysis.entries[static_cast<std::size_t>(s)];
+  }
+}
+
 bool SparseLDLSolver::analyze() {
   ScopedTiming t(node()->timing(), "sparse LDL: symbolic analysis");
   factor_.reset();  // of another analysis
@@ -158,6 +207,7 @@ bool SparseLDLSolver::analyze() {
   analysis->ldlt = use_ldlt_;
   analysis->lnz = c.lnz;
   analysis->flops = c.fl;
+  analysis->makeSupernodalTree(*analysis->symbolic->l);
   analysis_ = std::move(analysis);
   ++analysis_count_;
   return true;
@@ -257,6 +307,8 @@ bool SparseLDLSolver::addJMInvJt(const Eigen::SparseMatrix<double, Eigen::RowMaj
                                  double factor, Eigen::MatrixXd& w) {
   if (!ready_) return false;
   ScopedTiming t(node()->timing(), "sparse LDL: J A^-1 J^T");
+  if (!analysis_->parent.empty() && factor_->l->is_super && factor_->l->is_ll)
+    return addJMInvJtSparse(j, factor, w);
   auto& c = cholmod_->common;
   // Dense right-hand sides: a few rows, and L⁻¹ P Jᵀ fills in anyway; CHOLMOD's supernodal
   // solves then work on all the columns at once (BLAS level 3).
@@ -293,6 +345,55 @@ bool SparseLDLSolver::addJMInvJt(const Eigen::SparseMatrix<double, Eigen::RowMaj
   return ok;
 }
 
+bool SparseLDLSolver::addJMInvJtSparse(const Eigen::SparseMatrix<double, Eigen::RowMajor>& j,
+                                       double factor, Eigen::MatrixXd& w) {
+  // With A = Pᵀ L Lᵀ P: J A⁻¹ Jᵀ = Yᵀ Y, Y = L⁻¹ P Jᵀ. Y's non-zero rows are the columns of the
+  // supernodes that P Jᵀ's non-zero rows reach going up the elimination tree: the forward solve
+  // visits those only, a child before its parent (supernodes are numbered so).
+  const cholmod_factor& l = *factor_->l;
+  const Analysis& a = *analysis_;
+  const int* super = as<int>(l.super);
+  const int* pi = as<int>(l.pi);
+  const int* px = as<int>(l.px);
+  const int* rows = as<int>(l.s);
+  const double* lx = as<double>(l.x);
+  const auto m = static_cast<Eigen::Index>(j.rows());
+  y_.setZero(static_cast<Eigen::Index>(l.n), m);
+  reached_.assign(a.parent.size(), 0);
+  std::vector<int> reach;
+  for (int r = 0; r < j.outerSize(); ++r)
+    for (Eigen::SparseMatrix<double, Eigen::RowMajor>::InnerIterator it(j, r); it; ++it) {
+      const int k = a.permuted_row[static_cast<std::size_t>(it.col())];
+      y_(k, r) += it.value();
+      for (int s = a.supernode_of[static_cast<std::size_t>(k)]; s >= 0 && !reached_[s];
+           s = a.parent[static_cast<std::size_t>(s)]) {
+        reached_[static_cast<std::size_t>(s)] = 1;
+        reach.push_back(s);
+      }
+    }
+  std::sort(reach.begin(), reach.end());
+  Eigen::MatrixXd below;
+  double entries = 0;
+  for (const int s : reach) {
+    const int first = super[s], columns = super[s + 1] - super[s], height = pi[s + 1] - pi[s];
+    const Eigen::Map<const Eigen::MatrixXd> block(lx + px[s], height, columns);
+    auto ys = y_.middleRows(first, columns);
+    block.topRows(columns).triangularView<Eigen::Lower>().solveInPlace(ys);
+    if (height > columns) {
+      below.noalias() = block.bottomRows(height - columns) * ys;
+      const int* below_rows = rows + pi[s] + columns;
+      for (int i = 0; i < height - columns; ++i) y_.row(below_rows[i]) -= below.row(i);
+    }
+    w.noalias() += factor * (ys.transpose() * ys);
+    entries += a.entries[static_cast<std::size_t>(s)];
+  }
+  reached_entries_ += entries;
+  offered_entries_ += a.total_entries;
+  return true;
+}
+
+bool SparseLDLSolver::supernodal() const { return factor_ && factor_->l->is_super; }
+
 double SparseLDLSolver::factorNonZeros() const { return analysis_ ? analysis_->lnz : 0; }
 double SparseLDLSolver::factorFlops() const { return analysis_ ? analysis_->flops : 0; }
 
@@ -310,7 +411,12 @@ std::string SparseLDLSolver::lastSolveSummary() const {
   return "SparseLDL: " + std::to_string(rows) +
          " rows, nnz(L) = " + std::to_string(static_cast<long>(factorNonZeros())) + ", " +
          std::to_string(analysis_count_) + " analyses, " + std::to_string(factorization_count_) +
-         " factorisations, " + std::to_string(reused_count_) + " reused for an unchanged matrix";
+         " factorisations, " + std::to_string(reused_count_) + " reused for an unchanged matrix" +
+         (offered_entries_ > 0 ? ", J A^-1 J^T solves on " +
+                                     std::to_string(static_cast<int>(
+                                         std::lround(100 * reached_entries_ / offered_entries_))) +
+                                     "% of the factor"
+                               : "");
 }
 
 }  // namespace haystack::components

@@ -43,7 +43,8 @@ class SparseLDLSolver : public BaseLinearSolver {
   /// All the columns in one CHOLMOD solve (supernodal: BLAS level 3 on the factor, read once).
   bool solveColumns(const Eigen::MatrixXd& b, Eigen::MatrixXd& x) override;
   /// With A = Pᵀ L D Lᵀ P: J A⁻¹ Jᵀ = Yᵀ D⁻¹ Y, Y = L⁻¹ P Jᵀ by forward solves on all of J's
-  /// rows at once (dense, blocked); A⁻¹ is never formed.
+  /// rows at once; A⁻¹ is never formed. A supernodal factor visits only the supernodes J's
+  /// columns reach in the elimination tree (Y is zero elsewhere); a simplicial one solves dense.
   bool addJMInvJt(const Eigen::SparseMatrix<double, Eigen::RowMajor>& j, double factor,
                   Eigen::MatrixXd& w) override;
   std::string lastSolveSummary() const override;
@@ -55,6 +56,8 @@ class SparseLDLSolver : public BaseLinearSolver {
   /// How many setSystem() calls since init kept the factor: the matrix was the factor's, bit for
   /// bit (state).
   int reuseCount() const { return reused_count_; }
+  /// Whether the factor is supernodal (CHOLMOD's choice for large matrices).
+  bool supernodal() const;
   /// Whether a numeric factor is held (false after init, before the first system).
   bool hasFactor() const { return factor_ != nullptr; }
   /// Bytes of the numeric factor's values and indices (0 without one).
@@ -69,6 +72,10 @@ class SparseLDLSolver : public BaseLinearSolver {
   struct Analysis;
   bool analyze();
   bool factorize();
+  /// addJMInvJt() by a forward solve restricted to the supernodes that J's non-zero columns
+  /// reach in the elimination tree (a supernodal LLᵀ factor only).
+  bool addJMInvJtSparse(const Eigen::SparseMatrix<double, Eigen::RowMajor>& j, double factor,
+                        Eigen::MatrixXd& w);
 
   std::unique_ptr<Cholmod> cholmod_;          // this instance's CHOLMOD workspace
   std::shared_ptr<const Analysis> analysis_;  // cache: symbolic analysis of the last pattern
@@ -79,6 +86,11 @@ class SparseLDLSolver : public BaseLinearSolver {
   int analysis_count_ = 0;
   int factorization_count_ = 0;
   int reused_count_ = 0;  // setSystem() calls that kept the factor (the same matrix)
+  // Scratch and statistics of the sparse forward solves: Y, the supernodes reached, the factor
+  // entries they hold against the whole factor's, summed over calls.
+  Eigen::MatrixXd y_;
+  std::vector<char> reached_;
+  double reached_entries_ = 0, offered_entries_ = 0;
 };
 
 }  // namespace haystack::components

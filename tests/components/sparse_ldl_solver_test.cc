@@ -82,5 +82,40 @@ TEST_F(SparseLdlSolverTest, SolvesColumnsAtOnceAsOneByOne) {
   }
 }
 
+TEST_F(SparseLdlSolverTest, ComplianceOfAFewRowsVisitsPartOfTheFactorAndAgrees) {
+  // A block large enough for a supernodal factor; rows on a few nodes at one end, the other end
+  // clamped.
+  auto direct = loadText(testing::saggingBeamScene(testing::BoxMesh(24, 6, 6, 0.24, 0.06, 0.06),
+                                                   "<SparseLDLSolver name=\"ldl\"/>"),
+                         "block.scn");
+  direct->step();
+  auto* ldl = dynamic_cast<components::SparseLDLSolver*>(direct->root().findComponent("/body/ldl"));
+  ASSERT_NE(ldl, nullptr);
+  ASSERT_TRUE(ldl->supernodal()) << "the sparse path is the supernodal factor's";
+  auto* dofs = dynamic_cast<Vec3State*>(direct->root().findComponent("/body/dofs"));
+  const auto n = static_cast<int>(3 * dofs->size());
+  // Rows as a needle patch makes them: a direction times weights on a few nodes near x = 0.24.
+  std::vector<Eigen::Triplet<double>> entries;
+  const int rows = 5;
+  for (int r = 0; r < rows; ++r) {
+    const Vec3 direction = Vec3(1.0 + r, 0.5 * r - 1, 0.3).normalized();
+    for (int k = 0; k < 4; ++k) {
+      const int node = static_cast<int>(dofs->size()) - 1 - 7 * k - r;
+      for (int c = 0; c < 3; ++c)
+        entries.emplace_back(r, 3 * node + c, (0.25 + 0.1 * k) * direction[c]);
+    }
+  }
+  Eigen::SparseMatrix<double, Eigen::RowMajor> j(rows, n);
+  j.setFromTriplets(entries.begin(), entries.end());
+  Eigen::MatrixXd sparse = Eigen::MatrixXd::Zero(rows, rows);
+  Eigen::MatrixXd reference = Eigen::MatrixXd::Zero(rows, rows);
+  ASSERT_TRUE(ldl->addJMInvJt(j, 2.0, sparse));
+  ASSERT_TRUE(ldl->BaseLinearSolver::addJMInvJt(j, 2.0, reference));  // a full solve per row
+  EXPECT_LE((sparse - reference).norm(), 1e-12 * reference.norm());
+  EXPECT_NE(ldl->lastSolveSummary().find("% of the factor"), std::string::npos);
+  EXPECT_EQ(ldl->lastSolveSummary().find("on 100% of the factor"), std::string::npos)
+      << "rows at one end reach part of the tree only: " << ldl->lastSolveSummary();
+}
+
 }  // namespace
 }  // namespace haystack
