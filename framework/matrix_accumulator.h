@@ -54,10 +54,12 @@ namespace haystack {
 
 /// A MatrixAccumulator that remembers the sparsity pattern of the previous assembly and writes
 /// straight into its values (a binary search per column of each 3x3 block), so that assembling
-/// the same structure again costs a fraction of building from triplets. An entry outside the
-/// pattern switches that assembly back to triplets and makes a new pattern. The first pattern
-/// can also be made by a pass that only records where entries go (beginPattern(), the same
-/// adds, buildPattern()): far less memory than triplets of every value for a large mesh.
+/// the same structure again costs a fraction of building from triplets. It also remembers where
+/// each add() of the last complete assembly went: an assembly that makes the same calls in the
+/// same order (the same components on the same mesh) writes to those places with no search. An
+/// entry outside the pattern switches that assembly back to triplets and makes a new pattern. The
+/// first pattern can also be made by a pass that only records where entries go (beginPattern(), the
+/// same adds, buildPattern()): far less memory than triplets of every value for a large mesh.
 class PatternCachedAccumulator : public MatrixAccumulator {
  public:
   /// Whether a size x size pattern is kept.
@@ -107,6 +109,7 @@ class PatternCachedAccumulator : public MatrixAccumulator {
     std::fill(matrix_.valuePtr(), matrix_.valuePtr() + nnz, 0.0);
     blocks_ = {};
     scalars_ = {};
+    replay_.clear();  // its slots were the old pattern's
     has_pattern_ = true;
     ++pattern_builds_;
   }
@@ -116,10 +119,14 @@ class PatternCachedAccumulator : public MatrixAccumulator {
     if (matrix_.rows() != static_cast<Eigen::Index>(size)) {
       matrix_.resize(0, 0);
       has_pattern_ = false;
+      replay_.clear();
     }
     size_ = size;
     use_pattern_ = has_pattern_;
     triplets_.clear();
+    cursor_ = 0;
+    replaying_ = use_pattern_ && !replay_.empty();
+    if (!replaying_) next_.clear();
     if (use_pattern_) std::fill(matrix_.valuePtr(), matrix_.valuePtr() + matrix_.nonZeros(), 0.0);
   }
   long offset(const BaseMechanicalState* state) const override {
@@ -132,8 +139,16 @@ class PatternCachedAccumulator : public MatrixAccumulator {
       return;
     }
     if (use_pattern_) {
+      if (replayed(row, col, false)) {
+        matrix_.valuePtr()[replay_[cursor_++].slot[0]] += value;
+        return;
+      }
       if (double* slot = find(row, col)) {
         *slot += value;
+        next_.push_back({static_cast<int>(row),
+                         static_cast<int>(col),
+                         false,
+                         {static_cast<int>(slot - matrix_.valuePtr()), 0, 0}});
         return;
       }
       leavePattern();
@@ -143,6 +158,13 @@ class PatternCachedAccumulator : public MatrixAccumulator {
   void add(Index row, Index col, const Mat3& block) override {
     if (recording_) {
       blocks_.emplace_back(static_cast<int>(col), static_cast<int>(row));
+      return;
+    }
+    if (use_pattern_ && replayed(row, col, true)) {
+      double* values = matrix_.valuePtr();
+      const Replay& r = replay_[cursor_++];
+      for (int j = 0; j < 3; ++j)
+        for (int i = 0; i < 3; ++i) values[r.slot[j] + i] += block(i, j);
       return;
     }
     if (use_pattern_) {
@@ -169,6 +191,9 @@ class PatternCachedAccumulator : public MatrixAccumulator {
       if (found) {
         for (int j = 0; j < 3; ++j)
           for (int i = 0; i < 3; ++i) *slots[3 * j + i] += block(i, j);
+        const auto at = [&](int j) { return static_cast<int>(slots[3 * j] - matrix_.valuePtr()); };
+        next_.push_back(
+            {static_cast<int>(row), static_cast<int>(col), true, {at(0), at(1), at(2)}});
         return;
       }
       leavePattern();
@@ -178,6 +203,17 @@ class PatternCachedAccumulator : public MatrixAccumulator {
   }
   /// The assembled matrix (compressed, column-major). Valid until the next begin().
   const Eigen::SparseMatrix<double>& finish() {
+    if (use_pattern_) {
+      // The calls as recorded, all of them: the record stands; otherwise this assembly's is it.
+      if (!(replaying_ && cursor_ == replay_.size())) {
+        if (replaying_) next_.assign(replay_.begin(), replay_.begin() + static_cast<long>(cursor_));
+        replay_ = std::move(next_);
+        next_.clear();
+      }
+    } else {
+      replay_.clear();
+      next_.clear();
+    }
     if (!use_pattern_) {
       matrix_.resize(size_, size_);
       matrix_.setFromTriplets(triplets_.begin(), triplets_.end());
@@ -200,6 +236,26 @@ class PatternCachedAccumulator : public MatrixAccumulator {
     if (it == last || *it != static_cast<int>(row)) return nullptr;
     return matrix_.valuePtr() + (it - inner);
   }
+  /// Where one add() of the last assembly went: the slot of the entry, or of each column's first
+  /// row of a 3x3 block (its three rows follow in the column).
+  struct Replay {
+    int row, col;
+    bool block;
+    int slot[3];
+  };
+  /// Whether this add() is the recorded assembly's next one. On the first that is not, the
+  /// calls replayed so far become the start of this assembly's record, and searching resumes.
+  bool replayed(Index row, Index col, bool block) {
+    if (!replaying_) return false;
+    if (cursor_ < replay_.size()) {
+      const Replay& r = replay_[cursor_];
+      if (r.row == static_cast<int>(row) && r.col == static_cast<int>(col) && r.block == block)
+        return true;
+    }
+    replaying_ = false;
+    next_.assign(replay_.begin(), replay_.begin() + static_cast<long>(cursor_));
+    return false;
+  }
   /// An entry outside the pattern: keep what was added so far as triplets and go on with those.
   void leavePattern() {
     use_pattern_ = false;
@@ -217,6 +273,9 @@ class PatternCachedAccumulator : public MatrixAccumulator {
   bool use_pattern_ = false;
   bool recording_ = false;
   std::vector<std::pair<int, int>> blocks_, scalars_;  // recorded (col, row) of 3x3 blocks, entries
+  std::vector<Replay> replay_, next_;  // the last complete assembly's adds; this one's so far
+  std::size_t cursor_ = 0;             // the next add() to match in replay_
+  bool replaying_ = false;             // every add() so far matched replay_
   int pattern_builds_ = 0;
 };
 

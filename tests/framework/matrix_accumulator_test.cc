@@ -57,5 +57,64 @@ TEST(PatternCachedAccumulatorTest, ARecordedPatternGivesTheTripletMatrix) {
   EXPECT_EQ(acc.patternBuilds(), 2);
 }
 
+TEST(PatternCachedAccumulatorTest, ReplaysTheSameCallsAndCopesWithOthers) {
+  const std::unordered_map<const BaseMechanicalState*, Index> offsets;
+  PatternCachedAccumulator acc;
+  acc.beginPattern(&offsets, 60);
+  addSome(acc, 1);
+  acc.buildPattern();
+  auto assemble = [&](const std::function<void()>& calls) {
+    acc.begin(&offsets, 60);
+    calls();
+    return Eigen::MatrixXd(acc.finish());
+  };
+  // The same calls again and again (searched, then replayed), other values each time.
+  for (int seed : {1, 2, 3})
+    EXPECT_LT((assemble([&] { addSome(acc, seed); }) - byTriplets(seed)).cwiseAbs().maxCoeff(),
+              1e-15)
+        << "seed " << seed;
+  // Fewer calls (the last scalars missing), then more (an extra entry inside the pattern), then
+  // the calls in another order: the matrix each time is what those calls add.
+  {
+    TripletAccumulator triplets({});
+    auto fewer = [](MatrixAccumulator& a) {
+      std::mt19937 random(7);
+      std::uniform_real_distribution<double> value(-1, 1);
+      for (int e = 0; e < 40; ++e) {
+        Mat3 block;
+        for (int k = 0; k < 9; ++k) block(k / 3, k % 3) = value(random);
+        a.add(6 * ((e * 7) % 10) + 3 * (e % 2), 6 * ((e * 3) % 10), block);
+      }
+    };
+    fewer(triplets);
+    Eigen::SparseMatrix<double> expected;
+    triplets.build(expected, 60);
+    EXPECT_LT((assemble([&] { fewer(acc); }) - Eigen::MatrixXd(expected)).cwiseAbs().maxCoeff(),
+              1e-15);
+  }
+  Eigen::MatrixXd more = byTriplets(4);
+  more(0, 0) += 0.25;
+  EXPECT_LT((assemble([&] {
+               addSome(acc, 4);
+               acc.add(0, 0, 0.25);
+             }) -
+             more)
+                .cwiseAbs()
+                .maxCoeff(),
+            1e-15);
+  Eigen::MatrixXd swapped = byTriplets(5);
+  swapped(0, 0) += 0.5;
+  EXPECT_LT((assemble([&] {
+               acc.add(0, 0, 0.5);
+               addSome(acc, 5);
+             }) -
+             swapped)
+                .cwiseAbs()
+                .maxCoeff(),
+            1e-15);
+  EXPECT_LT((assemble([&] { addSome(acc, 6); }) - byTriplets(6)).cwiseAbs().maxCoeff(), 1e-15);
+  EXPECT_EQ(acc.patternBuilds(), 1) << "every call stayed inside the first pattern";
+}
+
 }  // namespace
 }  // namespace haystack

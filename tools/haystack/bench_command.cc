@@ -345,6 +345,12 @@ std::unique_ptr<Command> addBenchCommand(CLI::App& app) {
   insertion
       ->add_option("--datasets-dir", command->insertion.datasets_dir, "folder holding DSk/DSk.scn")
       ->capture_default_str();
+  insertion
+      ->add_option("--liver-sizes", command->insertion.liver_sizes,
+                   "liver tetrahedra, e.g. 10000,20000,40000,80000: patient 1 meshed with each, "
+                   "DS1's insertion timed on each, and how the time grows")
+      ->delimiter(',')
+      ->check(CLI::Range(100, 5'000'000));
   insertion->add_flag("--tight", command->insertion.tight,
                       "also run each insertion with tight solves (PCG to 1e-10, refreshed every "
                       "step; Gauss-Seidel to 1e-12 m) and print how far the tip and the target's "

@@ -12,9 +12,12 @@
 #include <limits>
 #include <map>
 #include <optional>
+#include <sstream>
 #include <stdexcept>
 #include <string>
 #include <vector>
+
+#include <unistd.h>
 
 #include <nlohmann/json.hpp>
 
@@ -22,6 +25,7 @@
 #include "components/constraintsolver/generic_constraint_solver.h"
 #include "components/controller/needle_insertion_controller.h"
 #include "components/linearsolver/pcg_linear_solver.h"
+#include "components/linearsolver/sparse_ldl_solver.h"
 #include "components/topology/topology_algorithms.h"
 #include "components/topology/topology_container.h"
 #include "framework/base_linear_solver.h"
@@ -29,6 +33,8 @@
 #include "framework/node.h"
 #include "framework/scene_loader.h"
 #include "tools/haystack/bench_insertion.h"
+#include "tools/phantom/anatomy.h"
+#include "tools/phantom/phantom_writer.h"
 #include "tools/render/chart.h"
 
 namespace haystack::tools {
@@ -118,6 +124,8 @@ struct Run {
   std::vector<std::pair<double, Vec3>> path;  // (the base's travel, m; the tip, m) per step
   std::vector<Vec3> target_path;              // the target's centroid per step, m
   std::vector<std::pair<std::string, std::string>> solvers;  // (path, summary) per linear solver
+  std::size_t liver_tetrahedra = 0, liver_nodes = 0;
+  double liver_factor_nonzeros = 0;  // of the liver's factorisation (its SparseLDLSolver)
 };
 
 /// The tip of `run` when its base had travelled `depth` (m), interpolated between steps.
@@ -243,6 +251,14 @@ Run insert(const std::string& path, double dt, int max_steps, int trace_every, i
   for (auto* solver : scene->root().getAll<BaseLinearSolver>(Search::kDown))
     if (const std::string summary = solver->lastSolveSummary(); !summary.empty())
       run.solvers.emplace_back(solver->path(), summary);
+  if (auto* liver =
+          dynamic_cast<TopologyContainer*>(scene->root().findComponent("/Liver/topology"))) {
+    run.liver_tetrahedra = liver->tetrahedra().size();
+    run.liver_nodes = static_cast<std::size_t>(liver->numPoints());
+  }
+  if (Node* liver = scene->root().findNode("/Liver"))
+    if (auto* ldl = liver->get<components::SparseLDLSolver>())
+      run.liver_factor_nonzeros = ldl->factorNonZeros();
   if (needle) {
     const auto points = needle->points();
     run.tip = points.back();
@@ -462,10 +478,63 @@ int benchDatasets(const InsertionBenchOptions& options, const Factory& factory) 
   return 0;
 }
 
+/// The growth of an insertion's time with the liver's size: patient 1 made again with each
+/// liver size (the same anatomy and seed; the wall as shipped), DS1's default straight insertion
+/// on each. The exponent is the least-squares slope of log(time) over log(tetrahedra).
+int benchScaling(const InsertionBenchOptions& options, const Factory& factory) {
+  std::printf(
+      "haystack bench insertion: DS1's default straight insertion with the liver meshed to each "
+      "size (patient 1, seed 1; the wall 25,000 tetrahedra)\n");
+  std::printf("  %9s %7s %11s %6s %8s %8s %8s %8s\n", "liver", "nodes", "nnz(L)", "steps", "s",
+              "ms/step", "target", "tip");
+  std::printf("  %9s %7s %11s %6s %8s %8s %8s %8s\n", "tets", "", "liver", "", "", "", "mm", "mm");
+  const std::filesystem::path root =
+      std::filesystem::temp_directory_path() /
+      ("haystack-scaling-" + std::to_string(static_cast<long>(::getpid())));
+  std::vector<double> log_size, log_time;
+  for (const int size : options.liver_sizes) {
+    const std::filesystem::path folder = root / ("liver" + std::to_string(size));
+    std::filesystem::create_directories(folder);
+    phantom::PhantomOptions phantom_options;
+    phantom_options.out = folder.string();
+    phantom_options.liver_elements = static_cast<std::size_t>(size);
+    std::ostringstream log;
+    phantom::writePatient(phantom::makeAnatomy(1, 1), phantom_options, log);
+    const Run run = insert((folder / "DS1" / "DS1.scn").string(), 0, options.max_steps, 0,
+                           options.threads, factory);
+    std::printf("  %9zu %7zu %11.0f %6d %8.2f %8.1f %8.1f %8.1f\n", run.liver_tetrahedra,
+                run.liver_nodes, run.liver_factor_nonzeros, run.steps, run.seconds,
+                1e3 * run.seconds / std::max(run.steps, 1), 1e3 * run.target_motion,
+                1e3 * run.tip_deviation);
+    std::fflush(stdout);
+    log_size.push_back(
+        std::log(static_cast<double>(std::max<std::size_t>(run.liver_tetrahedra, 1))));
+    log_time.push_back(std::log(std::max(run.seconds, 1e-9)));
+  }
+  std::filesystem::remove_all(root);
+  if (log_size.size() >= 2) {
+    const double n = static_cast<double>(log_size.size());
+    double sx = 0, sy = 0, sxx = 0, sxy = 0;
+    for (std::size_t i = 0; i < log_size.size(); ++i) {
+      sx += log_size[i];
+      sy += log_time[i];
+      sxx += log_size[i] * log_size[i];
+      sxy += log_size[i] * log_time[i];
+    }
+    const double slope = (n * sxy - sx * sy) / (n * sxx - sx * sx);
+    std::printf(
+        "  time per insertion grows as (liver tetrahedra)^%.2f over this range (1: linear; the "
+        "aim: near-linear)\n",
+        slope);
+  }
+  return 0;
+}
+
 }  // namespace
 
 int benchInsertion(const InsertionBenchOptions& options, const Factory& factory) {
   try {
+    if (!options.liver_sizes.empty()) return benchScaling(options, factory);
     return options.datasets.empty() ? benchOne(options, factory) : benchDatasets(options, factory);
   } catch (const std::exception& e) {
     std::fprintf(stderr, "haystack bench insertion: %s\n", e.what());

@@ -19,7 +19,10 @@ struct InsertionBenchOptions {
   bool half_step = false;   // with datasets: rerun each at dt/2
   bool tight = false;       // also run each with tight linear and constraint solves, compare
   int trace_every = 0;      // print the state every this many steps (0: never)
-  int threads = 0;          // threads for the work inside a step (0: one per core)
+  /// Liver sizes (tetrahedra) instead of `scene`: patient 1 meshed with each, DS1's insertion
+  /// timed on each, and the growth exponent.
+  std::vector<int> liver_sizes = {};
+  int threads = 0;  // threads for the work inside a step (0: one per core)
 };
 
 /// Runs one insertion until the scene's NeedleInsertionController stops (or one per dataset);
