@@ -262,6 +262,29 @@ int benchPlan(const PlanBenchOptions& options, const Factory& factory) {
         s[5] / sims_done, s[2] / s[3], 100 * s[4] / s[3], p.simulations, p.seconds,
         p.seconds / p.simulations, p.f);
   }
+  // The speed goals: a Haystack plan of DS1 within 20 s; EX's 1000 simulations within 15 min
+  // (at the wall time per simulation measured here, EX's if it ran, else all methods').
+  for (const DatasetResult& row : results)
+    if (row.dataset == "DS1")
+      for (const MethodResult& r : row.methods)
+        if (r.method == "hst")
+          std::printf("Goal: a Haystack plan of DS1 within 20 s: %.1f s (%d simulations)\n",
+                      r.seconds, r.simulations);
+  {
+    double seconds = 0, simulations = 0;
+    const bool ex = sums.count("ex") > 0;
+    for (const auto& [method, s] : sums)
+      if (!ex || method == "ex") {
+        simulations += s[0];
+        seconds += s[1];
+      }
+    if (simulations > 0)
+      std::printf(
+          "Goal: EX's 1000 simulations within 15 min on %d thread(s): %.1f min at %.2f s of wall "
+          "time per simulation (%s)\n",
+          threads, 1000 * seconds / simulations / 60, seconds / simulations,
+          ex ? "EX's, measured" : "measured on the methods run; EX not run");
+  }
   std::printf(
       "\nFig. 7 (the static plan simulated: displacement of the target's centre and of the "
       "needle's tip from the static plan, mm)\n");
