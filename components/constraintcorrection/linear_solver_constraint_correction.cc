@@ -84,20 +84,12 @@ void LinearSolverConstraintCorrection::restoreState(const StateArchive& in) {
 bool LinearSolverConstraintCorrection::solvePerRow(BaseLinearSolver& solver) {
   ScopedTiming s(node()->timing(), "constraint correction: solve per row");
   MechanicalSystem& system = *ode_solver_->system();
-  // All the rows' solves at once (an iterative solver iterates them side by side).
-  Eigen::MatrixXd forces = Eigen::MatrixXd(hs_.transpose());
-  Eigen::VectorXd column;
-  for (long a = 0; a < forces.cols(); ++a) {
-    column = forces.col(a);
-    system.project(column);
-    forces.col(a) = column;
-  }
-  if (!solver.solveColumns(forces, columns_)) return false;
-  for (long a = 0; a < columns_.cols(); ++a) {
-    column = columns_.col(a);
-    system.project(column);
-    columns_.col(a) = column;
-  }
+  // All the rows' solves at once (an iterative solver iterates them side by side). hs_ has no
+  // fixed columns already; the solution's fixed DoFs are zeroed as project() would.
+  if (!solver.solveColumns(Eigen::MatrixXd(hs_.transpose()), columns_)) return false;
+  const auto& fixed = system.fixedMask();
+  for (std::size_t i = 0; i < fixed.size(); ++i)
+    if (fixed[i]) columns_.row(static_cast<Eigen::Index>(i)).setZero();
   has_columns_ = true;
   return true;
 }

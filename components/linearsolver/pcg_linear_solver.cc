@@ -96,75 +96,45 @@ void PCGLinearSolver::setSystem(const LinearSystem& system) {
 }
 
 bool PCGLinearSolver::solve(const Eigen::VectorXd& b, Eigen::VectorXd& x) {
-  const bool precondition = *use_preconditioner_ && preconditioner_;
-  auto apply_preconditioner = [&](const Eigen::VectorXd& in, Eigen::VectorXd& out) {
-    if (!precondition) {
-      out = in;
-      return true;
-    }
-    ScopedTiming t(node()->timing(), "pcg: preconditioner solves");
-    return preconditioner_->solve(in, out);
-  };
   const bool warm = *warm_start_ && previous_.size() == b.size();
-  if (warm) {
-    x = previous_;
-  } else {
-    x.setZero(b.size());
-  }
-  const double norm_b = b.norm();
-  last_iterations_ = 0;
-  last_ratio_ = 0;
-  if (norm_b == 0 || (!warm && norm_b <= *absolute_tolerance_)) {
-    x.setZero(b.size());
-    previous_ = x;
-    return true;
-  }
-  if (warm) {
-    system_->multiply(x, q_);
-    r_ = b - q_;
-    last_ratio_ = r_.norm() / norm_b;
-    if (last_ratio_ <= *tolerance_ || r_.norm() <= *absolute_tolerance_) return true;
-  } else {
-    r_ = b;
-  }
-  if (!apply_preconditioner(r_, z_)) return false;
-  p_ = z_;
-  double rz = r_.dot(z_);
-  for (int it = 1; it <= *iterations_; ++it) {
-    {
-      ScopedTiming t(node()->timing(), "pcg: operator products");
-      system_->multiply(p_, q_);
-    }
-    const double den = p_.dot(q_);
-    if (den == 0) break;
-    const double alpha = rz / den;
-    x += alpha * p_;
-    r_ -= alpha * q_;
-    last_iterations_ = it;
-    last_ratio_ = r_.norm() / norm_b;
-    if (last_ratio_ <= *tolerance_ || last_ratio_ * norm_b <= *absolute_tolerance_) break;
-    if (!apply_preconditioner(r_, z_)) return false;
-    const double rz_next = r_.dot(z_);
-    p_ = z_ + (rz_next / rz) * p_;
-    rz = rz_next;
-  }
+  Eigen::MatrixXd solution = warm ? Eigen::MatrixXd(previous_) : Eigen::MatrixXd();
+  if (!iterate(b, solution, warm)) return false;
+  x = solution.col(0);
   if (*warm_start_) previous_ = x;
-  if (*refresh_iterations_ > 0 && last_iterations_ > *refresh_iterations_) refresh_next_ = true;
   return true;
 }
 
 bool PCGLinearSolver::solveColumns(const Eigen::MatrixXd& b, Eigen::MatrixXd& x) {
+  return iterate(b, x, /*warm=*/false);
+}
+
+bool PCGLinearSolver::iterate(const Eigen::MatrixXd& b, Eigen::MatrixXd& x, bool warm) {
   const Eigen::Index n = b.rows();
   const bool precondition = *use_preconditioner_ && preconditioner_;
-  x.setZero(n, b.cols());
+  if (!warm) x.setZero(n, b.cols());
   Eigen::MatrixXd r = b, z(n, b.cols()), p(n, b.cols());
   std::vector<Eigen::Index> active;  // the columns still iterating
   std::vector<double> norm_b(static_cast<std::size_t>(b.cols())), rz(norm_b.size()),
       ratios(norm_b.size(), 0.0);
+  last_iterations_ = 0;
+  last_ratio_ = 0;
+  Eigen::VectorXd direction;
   for (Eigen::Index c = 0; c < b.cols(); ++c) {
     const auto k = static_cast<std::size_t>(c);
     norm_b[k] = b.col(c).norm();
-    if (norm_b[k] > 0 && norm_b[k] > *absolute_tolerance_) active.push_back(c);
+    // Nothing to solve (a right-hand side of rounding errors, say): no iteration.
+    if (norm_b[k] == 0 || (!warm && norm_b[k] <= *absolute_tolerance_)) {
+      x.col(c).setZero();
+      continue;
+    }
+    if (warm) {
+      direction = x.col(c);
+      system_->multiply(direction, q_);
+      r.col(c) = b.col(c) - q_;
+      ratios[k] = r.col(c).norm() / norm_b[k];
+      if (ratios[k] <= *tolerance_ || r.col(c).norm() <= *absolute_tolerance_) continue;
+    }
+    active.push_back(c);
   }
   // z = M⁻¹ r on the active columns, in one preconditioner solve.
   Eigen::MatrixXd in, out;
@@ -182,15 +152,11 @@ bool PCGLinearSolver::solveColumns(const Eigen::MatrixXd& b, Eigen::MatrixXd& x)
       z.col(active[k]) = out.col(static_cast<Eigen::Index>(k));
     return true;
   };
-  last_iterations_ = 0;
-  last_ratio_ = 0;
-  if (active.empty()) return true;
-  if (!apply_preconditioner()) return false;
+  if (!active.empty() && !apply_preconditioner()) return false;
   for (const Eigen::Index c : active) {
     p.col(c) = z.col(c);
     rz[static_cast<std::size_t>(c)] = r.col(c).dot(z.col(c));
   }
-  Eigen::VectorXd direction;
   for (int it = 1; it <= *iterations_ && !active.empty(); ++it) {
     std::vector<Eigen::Index> still;
     for (const Eigen::Index c : active) {
@@ -220,7 +186,7 @@ bool PCGLinearSolver::solveColumns(const Eigen::MatrixXd& b, Eigen::MatrixXd& x)
       rz[k] = rz_next;
     }
   }
-  last_ratio_ = *std::max_element(ratios.begin(), ratios.end());
+  if (!ratios.empty()) last_ratio_ = *std::max_element(ratios.begin(), ratios.end());
   if (*refresh_iterations_ > 0 && last_iterations_ > *refresh_iterations_) refresh_next_ = true;
   return true;
 }

@@ -59,7 +59,11 @@ class PCGLinearSolver : public BaseLinearSolver {
   int refreshes_ = 0;
   int last_iterations_ = 0;
   double last_ratio_ = 0;
-  Eigen::VectorXd r_, z_, p_, q_;
+  /// PCG on every column of b side by side, from x (warm) or from zero; solve() is its one-column
+  /// case.
+  bool iterate(const Eigen::MatrixXd& b, Eigen::MatrixXd& x, bool warm);
+
+  Eigen::VectorXd q_;         // scratch: the operator's product
   Eigen::VectorXd previous_;  // the last solution, for warmStart
 };
 

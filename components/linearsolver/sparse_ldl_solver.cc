@@ -146,10 +146,7 @@ void configure(cholmod_common& c, bool ldlt) {
   c.final_ll = ldlt ? 0 : 1;
 }
 
-}  // namespace
-
-namespace {
-
+/// CHOLMOD's untyped arrays, typed.
 template <class T>
 const T* as(const void* p) {
   return static_cast<const T*>(p);
@@ -158,32 +155,31 @@ const T* as(const void* p) {
 }  // namespace
 
 void SparseLDLSolver::Analysis::makeSupernodalTree(const cholmod_factor& l) {
-  Analysis& analysis = *this;
   if (!l.is_super || l.itype != CHOLMOD_INT || !l.Perm) return;
-  const auto n = static_cast<int>(l.n);
+  const auto n = static_cast<std::size_t>(l.n);
   const auto nsuper = static_cast<int>(l.nsuper);
   const int* perm = as<int>(l.Perm);
   const int* super = as<int>(l.super);
   const int* pi = as<int>(l.pi);
   const int* rows = as<int>(l.s);
-  analysis.permuted_row.assign(static_cast<std::size_t>(n), 0);
-  for (int k = 0; k < n; ++k) analysis.permuted_row[static_cast<std::size_t>(perm[k])] = k;
-  analysis.supernode_of.assign(static_cast<std::size_t>(n), 0);
-  analysis.parent.assign(static_cast<std::size_t>(nsuper), -1);
-  analysis.entries.assign(static_cast<std::size_t>(nsuper), 0);
+  permuted_row.assign(n, 0);
+  for (std::size_t k = 0; k < n; ++k)
+    permuted_row[static_cast<std::size_t>(perm[k])] = static_cast<int>(k);
+  supernode_of.assign(n, 0);
+  parent.assign(static_cast<std::size_t>(nsuper), -1);
+  entries.assign(static_cast<std::size_t>(nsuper), 0);
   for (int s = 0; s < nsuper; ++s)
-    for (int j = super[s]; j < super[s + 1]; ++j)
-      analysis.supernode_of[static_cast<std::size_t>(j)] = s;
-  analysis.total_entries = 0;
+    for (int j = super[s]; j < super[s + 1]; ++j) supernode_of[static_cast<std::size_t>(j)] = s;
+  total_entries = 0;
   for (int s = 0; s < nsuper; ++s) {
     const int columns = super[s + 1] - super[s];
     const int height = pi[s + 1] - pi[s];
     // The parent holds the first row below the diagonal block.
     if (height > columns)
-      analysis.parent[static_cast<std::size_t>(s)] =
-          analysis.supernode_of[static_cast<std::size_t>(rows[pi[s] + columns])];
-    analysis.entries[static_cast<std::size_t>(s)] = static_cast<double>(height) * columns;
-    analysis.total_entries += analysis.entries[static_cast<std::size_t>(s)];
+      parent[static_cast<std::size_t>(s)] =
+          supernode_of[static_cast<std::size_t>(rows[pi[s] + columns])];
+    entries[static_cast<std::size_t>(s)] = static_cast<double>(height) * columns;
+    total_entries += entries[static_cast<std::size_t>(s)];
   }
 }
 
@@ -310,8 +306,7 @@ bool SparseLDLSolver::addJMInvJt(const Eigen::SparseMatrix<double, Eigen::RowMaj
   if (!analysis_->parent.empty() && factor_->l->is_super && factor_->l->is_ll)
     return addJMInvJtSparse(j, factor, w);
   auto& c = cholmod_->common;
-  // Dense right-hand sides: a few rows, and L⁻¹ P Jᵀ fills in anyway; CHOLMOD's supernodal
-  // solves then work on all the columns at once (BLAS level 3).
+  // A simplicial factor: dense right-hand sides, all of J's rows at once.
   Eigen::MatrixXd jt = Eigen::MatrixXd(j.transpose());  // n x rows
   auto dense = [](Eigen::MatrixXd& m) {
     cholmod_dense d{};
