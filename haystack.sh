@@ -13,7 +13,9 @@ cd "$(dirname "$0")"
 PACKAGES=(
   build-essential cmake ninja-build ccache pkg-config clang-format
   libeigen3-dev libsuitesparse-dev libtinyxml2-dev libassimp-dev liburdfdom-dev
-  liblcm-dev liblcm-bin libglib2.0-dev libgtest-dev libgmock-dev
+  liblcm-dev liblcm-bin liblcm-java libglib2.0-dev libgtest-dev libgmock-dev
+  # the cross-process LCM tests: ip (the loopback multicast route), sysctl (receive buffers)
+  iproute2 procps
   libcli11-dev nlohmann-json3-dev libgmsh-dev libpng-dev libnlopt-dev
   # CHOLMOD's BLAS: OpenBLAS (2.5x faster factorisations than the reference BLAS), the threaded
   # build: it is safe to call from parallel scene instances (Debian's serial build is not);

@@ -81,6 +81,9 @@ class Component : public DataOwner {
   /// Called by the animation loop at the start and at the end of each time step.
   virtual void onBeginStep(double /*time*/, double /*dt*/) {}
   virtual void onEndStep(double /*time*/, double /*dt*/) {}
+  /// Called once every component's onEndStep() has run: for observers that must see the whole
+  /// step's results whatever their place in the scene (a publisher after the controller's status).
+  virtual void onStepCompleted(double /*time*/, double /*dt*/) {}
 
   /// Reports a problem with this component (or one of its fields) at its source line.
   void error(const std::string& message) const;

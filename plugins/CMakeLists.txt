@@ -2,3 +2,4 @@
 # framework, never the reverse). Each registers its components through one function that the
 # program calls when it builds its factory.
 add_subdirectory(planning)
+add_subdirectory(lcm)

@@ -10,6 +10,7 @@
 #include <sstream>
 
 #include "components/register_components.h"
+#include "plugins/lcm/register_lcm.h"
 #include "plugins/planning/register_planning.h"
 
 namespace haystack::testing {
@@ -19,6 +20,7 @@ const Factory& testFactory() {
     Factory f;
     components::registerAllComponents(f);
     planning::registerPlanningComponents(f);
+    lcmio::registerLcmComponents(f);
     return f;
   }();
   return factory;

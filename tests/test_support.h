@@ -45,7 +45,7 @@ class DiagnosticsTest : public ::testing::Test {
 };
 
 /// The factory tests load scenes with, as the `haystack` program builds its own: the core
-/// components and the planning plugin's (made once, read-only after).
+/// components and the plugins' (planning, LCM; made once, read-only after).
 const Factory& testFactory();
 
 /// Reads a whole file.

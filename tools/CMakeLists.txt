@@ -87,12 +87,15 @@ add_executable(haystack
   haystack/plan_output.cc
   haystack/plan_runner.cc
   haystack/bench_plan.cc
+  haystack/bench_publish.cc
+  haystack/monitor_command.cc
+  haystack/replay_command.cc
 )
 haystack_target_defaults(haystack)
 target_include_directories(haystack SYSTEM PRIVATE ${CLI11_INCLUDE_DIR})
 # Default data folders of `haystack bench` (overridable on its command line).
 target_compile_definitions(haystack PRIVATE HAYSTACK_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-target_link_libraries(haystack PRIVATE haystack_planning haystack_render haystack_scene_builder
+target_link_libraries(haystack PRIVATE haystack_lcm haystack_planning haystack_render haystack_scene_builder
                       haystack_phantom
                       haystack_mesh haystack_surface
                       haystack_components haystack_framework)

@@ -17,6 +17,7 @@ void DefaultAnimationLoop::step(Node& root, double dt) {
   integrateActive(root, dt);
   root.setTime(t + dt);
   root.forEachComponent([&](Component& c) { c.onEndStep(t + dt, dt); });
+  root.forEachComponent([&](Component& c) { c.onStepCompleted(t + dt, dt); });
 }
 
 }  // namespace haystack::components

@@ -200,6 +200,7 @@ void FreeMotionAnimationLoop::step(Node& root, double dt) {
   }
   root.setTime(t + dt);
   root.forEachComponent([&](Component& c) { c.onEndStep(t + dt, dt); });
+  root.forEachComponent([&](Component& c) { c.onStepCompleted(t + dt, dt); });
 }
 
 }  // namespace haystack::components

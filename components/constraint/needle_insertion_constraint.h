@@ -104,6 +104,8 @@ class NeedleInsertionConstraint : public BaseConstraint {
   void buildConstraints(ConstraintSet& set) override;
   void storeLambda(Index first_row, const Eigen::Ref<const Eigen::VectorXd>& lambda) override;
 
+  /// The tissue's state (null before init).
+  const MechanicalState<Vec3Types>* tissue() const { return tissue_; }
   /// Whether the tip has punctured the surface.
   bool punctured() const { return punctured_; }
   /// Whether the tip, after puncturing, has come out through the tissue's far side (it is then

@@ -74,6 +74,12 @@ class NeedleInsertionController : public Component {
   bool enteredTarget() const { return entered_; }
   /// Where the shaft met an obstacle, once the status is kHitObstacle; else empty.
   const std::optional<ObstacleHit>& obstacleHit() const { return hit_; }
+  /// m: the depth at which it stops.
+  double maxDepth() const { return *max_depth_; }
+  /// The needle's frames (Rigid3d, base first).
+  const MechanicalState<Rigid3Types>* needle() const { return needle_.get(); }
+  /// The target's points (null without a target).
+  const MechanicalState<Vec3Types>* target() const { return target_.get(); }
   /// The obstacles' states, in the order of the `obstacles` attribute.
   const MultiLink<MechanicalState<Vec3Types>>& obstacles() const { return obstacles_; }
 

@@ -4,6 +4,7 @@
 #include <string>
 #include <vector>
 
+#include "components/io/vtu_file.h"
 #include "framework/base_mechanical_state.h"
 #include "framework/base_topology.h"
 #include "framework/component.h"
@@ -23,13 +24,9 @@ namespace haystack::components {
 /// VTUExporter).
 class MeshExporter : public Component {
  public:
-  /// The cells to write, in VTK's terms: point indices, the end of each cell in them, the
-  /// VTK cell types (3 line, 5 triangle, 10 tetrahedron; 1 vertex, one per point, when there is
-  /// no cell to write, so that ParaView shows the points).
-  struct Cells {
-    std::vector<std::int64_t> connectivity, offsets;
-    std::vector<std::uint8_t> types;
-  };
+  /// The cells to write (3 line, 5 triangle, 10 tetrahedron; 1 vertex, one per point, when there
+  /// is no cell to write, so that ParaView shows the points).
+  using Cells = VtkCells;
 
   void init() override;
   void saveState(StateArchive& out) const override;

@@ -14,6 +14,7 @@
 #include "framework/scene_loader.h"
 #include "tools/haystack/bench_insertion.h"
 #include "tools/haystack/bench_plan.h"
+#include "tools/haystack/bench_publish.h"
 #include "tools/haystack/commands.h"
 #include "tools/mesh/structured_box.h"
 
@@ -136,6 +137,9 @@ struct BenchCommand : Command {
       HAYSTACK_SOURCE_DIR "/scenes/insertion/needle_wall_liver.scn", {}, {}, {}};
   CLI::App* plan_app = nullptr;
   PlanBenchOptions plan;
+  CLI::App* publish_app = nullptr;
+  PublishBenchOptions publish{HAYSTACK_SOURCE_DIR "/scenes/insertion/needle_wall_liver.scn", "", -1,
+                              400, 0};
 
   int run() override {
     if (insertion_app && insertion_app->parsed()) {
@@ -146,6 +150,7 @@ struct BenchCommand : Command {
       }
       return benchInsertion(insertion, *factory);
     }
+    if (publish_app && publish_app->parsed()) return benchPublish(publish, *factory);
     if (plan_app && plan_app->parsed()) {
       if (plan.budget == 0) {
         std::fprintf(stderr, "haystack bench plan: error: --budget must be at least 1\n");
@@ -385,6 +390,26 @@ std::unique_ptr<Command> addBenchCommand(CLI::App& app) {
       ->check(CLI::Range(0, 256));
   plan->add_option("--seed", command->plan.seed, "EX's seed")->capture_default_str();
   plan->add_option("--out", command->plan.out, "folder for bench_plan.json and the charts (PNG)");
+  auto* publish = sub->add_subcommand(
+      "publish", "The cost of LCM broadcasting: the insertion scene with and without LCMPublisher");
+  command->publish_app = publish;
+  publish->add_option("--scene", command->publish.scene, "the insertion scene")
+      ->capture_default_str();
+  publish->add_option("--url", command->publish.url,
+                      "LCM URL (default: $LCM_DEFAULT_URL, else udpm://239.255.76.67:7667?ttl=0)");
+  publish
+      ->add_option("--rate", command->publish.rate,
+                   "messages a second on each channel (default: LCMPublisher's, 30; 0: every "
+                   "step)")
+      ->check(CLI::NonNegativeNumber);
+  publish->add_option("--max-steps", command->publish.max_steps, "stop after this many steps")
+      ->capture_default_str()
+      ->check(CLI::PositiveNumber);
+  publish
+      ->add_option("--threads", command->publish.threads,
+                   "threads for the work inside a step; 0: one per core")
+      ->capture_default_str()
+      ->check(CLI::Range(0, 256));
   return command;
 }
 

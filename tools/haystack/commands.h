@@ -27,5 +27,7 @@ std::unique_ptr<Command> addPhantomCommand(CLI::App& app);
 std::unique_ptr<Command> addPictureCommand(CLI::App& app);
 std::unique_ptr<Command> addSceneCommand(CLI::App& app);
 std::unique_ptr<Command> addPlanCommand(CLI::App& app);
+std::unique_ptr<Command> addMonitorCommand(CLI::App& app);
+std::unique_ptr<Command> addReplayCommand(CLI::App& app);
 
 }  // namespace haystack::tools

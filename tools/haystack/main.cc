@@ -4,6 +4,7 @@
 #include <vector>
 
 #include "components/register_components.h"
+#include "plugins/lcm/register_lcm.h"
 #include "plugins/planning/register_planning.h"
 #include "tools/haystack/commands.h"
 
@@ -23,10 +24,13 @@ int main(int argc, char** argv) {
   commands.push_back(haystack::tools::addPictureCommand(app));
   commands.push_back(haystack::tools::addSceneCommand(app));
   commands.push_back(haystack::tools::addPlanCommand(app));
-  // The components scenes can use: the core ones and the planning plugin's.
+  commands.push_back(haystack::tools::addMonitorCommand(app));
+  commands.push_back(haystack::tools::addReplayCommand(app));
+  // The components scenes can use: the core ones and the plugins' (planning, LCM).
   haystack::Factory factory;
   haystack::components::registerAllComponents(factory);
   haystack::planning::registerPlanningComponents(factory);
+  haystack::lcmio::registerLcmComponents(factory);
   for (auto& command : commands) command->factory = &factory;
   try {
     app.parse(argc, argv);

@@ -12,6 +12,8 @@
 #include <string>
 
 #include "framework/error.h"
+#include "plugins/lcm/lcm_connection.h"
+#include "plugins/lcm/plan_broadcaster.h"
 #include "plugins/planning/static_planner.h"
 #include "tools/haystack/commands.h"
 #include "tools/haystack/plan_output.h"
@@ -25,20 +27,50 @@ struct PlanCommand : Command {
   PlanRequest request;
   std::string report, vtk_dir, png_dir, markups_dir;
   bool quiet = false;
+  std::string lcm_url;
+  CLI::Option* lcm_option = nullptr;
+
+  int budget() const {
+    if (request.budget > 0) return request.budget;
+    if (request.method == "ex") return kExhaustiveBudget;
+    if (request.method == "dh") return kDownhillBudget;
+    if (request.method == "hst") return kHaystackBudget;
+    return 1;
+  }
 
   int run() override {
     if (request.budget == 0) {
       std::cerr << "haystack plan: error: --budget must be at least 1 simulation\n";
       return 2;
     }
+    std::unique_ptr<lcmio::PlanBroadcaster> broadcaster;
+    if (lcm_option->count() > 0) {
+      try {
+        broadcaster =
+            std::make_unique<lcmio::PlanBroadcaster>(lcm_url, "HAYSTACK_", request.scene, budget());
+      } catch (const lcmio::LcmError& e) {
+        std::cerr << "haystack plan: error: --lcm: " << e.what() << "\n";
+        return 1;
+      }
+    }
     ProgressPrinter printer(quiet, isatty(STDERR_FILENO) != 0);
-    request.progress = [&printer](const planning::PlanProgress& p) { printer.update(p); };
+    request.progress = [&printer, &broadcaster](const planning::PlanProgress& p) {
+      printer.update(p);
+      if (broadcaster) broadcaster->progress(p);
+    };
     if (!quiet)
       std::printf("haystack plan: %s, method %s\n", request.scene.c_str(),
                   methodName(request.method));
     try {
       PlanRun run = runPlan(request, *factory);
       printer.finish();
+      if (broadcaster) {
+        broadcaster->result(run.plan.method.empty() ? request.method : run.plan.method,
+                            run.staticSimulated(), run.result(), run.plan.simulations, run.seconds,
+                            run.plan.stop_reason);
+        if (!broadcaster->flush(5.0))
+          std::cerr << "haystack plan: warning: LCM messages still queued after 5 s were dropped\n";
+      }
       if (!quiet) printPlan(run, std::cout);
       if (!report.empty()) {
         writePlanReport(run, report);
@@ -114,6 +146,12 @@ std::unique_ptr<Command> addPlanCommand(CLI::App& app) {
   sub->add_option("--markups", command->markups_dir,
                   "write the static and planned trajectories as 3D Slicer lines (.mrk.json) in "
                   "this folder");
+  command->lcm_option =
+      sub->add_option("--lcm", command->lcm_url,
+                      "broadcast the planner's progress and the plan over LCM at this URL "
+                      "(channels HAYSTACK_PLAN_PROGRESS, HAYSTACK_PLAN_RESULT; \"\": "
+                      "$LCM_DEFAULT_URL or udpm://239.255.76.67:7667?ttl=0)")
+          ->expected(0, 1);
   sub->add_flag("--quiet,-q", command->quiet, "print nothing but errors");
   return command;
 }

@@ -12,6 +12,7 @@
 #include "framework/base_mechanical_state.h"
 #include "framework/data.h"
 #include "framework/scene_loader.h"
+#include "plugins/lcm/lcm_publisher.h"
 #include "tools/haystack/commands.h"
 
 namespace haystack::tools {
@@ -74,6 +75,9 @@ struct RunCommand : Command {
   bool quiet = false;
   bool verbose = false;
   int threads = 0;
+  std::string lcm_url;
+  double lcm_rate = -1;
+  CLI::Option* lcm_app = nullptr;
 
   int run() override {
     const auto start = Clock::now();
@@ -97,6 +101,7 @@ struct RunCommand : Command {
 
     if (dt > 0) static_cast<Data<double>*>(scene->root().findField("dt"))->setValue(dt);
     if (!vtk_dir.empty() && !addExporters(*scene)) return 1;
+    if (lcm_app->count() > 0 && !addPublisher(*scene)) return 1;
     try {
       scene->init();
     } catch (const SceneError&) {
@@ -124,9 +129,71 @@ struct RunCommand : Command {
     }
     const double run_seconds = secondsSince(run_start);
 
+    // The last step, whatever the rate, and what is still queued, before the scene goes.
+    std::vector<lcmio::LCMPublisher*> publishers;
+    scene->root().forEachComponent([&](Component& c) {
+      if (auto* p = dynamic_cast<lcmio::LCMPublisher*>(&c)) publishers.push_back(p);
+    });
+    for (auto* p : publishers) {
+      p->publishHeldBack();
+      if (!p->flush(5.0))
+        std::cerr << "haystack run: warning: " << p->path()
+                  << ": messages still queued after 5 s were dropped\n";
+    }
+
     if (!state_file.empty() && !writeState(*scene)) return 1;
     if (!quiet) printSummary(*scene, load_seconds, run_seconds, step_seconds);
+    if (!quiet)
+      for (auto* p : publishers) printPublisher(*p, static_cast<int>(step_seconds.size()));
     return 0;
+  }
+
+  /// --lcm: the scene's LCMPublishers publish to the URL given; a scene without one gets one.
+  bool addPublisher(Scene& scene) {
+    std::vector<Component*> existing;
+    scene.root().forEachComponent([&](Component& c) {
+      if (dynamic_cast<lcmio::LCMPublisher*>(&c)) existing.push_back(&c);
+    });
+    auto set = [&](Component& c, const char* field, const std::string& value) {
+      std::string error;
+      if (c.findField(field)->read(value, error)) return true;
+      std::cerr << "haystack run: error: --lcm: " << field << " \"" << value << "\": " << error
+                << "\n";
+      return false;
+    };
+    if (existing.empty()) {
+      std::string problem;
+      auto publisher = factory->create("LCMPublisher", "", "", problem);
+      if (!publisher) {
+        std::cerr << "haystack run: error: --lcm: " << problem << "\n";
+        return false;
+      }
+      publisher->setName("lcmPublisher");
+      existing.push_back(publisher.get());
+      scene.root().addComponent(std::move(publisher));
+    } else {
+      for (auto* c : existing)
+        std::cerr << "haystack run: --lcm: " << c->path() << " publishes to " << lcm_url << "\n";
+    }
+    for (auto* c : existing) {
+      if (!set(*c, "url", lcm_url)) return false;
+      if (lcm_rate >= 0 && !set(*c, "rate", std::to_string(lcm_rate))) return false;
+    }
+    return true;
+  }
+
+  void printPublisher(const lcmio::LCMPublisher& p, int steps_run) {
+    const auto stats = p.stats();
+    std::fprintf(stdout,
+                 "  LCM          %ld messages, %.1f MB to %s (channels %s*), %ld replaced by "
+                 "newer, %ld dropped, %ld failed\n",
+                 stats.sent, stats.bytes / 1e6, p.url().c_str(), p.channelPrefix().c_str(),
+                 stats.replaced, stats.dropped, stats.failed);
+    std::fprintf(stdout,
+                 "               %.3f ms a step gathering on the step's thread, %.3f ms a "
+                 "message sending on its own\n",
+                 steps_run > 0 ? 1e3 * p.gatheringSeconds() / steps_run : 0.0,
+                 stats.sent > 0 ? 1e3 * stats.sending_seconds / stats.sent : 0.0);
   }
 
   bool addExporters(Scene& scene) {
@@ -236,6 +303,15 @@ std::unique_ptr<Command> addRunCommand(CLI::App& app) {
                   "threads for the work inside a step (parallelODESolving); 0: one per core")
       ->capture_default_str()
       ->check(CLI::Range(0, 256));
+  command->lcm_app =
+      sub->add_option("--lcm", command->lcm_url,
+                      "broadcast the needle and the surfaces over LCM at this URL, e.g. "
+                      "udpm://239.255.76.67:7667?ttl=0 (\"\": $LCM_DEFAULT_URL or that one); "
+                      "watch with `haystack monitor`")
+          ->expected(0, 1);
+  sub->add_option("--lcm-rate", command->lcm_rate,
+                  "with --lcm: messages a second on each channel (default 30; 0: every step)")
+      ->check(CLI::NonNegativeNumber);
   sub->add_flag("--quiet,-q", command->quiet, "no progress bar and no timing summary");
   sub->add_flag("--verbose,-v", command->verbose, "also print information messages");
   return command;
