@@ -94,7 +94,10 @@ bool writeVtuFile(const std::string& path, const std::string& comment,
   std::ofstream out(path);
   if (!out) return false;
   out << std::setprecision(17);
-  out << "<?xml version=\"1.0\"?>\n<!-- " << xmlEscape(comment) << " -->\n"
+  // "--" may not appear in an XML comment.
+  std::string text = xmlEscape(comment);
+  for (std::size_t at; (at = text.find("--")) != std::string::npos;) text.replace(at, 2, "- -");
+  out << "<?xml version=\"1.0\"?>\n<!-- " << text << " -->\n"
       << "<VTKFile type=\"UnstructuredGrid\" version=\"1.0\" byte_order=\"LittleEndian\" "
          "header_type=\"UInt64\">\n"
       << "  <UnstructuredGrid>\n"

@@ -24,12 +24,20 @@ std::string bytesText(double bytes) {
   return format("%.0f B", bytes);
 }
 
-std::string fit(const std::string& text, std::size_t width) {
+std::string fit(const std::string& raw, std::size_t width) {
+  const std::string text = printable(raw);
   if (text.size() <= width) return text + std::string(width - text.size(), ' ');
   return text.substr(0, width - 1) + "~";
 }
 
 }  // namespace
+
+std::string printable(const std::string& text) {
+  std::string out = text;
+  for (char& c : out)
+    if (static_cast<unsigned char>(c) < 0x20 || c == 0x7F) c = '?';
+  return out;
+}
 
 void ChannelMonitor::receive(const std::string& channel, const void* data, std::size_t size,
                              double now) {
@@ -153,7 +161,7 @@ std::string ChannelMonitor::view(double now, int width) const {
     out << "\n";
     std::string punctured;
     for (const auto& t : n.tissues)
-      if (t.punctured) punctured += " " + t.tissue;
+      if (t.punctured) punctured += " " + printable(t.tissue);
     out << "        punctured:" << (punctured.empty() ? " none" : punctured) << ", Gauss-Seidel "
         << n.solver_iterations << " sweeps" << (n.solver_converged ? "" : " (not converged)")
         << "\n";
@@ -161,7 +169,7 @@ std::string ChannelMonitor::view(double now, int width) const {
   if (!surfaces_.empty()) {
     out << "surfaces";
     for (const auto& [name, s] : surfaces_)
-      out << " " << name << " (" << s.vertices << " v, " << s.updates << " updates)";
+      out << " " << printable(name) << " (" << s.vertices << " v, " << s.updates << " updates)";
     out << "\n";
   }
   if (progress_) {
@@ -172,26 +180,29 @@ std::string ChannelMonitor::view(double now, int width) const {
     const int filled = static_cast<int>(std::lround(share * bar_width));
     char line[256];
     std::snprintf(line, sizeof(line),
-                  "plan    %s, %s, iteration %d: [%s%s] %d of %d simulations, best f %.4f, %.1f s",
-                  p.method.c_str(), p.phase.c_str(), p.iteration, std::string(filled, '#').c_str(),
+                  "plan    %s %s, %s, iteration %d: [%s%s] %d of %d simulations, best f %.4f, "
+                  "%.1f s",
+                  printable(p.dataset).c_str(), printable(p.method).c_str(),
+                  printable(p.phase).c_str(), p.iteration, std::string(filled, '#').c_str(),
                   std::string(bar_width - filled, '.').c_str(), p.simulations, p.budget, p.best_f,
                   p.elapsed);
     out << "\n" << line << "\n";
     if (p.has_candidate)
-      out << "        last: " << p.candidate.outcome << format(", f %.4f", p.candidate.f)
+      out << "        last: " << printable(p.candidate.outcome) << format(", f %.4f", p.candidate.f)
           << format(", %.1f mm from the target centre", 1e3 * p.candidate.distance_to_centre)
           << "\n";
   }
   if (result_) {
     const auto& r = *result_;
-    out << "plan done (" << r.method << "): " << r.best.outcome << format(", f %.4f", r.best.f)
-        << ", " << r.simulations << " simulations" << format(", %.1f s", r.seconds) << "\n";
+    out << "plan done (" << printable(r.method) << "): " << printable(r.best.outcome)
+        << format(", f %.4f", r.best.f) << ", " << r.simulations << " simulations"
+        << format(", %.1f s", r.seconds) << "\n";
   }
   if (undecodable_ > 0) {
     out << "\n" << undecodable_ << " message(s) on our channels could not be decoded";
     for (const auto& [name, c] : channels_)
       if (c.undecodable > 0)
-        out << "\n  " << name << ": " << c.undecodable << ", last: " << c.last_problem;
+        out << "\n  " << printable(name) << ": " << c.undecodable << ", last: " << c.last_problem;
     out << "\n";
   }
   return out.str();

@@ -17,6 +17,9 @@
 
 namespace haystack::lcmio {
 
+/// Text from the network made safe to print: control bytes (a terminal's escapes) become '?'.
+std::string printable(const std::string& text);
+
 class ChannelMonitor {
  public:
   struct Channel {

@@ -16,7 +16,11 @@ std::int64_t wallMicroseconds() {
 
 LcmBroadcaster::LcmBroadcaster(const std::string& url, double bytes_per_second,
                                std::size_t capacity)
-    : url_(url), lcm_(openLcm(url)), pace_(bytes_per_second), capacity_(capacity) {
+    : url_(url.empty() ? defaultLcmUrl() : url),
+      lcm_(openLcm(url_)),
+      is_file_(url_.rfind("file://", 0) == 0),
+      pace_(bytes_per_second),
+      capacity_(capacity) {
   thread_ = std::thread([this] { run(); });
 }
 
@@ -35,20 +39,21 @@ void LcmBroadcaster::enqueue(const std::string& channel, const std::string& key,
   {
     std::lock_guard<std::mutex> lock(mutex_);
     ++stats_.offered;
-    bool placed = false;
     if (delivery == Delivery::kLatest) {
-      for (auto& p : queue_)
-        if (p.delivery == Delivery::kLatest && p.key == key) {
-          p.encode = std::move(encode);  // keeps its place in the queue
+      // The older state goes; the newer one queues behind what was sent after it (an init of the
+      // same surface must not overtake its newer positions).
+      for (auto p = queue_.begin(); p != queue_.end(); ++p)
+        if (p->delivery == Delivery::kLatest && p->key == key) {
+          queue_.erase(p);
           ++stats_.replaced;
-          placed = true;
           break;
         }
-    } else if (queue_.size() >= capacity_) {
+    }
+    if (queue_.size() >= capacity_) {
       ++stats_.dropped;
       return;
     }
-    if (!placed) queue_.push_back({channel, key, delivery, std::move(encode)});
+    queue_.push_back({channel, key, delivery, std::move(encode)});
   }
   wake_.notify_one();
 }
@@ -69,15 +74,31 @@ void LcmBroadcaster::run() {
     double seconds =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     if (encoded && pace_ > 0) {
-      // This message goes when the previous ones' share of the bandwidth is over.
-      std::this_thread::sleep_until(next_send);
+      // This message goes when the previous ones' share of the bandwidth is over; stopping
+      // cuts the wait short.
+      lock.lock();
+      if (wake_.wait_until(lock, next_send, [this] { return stop_; })) {
+        busy_ = false;
+        break;
+      }
+      lock.unlock();
+      // At most 10 s for one message: a pace of a few bytes a second cannot overflow the clock.
+      const double share = std::min(10.0, static_cast<double>(bytes.size()) / pace_);
       next_send = std::max(next_send, std::chrono::steady_clock::now()) +
                   std::chrono::duration_cast<std::chrono::steady_clock::duration>(
-                      std::chrono::duration<double>(static_cast<double>(bytes.size()) / pace_));
+                      std::chrono::duration<double>(share));
     }
     start = std::chrono::steady_clock::now();
-    const bool published = encoded && lcm_->publish(next.channel, bytes.data(),
-                                                    static_cast<unsigned int>(bytes.size())) == 0;
+    bool published = false;
+    if (encoded) {
+      // LCM's file provider writes an event in several calls, unguarded: one writer at a time
+      // for every broadcaster of the process (udpm and memq lock on their own).
+      static std::mutex file_writes;
+      std::unique_lock<std::mutex> file_lock(file_writes, std::defer_lock);
+      if (is_file_) file_lock.lock();
+      published =
+          lcm_->publish(next.channel, bytes.data(), static_cast<unsigned int>(bytes.size())) == 0;
+    }
     seconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     lock.lock();
     busy_ = false;

@@ -3,7 +3,8 @@
 // Sending LCM messages off the caller's thread (docs/lcm.md): the caller hands over a message
 // and returns at once; a thread of the broadcaster encodes and publishes it. A state channel keeps
 // only its newest message while the thread is busy (a slow network costs the simulation nothing
-// and drops stale states, counted); event channels queue theirs up to a capacity.
+// and drops stale states, counted); events queue theirs. The queue holds at most `capacity`
+// messages: beyond, messages are dropped and counted (a network stalled for long).
 
 #include <chrono>
 #include <condition_variable>
@@ -84,6 +85,7 @@ class LcmBroadcaster {
 
   std::string url_;
   std::shared_ptr<lcm::LCM> lcm_;
+  bool is_file_;
   double pace_;
   std::size_t capacity_;
   mutable std::mutex mutex_;

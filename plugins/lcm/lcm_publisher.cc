@@ -4,6 +4,7 @@
 #include <cctype>
 #include <limits>
 #include <map>
+#include <optional>
 
 #include "components/constraint/needle_insertion_constraint.h"
 #include "components/constraintsolver/generic_constraint_solver.h"
@@ -49,6 +50,11 @@ std::optional<std::string> sendChoices(const std::vector<std::string>& words) {
 
 constexpr Index kUnused = std::numeric_limits<Index>::max();
 
+std::optional<std::string> checkBandwidth(const double& megabytes_per_second) {
+  if (megabytes_per_second == 0 || megabytes_per_second >= 0.001) return std::nullopt;
+  return "expected 0 (no pacing) or at least 0.001 MB/s";
+}
+
 double seconds(Clock::duration d) { return std::chrono::duration<double>(d).count(); }
 
 void copy3(double (&out)[3], const Vec3& v) {
@@ -75,7 +81,7 @@ LCMPublisher::LCMPublisher()
       bandwidth_(this, "bandwidth", LcmBroadcaster::kDefaultPace / 1e6, "MB/s",
                  "most bytes a second sent: bursts spread out so that receivers' socket buffers "
                  "do not overflow (0: no pacing)",
-                 check::nonNegativeNumber),
+                 checkBandwidth),
       controller_(this, "controller", "NeedleInsertionController",
                   "the needle's controller (default: the scene's first)"),
       surfaces_(this, "surfaces", "MechanicalObject",
@@ -203,21 +209,21 @@ void LCMPublisher::onStepCompleted(double time, double /*dt*/) {
     return;
   }
   last_sent_ = now;
-  publish();
+  publish(status_changed);
 }
 
 void LCMPublisher::publishHeldBack() {
-  if (broadcaster_ && pending_) publish();
+  if (broadcaster_ && pending_) publish(false);
 }
 
-void LCMPublisher::publish() {
+void LCMPublisher::publish(bool status_changed) {
   const auto start = Clock::now();
   pending_ = false;
   if (controller_) last_status_ = static_cast<int>(controller_->status());
   if (send_surfaces_ &&
       (!inits_sent_ || (*init_period_ > 0 && seconds(start - last_inits_) >= *init_period_)))
     sendInits();
-  if (send_needle_ && controller_) sendNeedle();
+  if (send_needle_ && controller_) sendNeedle(status_changed);
   if (send_surfaces_) sendSurfaces();
   gathering_seconds_ += seconds(Clock::now() - start);
 }
@@ -270,7 +276,7 @@ void LCMPublisher::sendSurfaces() {
   }
 }
 
-void LCMPublisher::sendNeedle() {
+void LCMPublisher::sendNeedle(bool status_changed) {
   const NeedleInsertionController& c = *controller_.get();
   const auto* needle = c.needle();
   haystack_msgs::needle_state_t m;
@@ -329,7 +335,9 @@ void LCMPublisher::sendNeedle() {
     m.solver_error = 0;
     m.solver_converged = true;
   }
-  broadcaster_->send(*prefix_ + "NEEDLE", std::move(m), stateDelivery());
+  // The step where the status changed is an event: no newer state may replace it.
+  broadcaster_->send(*prefix_ + "NEEDLE", std::move(m),
+                     status_changed ? LcmBroadcaster::Delivery::kEvery : stateDelivery());
 }
 
 LcmBroadcaster::Delivery LCMPublisher::stateDelivery() const {

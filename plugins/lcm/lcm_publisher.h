@@ -72,9 +72,9 @@ class LCMPublisher : public Component {
     std::vector<float> last_sent;
   };
   void findSurfaces();
-  void publish();
+  void publish(bool status_changed);
   void sendInits();
-  void sendNeedle();
+  void sendNeedle(bool status_changed);
   void sendSurfaces();
   LcmBroadcaster::Delivery stateDelivery() const;
 

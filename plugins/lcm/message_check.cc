@@ -109,6 +109,7 @@ const Layout kPlanCandidate{{
 const Layout kPlanProgress{{
     {Kind::kInt64, "utime"},
     {Kind::kString, "scene"},
+    {Kind::kString, "dataset"},
     {Kind::kString, "method"},
     {Kind::kString, "phase"},
     {Kind::kInt32, "iteration"},
@@ -122,6 +123,7 @@ const Layout kPlanProgress{{
 const Layout kPlanResult{{
     {Kind::kInt64, "utime"},
     {Kind::kString, "scene"},
+    {Kind::kString, "dataset"},
     {Kind::kString, "method"},
     {Kind::kStruct, "static_plan", nullptr, 1, &kPlanCandidate},
     {Kind::kStruct, "best", nullptr, 1, &kPlanCandidate},
@@ -294,6 +296,9 @@ std::string checkMessage(MessageType type, const void* data, std::size_t size) {
   const Layout* layout = layoutOf(type);
   if (!layout) return "not one of haystack_msgs' types";
   if (size < 8) return "truncated: " + std::to_string(size) + " bytes, no fingerprint";
+  if (size > kMaxMessageBytes)
+    return "oversized: " + std::to_string(size) + " bytes (decoded up to " +
+           std::to_string(kMaxMessageBytes >> 20) + " MB)";
   if (readFingerprint(data) != fingerprintOf(type))
     return std::string("fingerprint is not ") + messageTypeName(type) + "'s";
   Walker walker(static_cast<const std::uint8_t*>(data), size);

@@ -27,8 +27,11 @@ MessageType messageType(const void* data, std::size_t size);
 /// "needle_state_t", ...; "" for kUnknown.
 const char* messageTypeName(MessageType type);
 
+/// The largest message decoded (decoding takes up to 5 times its size in memory).
+inline constexpr std::size_t kMaxMessageBytes = 64u << 20;
+
 /// "" when `data` is one whole message of `type`, else what is wrong ("truncated: ...",
-/// "negative length ...", "N bytes after the end", "fingerprint of ...").
+/// "negative length ...", "N bytes after the end", "fingerprint of ...", "oversized: ...").
 std::string checkMessage(MessageType type, const void* data, std::size_t size);
 
 /// Decodes a message of lcm-gen type Message after checkMessage(); empty with `problem` set when

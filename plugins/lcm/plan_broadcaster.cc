@@ -1,6 +1,7 @@
 #include "plugins/lcm/plan_broadcaster.h"
 
 #include <cmath>
+#include <filesystem>
 
 #include "haystack_msgs/plan_progress_t.hpp"
 #include "haystack_msgs/plan_result_t.hpp"
@@ -49,6 +50,7 @@ PlanBroadcaster::PlanBroadcaster(const std::string& url, const std::string& pref
     : broadcaster_(url),
       prefix_(prefix),
       scene_(scene),
+      dataset_(std::filesystem::path(scene).stem().string()),
       budget_(budget),
       start_(std::chrono::steady_clock::now()) {}
 
@@ -56,6 +58,7 @@ void PlanBroadcaster::progress(const planning::PlanProgress& p) {
   haystack_msgs::plan_progress_t m;
   m.utime = wallMicroseconds();
   m.scene = scene_;
+  m.dataset = dataset_;
   m.method = p.method;
   m.phase = p.phase;
   m.iteration = p.iteration;
@@ -75,6 +78,7 @@ void PlanBroadcaster::result(const std::string& method,
   haystack_msgs::plan_result_t m;
   m.utime = wallMicroseconds();
   m.scene = scene_;
+  m.dataset = dataset_;
   m.method = method;
   m.static_plan = candidateMessage(static_simulated);
   m.best = candidateMessage(best);

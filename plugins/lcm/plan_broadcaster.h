@@ -32,7 +32,7 @@ class PlanBroadcaster {
 
  private:
   LcmBroadcaster broadcaster_;
-  std::string prefix_, scene_;
+  std::string prefix_, scene_, dataset_;
   int budget_;
   std::chrono::steady_clock::time_point start_;
 };

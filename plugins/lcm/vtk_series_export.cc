@@ -72,6 +72,12 @@ void VtkSeriesExport::add(const std::string& channel, const void* data, std::siz
   } else if (type == MessageType::kSurfaceInit) {
     auto m = decodeMessage<haystack_msgs::surface_init_t>(type, data, size, problem);
     if (!m) return;
+    for (const auto& t : m->triangles)
+      for (std::int32_t v : t)
+        if (v < 0 || v >= m->num_vertices) {
+          ++bad_inits_;  // a triangle naming a vertex it does not have: not a mesh
+          return;
+        }
     SurfaceMesh& s = surfaces_[m->name];
     s.vertices = m->num_vertices;
     s.xyz.clear();

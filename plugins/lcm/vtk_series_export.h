@@ -17,11 +17,12 @@ class VtkSeriesExport {
  public:
   /// Creates `dir` if missing; throws std::runtime_error when it cannot.
   explicit VtkSeriesExport(std::string dir);
-  /// One message of the log: needle states become needle_NNNNN.vtu (the frames' origins as a
-  /// polyline, the tip-to-target distance and depth as field data), surface updates
-  /// <surface>_NNNNN.vtu with the triangles of the surface's last init (updates before any init
-  /// are skipped and counted), plan progress messages with a candidate plan_candidates_NNNNN.vtu
-  /// (its needle's axis). Messages that are not ours or not decodable are ignored.
+  /// One message of the log (checked before it is decoded): needle states become needle_NNNNN.vtu
+  /// (the frames' origins as a polyline, the tip-to-target distance and depth as field data),
+  /// surface updates <surface>_NNNNN.vtu with the triangles of the surface's last init (updates
+  /// before any init are skipped and counted), plan progress messages with a candidate
+  /// plan_candidates_NNNNN.vtu (its needle's axis). Messages that are not ours or not decodable are
+  /// ignored.
   void add(const std::string& channel, const void* data, std::size_t size);
   /// Writes the surfaces never updated (from their init) and every series' .pvd. Returns the
   /// number of .vtu files written.
@@ -34,6 +35,8 @@ class VtkSeriesExport {
   /// Series by stem: "needle", "plan_candidates", and one per surface ("Liver_dofs").
   const std::map<std::string, Series>& series() const { return series_; }
   long skippedUpdates() const { return skipped_updates_; }
+  /// Surface inits refused: a triangle names a vertex the init does not have.
+  long badInits() const { return bad_inits_; }
 
  private:
   struct SurfaceMesh {
@@ -49,6 +52,7 @@ class VtkSeriesExport {
   std::map<std::string, Series> series_;
   std::map<std::string, SurfaceMesh> surfaces_;  // by name
   long skipped_updates_ = 0;
+  long bad_inits_ = 0;
 };
 
 /// "/Liver/dofs" → "Liver_dofs": a file name stem.

@@ -6,6 +6,7 @@
 
 #include <cstring>
 #include <random>
+#include <thread>
 #include <vector>
 
 #include <lcm/lcm-cpp.hpp>
@@ -129,6 +130,7 @@ plan_progress_t planProgress(int n) {
   plan_progress_t m;
   m.utime = 8;
   m.scene = "DS1.scn";
+  m.dataset = "DS1";
   m.method = "hst";
   m.phase = "refinement";
   m.iteration = 4;
@@ -145,6 +147,7 @@ plan_result_t planResult(int n) {
   plan_result_t m;
   m.utime = 10;
   m.scene = "DS1.scn";
+  m.dataset = "DS1";
   m.method = "hst";
   m.static_plan = candidate(n, -0.5);
   m.best = candidate(n + 1, 0.75);
@@ -240,6 +243,7 @@ TEST(LcmMessagesTest, SurfacesRoundTripThroughMemq) {
 TEST(LcmMessagesTest, PlanMessagesRoundTripThroughMemq) {
   const plan_progress_t progress = roundTrip(planProgress(3), MessageType::kPlanProgress);
   EXPECT_EQ(progress.method, "hst");
+  EXPECT_EQ(progress.dataset, "DS1");
   EXPECT_EQ(progress.budget, 100);
   EXPECT_TRUE(progress.has_candidate);
   expectSame(progress.candidate, planProgress(3).candidate);
@@ -395,6 +399,51 @@ TEST(LcmMessagesTest, BroadcasterKeepsTheLatestStateAndCountsWhatItReplaced) {
   EXPECT_EQ(stats.sent + stats.replaced, 400);
   EXPECT_EQ(static_cast<long>(states.size()), 200 - stats.replaced);
   EXPECT_EQ(stats.dropped, 0);
+}
+
+TEST(LcmMessagesTest, ANewerStateQueuesBehindEventsSentAfterTheOlderOne) {
+  // Paced at 0.2 MB/s, a 100 kB message holds the sending thread 0.5 s: meanwhile a state, an
+  // event (a surface's init) and a newer state are queued. The newer state replaces the older
+  // one and goes after the event: a receiver never ends on the event's older positions.
+  auto lcm = openLcm("memq://");
+  Inbox inbox;
+  auto* subscription = lcm->subscribe("ORDER_.*", &Inbox::handle, &inbox);
+  {
+    LcmBroadcaster broadcaster("memq://", 0.2e6);
+    const surface_update_t big = surfaceUpdate(8000);  // 96 kB
+    broadcaster.send("ORDER_BIG", big, LcmBroadcaster::Delivery::kEvery);
+    std::this_thread::sleep_for(std::chrono::milliseconds(50));
+    broadcaster.send("ORDER_BIG", big, LcmBroadcaster::Delivery::kEvery);  // waits its turn
+    std::this_thread::sleep_for(std::chrono::milliseconds(50));
+    needle_state_t older = needleState(1), newer = needleState(1);
+    older.step = 1;
+    newer.step = 2;
+    broadcaster.send("ORDER_STATE", older, LcmBroadcaster::Delivery::kLatest);
+    broadcaster.send("ORDER_EVENT", surfaceInit(3), LcmBroadcaster::Delivery::kEvery);
+    broadcaster.send("ORDER_STATE", newer, LcmBroadcaster::Delivery::kLatest);
+    EXPECT_TRUE(broadcaster.flush(10.0));
+    EXPECT_EQ(broadcaster.stats().replaced, 1);
+  }
+  while (lcm->handleTimeout(100) > 0) {
+  }
+  lcm->unsubscribe(subscription);
+  std::vector<std::string> order;
+  for (const auto& [channel, bytes] : inbox.received) order.push_back(channel);
+  EXPECT_EQ(order,
+            (std::vector<std::string>{"ORDER_BIG", "ORDER_BIG", "ORDER_EVENT", "ORDER_STATE"}));
+  const auto& last = inbox.received.back().second;
+  needle_state_t m;
+  ASSERT_GT(m.decode(last.data(), 0, static_cast<int>(last.size())), 0);
+  EXPECT_EQ(m.step, 2);
+}
+
+TEST(LcmMessagesTest, OversizedMessagesAreRefusedUnread) {
+  std::vector<std::uint8_t> bytes = encode(surfaceUpdate(1));
+  bytes.resize(kMaxMessageBytes + 1);
+  std::string problem;
+  EXPECT_FALSE(decodeMessage<surface_update_t>(MessageType::kSurfaceUpdate, bytes.data(),
+                                               bytes.size(), problem));
+  EXPECT_EQ(problem, "oversized: 67108865 bytes (decoded up to 64 MB)");
 }
 
 TEST(LcmMessagesTest, UrlsAreCheckedWithAReason) {

@@ -158,7 +158,7 @@ TEST_F(LcmPublisherTest, SendsTheNeedleAfterEveryStepAndTheSurfacesAsTheyMove) {
   EXPECT_EQ(s->root().get<LCMPublisher>()->stats().failed, 0);
 }
 
-TEST_F(LcmPublisherTest, RateThrottlesButStatusChangesAndPublishNowAlwaysSend) {
+TEST_F(LcmPublisherTest, RateThrottlesButAStatusChangeAndTheHeldBackLastStepAreSent) {
   auto lcm = openLcm("memq://");
   Received got;
   auto* subscription = lcm->subscribe("B_.*", &Received::handle, &got);

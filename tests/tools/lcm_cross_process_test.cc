@@ -169,6 +169,7 @@ TEST(LcmCrossProcessTest, PlannerProgressAndResultReachTheMonitor) {
   EXPECT_GT(messagesOn(report.output, "HAYSTACK_PLAN_PROGRESS"), 0) << report.output;
   EXPECT_EQ(messagesOn(report.output, "HAYSTACK_PLAN_RESULT"), 1) << report.output;
   EXPECT_NE(report.output.find("plan done (static)"), std::string::npos) << report.output;
+  EXPECT_NE(report.output.find("plan    DS1 static"), std::string::npos) << report.output;
   EXPECT_NE(report.output.find(" 0 undecodable"), std::string::npos) << report.output;
 }
 

@@ -53,6 +53,8 @@ struct MonitorCommand : Command {
     monitor = &channels;
     start = Clock::now();
     lcm::Subscription* subscription = lcm->subscribe(".*", &MonitorCommand::handle, this);
+    // LCM keeps 30 messages per subscription by default: room for a burst of surfaces.
+    subscription->setQueueCapacity(1000);
     std::signal(SIGINT, onInterrupt);
     std::signal(SIGTERM, onInterrupt);
     const bool live = !plain && isatty(STDOUT_FILENO);
@@ -64,7 +66,10 @@ struct MonitorCommand : Command {
     auto elapsed = [&] { return std::chrono::duration<double>(Clock::now() - start).count(); };
     double next_draw = 0;
     while (!g_interrupted && (duration <= 0 || elapsed() < duration)) {
-      lcm->handleTimeout(50);
+      if (lcm->handleTimeout(50) < 0) {
+        std::cerr << "haystack monitor: error: LCM stopped receiving on " << shown_url << "\n";
+        break;
+      }
       const double now = elapsed();
       if (live && now >= next_draw) {
         next_draw = now + 1.0 / refresh;

@@ -2,6 +2,7 @@
 // the needle's axis and the surfaces over time as ParaView series; with --publish, the log sent
 // again at its own pace (--speed) (docs/lcm.md).
 
+#include <algorithm>
 #include <chrono>
 #include <cstdio>
 #include <filesystem>
@@ -58,6 +59,7 @@ struct ReplayCommand : Command {
     std::uintmax_t consumed = 0;  // bytes of the whole events read
     std::int64_t first = 0, last = 0;
     const auto wall_start = std::chrono::steady_clock::now();
+    double paused = 0;  // s of the log's gaps skipped
     try {
       while (const lcm::LogEvent* event = log.readNextEvent()) {
         if (events == 0) first = event->timestamp;
@@ -65,15 +67,21 @@ struct ReplayCommand : Command {
         ++events;
         // An event: sync word 4, number 8, timestamp 8, channel and data lengths 4 + 4, then both.
         consumed += 28 + event->channel.size() + static_cast<std::uintmax_t>(event->datalen);
-        const double t = 1e-6 * static_cast<double>(event->timestamp - first);
+        // In double: a garbage timestamp must not overflow a subtraction.
+        const double t =
+            1e-6 * (static_cast<double>(event->timestamp) - static_cast<double>(first));
         channels.receive(event->channel, event->data, static_cast<std::size_t>(event->datalen), t);
         if (vtk) vtk->add(event->channel, event->data, static_cast<std::size_t>(event->datalen));
         if (out) {
           if (speed > 0) {
-            const auto due =
-                wall_start + std::chrono::duration_cast<std::chrono::steady_clock::duration>(
-                                 std::chrono::duration<double>(t / speed));
-            std::this_thread::sleep_until(due);
+            // The log's pace, each wait at most 10 s (a gap or a garbage time stamp).
+            const double due = std::clamp(t / speed - paused, 0.0, 1e9);
+            const double now =
+                std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start)
+                    .count();
+            if (due - now > 10.0) paused += due - now - 10.0;
+            std::this_thread::sleep_for(
+                std::chrono::duration<double>(std::clamp(due - now, 0.0, 10.0)));
           }
           out->publish(event->channel, event->data, static_cast<unsigned int>(event->datalen));
         }
@@ -90,7 +98,7 @@ struct ReplayCommand : Command {
                 << "\" as an LCM log: no event at its start\n";
       return 1;
     }
-    const double span = 1e-6 * static_cast<double>(last - first);
+    const double span = 1e-6 * (static_cast<double>(last) - static_cast<double>(first));
 
     std::printf("haystack replay: %s: %ld events in %.2f s of recording, %ld undecodable\n",
                 log_file.c_str(), events, span, channels.undecodable());
@@ -103,19 +111,21 @@ struct ReplayCommand : Command {
       const double rate = c.messages > 1 && c.last > c.first
                               ? static_cast<double>(c.messages - 1) / (c.last - c.first)
                               : 0.0;
-      std::printf("  %-32s %-17s %9ld %11ld %9.1f %12ld\n", name.c_str(),
+      std::printf("  %-32s %-17s %9ld %11ld %9.1f %12ld\n", lcmio::printable(name).c_str(),
                   c.type != lcmio::MessageType::kUnknown ? lcmio::messageTypeName(c.type)
                   : c.ours                               ? "(undecodable)"
                                                          : "(not ours)",
                   c.messages, c.bytes, rate, c.undecodable);
-      if (c.undecodable > 0) std::printf("      last problem: %s\n", c.last_problem.c_str());
+      if (c.undecodable > 0)
+        std::printf("      last problem: %s\n", lcmio::printable(c.last_problem).c_str());
     }
     if (const auto& n = channels.needle())
       std::printf("  needle at the end: t %.3f s, step %lld, depth %.1f mm, %s\n", n->time,
-                  static_cast<long long>(n->step), 1e3 * n->depth, n->status_name.c_str());
+                  static_cast<long long>(n->step), 1e3 * n->depth,
+                  lcmio::printable(n->status_name).c_str());
     if (const auto& r = channels.result())
-      std::printf("  plan (%s): %s, f %.4f, %d simulations\n", r->method.c_str(),
-                  r->best.outcome.c_str(), r->best.f, r->simulations);
+      std::printf("  plan (%s): %s, f %.4f, %d simulations\n", lcmio::printable(r->method).c_str(),
+                  lcmio::printable(r->best.outcome).c_str(), r->best.f, r->simulations);
     if (vtk) {
       int files = 0;
       try {
@@ -128,6 +138,9 @@ struct ReplayCommand : Command {
       for (const auto& [stem, s] : vtk->series())
         std::printf("    %-32s %6zu frames (open %s.pvd in ParaView)\n", stem.c_str(),
                     s.files.size(), stem.c_str());
+      if (vtk->badInits() > 0)
+        std::printf("  %ld surface inits refused: a triangle names a vertex they do not have\n",
+                    vtk->badInits());
       if (vtk->skippedUpdates() > 0)
         std::printf("  %ld surface updates skipped: no init of their surface came before them\n",
                     vtk->skippedUpdates());
