@@ -1,7 +1,7 @@
 // LCMPublisher on the insertion scene, received in-process on memq://: a needle state after every
 // step (rate 0) matching the scene, the surfaces' triangles once and their moves, nothing for a
-// surface that does not move; the rate throttles; a status change and publishHeldBack() always
-// send.
+// surface that does not move; the rate throttles; a status change and the held-back last step
+// are sent.
 
 #include <gtest/gtest.h>
 
