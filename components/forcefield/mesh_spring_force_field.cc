@@ -1,5 +1,6 @@
 #include "components/forcefield/mesh_spring_force_field.h"
 
+#include <limits>
 #include <map>
 
 #include "framework/node.h"
@@ -8,18 +9,24 @@
 namespace haystack::components {
 
 MeshSpringForceField::MeshSpringForceField()
-    : lines_stiffness_(this, "linesStiffness", 0.0, "N/m", "stiffness of edge springs",
-                       check::nonNegativeNumber),
-      lines_damping_(this, "linesDamping", 0.0, "N.s/m", "damping of edge springs",
+    : SpringForceField(Meaning{"N", "stiffness per unit length of every edge's spring", "N.s",
+                               "damping per unit length of every edge's spring"}),
+      lines_stiffness_(this, "linesStiffness", 0.0, "N",
+                       "stiffness of edge springs, per unit length", check::nonNegativeNumber),
+      lines_damping_(this, "linesDamping", 0.0, "N.s", "damping of edge springs, per unit length",
                      check::nonNegativeNumber),
-      triangles_stiffness_(this, "trianglesStiffness", 0.0, "N/m",
-                           "stiffness of springs on triangle edges", check::nonNegativeNumber),
-      triangles_damping_(this, "trianglesDamping", 0.0, "N.s/m",
-                         "damping of springs on triangle edges", check::nonNegativeNumber),
-      tetrahedra_stiffness_(this, "tetrahedraStiffness", 0.0, "N/m",
-                            "stiffness of springs on tetrahedron edges", check::nonNegativeNumber),
-      tetrahedra_damping_(this, "tetrahedraDamping", 0.0, "N.s/m",
-                          "damping of springs on tetrahedron edges", check::nonNegativeNumber),
+      triangles_stiffness_(this, "trianglesStiffness", 0.0, "N",
+                           "stiffness of springs on triangle edges, per unit length",
+                           check::nonNegativeNumber),
+      triangles_damping_(this, "trianglesDamping", 0.0, "N.s",
+                         "damping of springs on triangle edges, per unit length",
+                         check::nonNegativeNumber),
+      tetrahedra_stiffness_(this, "tetrahedraStiffness", 0.0, "N",
+                            "stiffness of springs on tetrahedron edges, per unit length",
+                            check::nonNegativeNumber),
+      tetrahedra_damping_(this, "tetrahedraDamping", 0.0, "N.s",
+                          "damping of springs on tetrahedron edges, per unit length",
+                          check::nonNegativeNumber),
       topology_(this, "topology", "topology container", "the mesh (default: the node's)") {}
 
 bool MeshSpringForceField::makeSprings(std::vector<Spring>& springs) {
@@ -61,8 +68,10 @@ bool MeshSpringForceField::makeSprings(std::vector<Spring>& springs) {
             " but the state has " + std::to_string(x0.size()) + " nodes");
       return false;
     }
-    springs.push_back(
-        {ab.first, ab.second, kc.first, kc.second, (x0[ab.second] - x0[ab.first]).norm()});
+    // Per unit length, as SOFA's MeshSpringForceField::addSpring divides them.
+    const double length = (x0[ab.second] - x0[ab.first]).norm();
+    const double per = length > std::numeric_limits<double>::epsilon() ? 1.0 / length : 1.0;
+    springs.push_back({ab.first, ab.second, kc.first * per, kc.second * per, length});
   }
   if (springs.empty()) {
     error("the topology " + topology_->path() + " has no edges");

@@ -6,8 +6,11 @@
 namespace haystack::components {
 
 /// Springs along the edges of a mesh (SOFA's MeshSpringForceField): the topology's edges, and the
-/// edges of its triangles and tetrahedra, each edge once, at its rest length. Each kind may have
-/// its own stiffness and damping; by default `stiffness` and `damping`.
+/// edges of its triangles and tetrahedra, each edge once (the first kind listed wins), at its rest
+/// length. Each kind may have its own stiffness and damping; by default `stiffness` and `damping`.
+/// As in SOFA, these are per unit length: a spring of rest length l gets stiffness k/l (N/m) and
+/// damping c/l (N·s/m), so that a mesh refined along an edge keeps the edge's stiffness (an edge
+/// of zero length keeps k and c).
 class MeshSpringForceField : public SpringForceField {
  public:
   MeshSpringForceField();

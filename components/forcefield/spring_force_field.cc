@@ -5,9 +5,13 @@
 namespace haystack::components {
 
 SpringForceField::SpringForceField()
-    : stiffness_(this, "stiffness", {100.0}, "N/m", "spring stiffness: one value or one per spring",
+    : SpringForceField(Meaning{"N/m", "spring stiffness: one value or one per spring", "N.s/m",
+                               "damping along the spring: one or one per spring"}) {}
+
+SpringForceField::SpringForceField(const Meaning& meaning)
+    : stiffness_(this, "stiffness", {100.0}, meaning.stiffness_unit, meaning.stiffness_help,
                  check::nonNegativeNumbers),
-      damping_(this, "damping", {5.0}, "N.s/m", "damping along the spring: one or one per spring",
+      damping_(this, "damping", {5.0}, meaning.damping_unit, meaning.damping_help,
                check::nonNegativeNumbers),
       spring_list_(this, "spring", {}, "",
                    "SOFA's spring list: \"a b ks kd L\" per spring (N/m, N.s/m, m)"),

@@ -38,6 +38,15 @@ class SpringForceField : public BaseForceField {
   const std::vector<Spring>& springs() const { return springs_; }
 
  protected:
+  /// For a derived field that reads `stiffness` and `damping` in other units (per unit length).
+  struct Meaning {
+    const char* stiffness_unit;
+    const char* stiffness_help;
+    const char* damping_unit;
+    const char* damping_help;
+  };
+  explicit SpringForceField(const Meaning& meaning);
+
   /// Subclasses make their springs here (called by init() after the states are found);
   /// return false after reporting an error.
   virtual bool makeSprings(std::vector<Spring>& springs);

@@ -23,7 +23,8 @@ using components::BarycentricMapping;
 
 class MappedSolverTest : public testing::DiagnosticsTest {};
 
-/// A 3 x 2 x 2 cantilever of tetrahedra 0.1 m apart with springs on its edges, fixed at x = 0
+/// A 3 x 2 x 2 cantilever of tetrahedra 0.1 m apart with springs on its edges (30 N per unit
+/// length: 300 N/m on the 0.1 m edges), fixed at x = 0
 /// (through a BoxROI), and a child node of mapped points holding `extra`. `block_extra` goes into
 /// the block's node.
 std::string cantilever(const std::string& solver, const std::vector<Vec3>& points,
@@ -39,7 +40,7 @@ std::string cantilever(const std::string& solver, const std::vector<Vec3>& point
          block.positionText() + R"(" tetrahedra=")" + block.tetrahedraText() + R"("/>
     <MechanicalObject name="dofs"/>
     <UniformMass name="mass" totalMass="1"/>
-    <MeshSpringForceField name="springs" stiffness="300" damping="0.1"/>
+    <MeshSpringForceField name="springs" stiffness="30" damping="0.01"/>
     <BoxROI name="roi" box="-0.01 -1 -1  0.01 1 1"/>
     <FixedConstraint name="fix" indices="@roi.indices"/>
     )" + block_extra +
