@@ -55,6 +55,37 @@ void registerSofaCompatibility(Factory& factory) {
         "PointSetTopologyAlgorithms"}) {
     factory.addIgnored(name, "topology helper without state of its own");
   }
+
+  // SOFA's attributes that have no effect headless: accepted, reported once as information. A
+  // misspelt one is still an unknown attribute, with the closest name.
+  // Every object's (sofa::core::objectmodel::Base).
+  factory.addInertAttributes("", {"bbox", "componentState"},
+                             "SOFA's display bounding box and component state");
+  // Nodes': drawing flags of SOFA's older scenes, the sleep manager's switch.
+  factory.addInertAttributes(
+      "Node",
+      {"showBoundingTree", "showVisualModels", "showBehaviorModels", "showCollisionModels",
+       "showBoundingCollisionModels", "showMappings", "showMechanicalMappings", "showForceFields",
+       "showInteractionForceFields", "showWireFrame", "showNormals", "showProcessorColor",
+       "showVisual", "showAll", "multiThreadSimulation"},
+      "SOFA's drawing flags, no effect headless");
+  factory.addInertAttributes("Node", {"canChangeSleepingState"},
+                             "there is no sleep manager here: a node sleeps only when told");
+  for (const char* state : {"MechanicalObject"})
+    factory.addInertAttributes(state,
+                               {"showObject", "showObjectScale", "showIndices", "showIndicesScale",
+                                "showVectors", "showVectorsScale", "drawMode", "showColor"},
+                               "SOFA's drawing of the degrees of freedom");
+  factory.addInertAttributes("MechanicalObject", {"reserve"},
+                             "SOFA's memory reservation, no effect on the result");
+  factory.addInertAttributes("DefaultAnimationLoop", {"computeBoundingBox"},
+                             "SOFA's display bounding box");
+  factory.addInertAttributes("DefaultAnimationLoop", {"parallelODESolving"},
+                             "the solvers run one after the other here, with the same result");
+  factory.addInertAttributes("FreeMotionAnimationLoop", {"computeBoundingBox"},
+                             "SOFA's display bounding box");
+  factory.addInertAttributes("EulerImplicitSolver", {"computeResidual"},
+                             "SOFA's printed residual, no effect on the result");
 }
 
 }  // namespace haystack::components

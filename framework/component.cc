@@ -58,7 +58,15 @@ std::string Component::findInputFile(const Data<std::string>& field,
       const fs::path folder = fs::path(scene).parent_path();
       if (!scene.empty() && !folder.empty())
         where += fs::absolute(folder, ec).lexically_normal().string() + " and in ";
-      where += "the working directory " + fs::current_path(ec).string() + ")";
+      where += "the working directory " + fs::current_path(ec).string();
+      const auto data_path = sofaDataPath();
+      if (data_path.empty()) {
+        where += "; no SOFA_DATA_PATH or --data-path";
+      } else {
+        where += " and in SOFA's data path";
+        for (const auto& data_folder : data_path) where += " " + data_folder;
+      }
+      where += ")";
     }
     error(field, "cannot find the " + kind + " file \"" + given + "\"" + where);
     return "";

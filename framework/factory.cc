@@ -36,6 +36,31 @@ bool Factory::isIgnored(const std::string& class_name, std::string* reason) cons
   return true;
 }
 
+void Factory::addInertAttributes(const std::string& class_name,
+                                 const std::vector<std::string>& names, const std::string& reason) {
+  for (const auto& name : names) inert_attributes_[{class_name, name}] = reason;
+}
+
+bool Factory::isInertAttribute(const std::string& class_name, const std::string& attribute,
+                               std::string* reason) const {
+  for (const std::string& owner : {class_name, std::string()}) {
+    if (owner.empty() && class_name == "Node") continue;  // nodes have their own list
+    auto it = inert_attributes_.find({owner, attribute});
+    if (it == inert_attributes_.end()) continue;
+    if (reason) *reason = it->second;
+    return true;
+  }
+  return false;
+}
+
+std::vector<std::string> Factory::inertAttributeNames(const std::string& class_name) const {
+  std::vector<std::string> names;
+  for (const auto& [key, reason] : inert_attributes_)
+    if (key.first == class_name || (key.first.empty() && class_name != "Node"))
+      names.push_back(key.second);
+  return names;
+}
+
 const Factory::Entry* Factory::find(const std::string& class_name) const {
   auto it = entries_.find(class_name);
   if (it != entries_.end()) return &it->second;

@@ -43,6 +43,16 @@ class Factory {
   void addIgnored(const std::string& class_name, const std::string& reason);
 
   bool isIgnored(const std::string& class_name, std::string* reason = nullptr) const;
+  /// Attributes SOFA's `class_name` accepts that have no effect in a headless simulation
+  /// (drawing, GUI, bookkeeping): accepted, reported once as information with `reason`.
+  /// `class_name` "" names every component, "Node" the nodes.
+  void addInertAttributes(const std::string& class_name, const std::vector<std::string>& names,
+                          const std::string& reason);
+  /// Whether `attribute` of `class_name` (or of every component) is one; `reason` says why.
+  bool isInertAttribute(const std::string& class_name, const std::string& attribute,
+                        std::string* reason = nullptr) const;
+  /// The inert attributes of `class_name` and of every component (for suggestions).
+  std::vector<std::string> inertAttributeNames(const std::string& class_name) const;
   /// The entry for a class or alias; nullptr when unknown.
   const Entry* find(const std::string& class_name) const;
   /// The canonical spelling of a template, resolving aliases.
@@ -65,6 +75,7 @@ class Factory {
   std::map<std::string, std::string> aliases_;
   std::map<std::string, std::string> template_aliases_;
   std::map<std::string, std::string> ignored_;
+  std::map<std::pair<std::string, std::string>, std::string> inert_attributes_;
 };
 
 }  // namespace haystack

@@ -1,5 +1,6 @@
 #include "framework/node.h"
 
+#include <cstdlib>
 #include <filesystem>
 
 #include "framework/error.h"
@@ -13,7 +14,17 @@ Node::Node(std::string name, Node* parent)
       gravity_(this, "gravity", Vec3(0, -9.81, 0), "m/s^2", "gravity, in the world frame"),
       activated_(this, "activated", true, "", "whether this subtree is simulated"),
       animate_(this, "animate", false, "", "SOFA's start-animating flag; accepted, not used"),
-      bbox_min_unused_(this, "bbox", Vec3::Zero(), "m", "SOFA's display bounding box; ignored"),
+      start_time_(this, "time", 0.0, "s",
+                  "simulated time at the start (SOFA's current time; read at the root)"),
+      sleeping_(this, "sleeping", false, "",
+                "SOFA's sleeping node: left out of the simulation, as when not activated"),
+      bbox_unused_(this, "bbox", {}, "m",
+                   "SOFA's display bounding box: xmin ymin zmin xmax ymax zmax (not used)",
+                   [](const std::vector<double>& v) -> std::optional<std::string> {
+                     if (v.empty() || v.size() == 6) return std::nullopt;
+                     return "expected 6 numbers (xmin ymin zmin xmax ymax zmax), got " +
+                            std::to_string(v.size());
+                   }),
       parent_(parent),
       own_resources_(parent ? nullptr : std::make_shared<ResourceCache>()) {}
 
@@ -135,13 +146,38 @@ const std::string& Node::sceneFile() const {
   return r.environment_ ? r.environment_->scene_file : kNone;
 }
 
+std::vector<std::string> sofaDataPath() {
+  std::vector<std::string> folders;
+  const char* env = std::getenv("SOFA_DATA_PATH");
+  if (!env) return folders;
+  std::string list = env;
+  std::size_t start = 0;
+  while (start <= list.size()) {
+    const std::size_t colon = list.find(':', start);
+    const std::string folder =
+        list.substr(start, colon == std::string::npos ? std::string::npos : colon - start);
+    if (!folder.empty()) folders.push_back(folder);
+    if (colon == std::string::npos) break;
+    start = colon + 1;
+  }
+  return folders;
+}
+
 std::string Node::resolveFile(const std::string& filename) const {
   namespace fs = std::filesystem;
   const fs::path given(filename);
-  if (given.is_absolute() || sceneFile().empty()) return filename;
-  const fs::path beside = fs::path(sceneFile()).parent_path() / given;
+  if (given.is_absolute()) return filename;
   std::error_code ec;
-  if (fs::exists(beside, ec)) return beside.string();
+  if (!sceneFile().empty()) {
+    const fs::path beside = fs::path(sceneFile()).parent_path() / given;
+    if (fs::exists(beside, ec)) return beside.string();
+  }
+  if (fs::exists(given, ec)) return filename;
+  // SOFA's data repository: a path like "mesh/dragon.obj" relative to SOFA's share/ folder.
+  for (const std::string& folder : sofaDataPath()) {
+    const fs::path candidate = fs::path(folder) / given;
+    if (fs::exists(candidate, ec)) return candidate.string();
+  }
   return filename;
 }
 

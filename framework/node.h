@@ -30,6 +30,10 @@ struct SceneEnvironment {
 /// Where a node looks for an object of some type.
 enum class Search { kLocal, kUp, kDown };
 
+/// The folders of SOFA's data repository, from $SOFA_DATA_PATH (colon-separated), in order:
+/// where a relative file name is looked for after the scene's folder and the working directory.
+std::vector<std::string> sofaDataPath();
+
 /// A node of the scene graph: named, holding components and child nodes, with a context
 /// (time step, gravity) that children inherit unless they set their own.
 class Node : public DataOwner {
@@ -65,8 +69,10 @@ class Node : public DataOwner {
   /// Simulated time in s, kept by the root.
   double time() const { return root().time_; }
   void setTime(double t) { root().time_ = t; }
-  /// Whether this subtree takes part in the simulation (SOFA's `activated`).
-  bool isActive() const { return activated_.value(); }
+  /// Whether this subtree takes part in the simulation (SOFA's `activated`, and not `sleeping`).
+  bool isActive() const { return activated_.value() && !sleeping_.value(); }
+  /// s: the simulated time a run starts from (the root's `time`, SOFA's Node time; 0 by default).
+  double startTime() const { return *root().start_time_; }
 
   /// The first component of type T found locally, or up the ancestors, or down the subtree.
   template <class T>
@@ -110,8 +116,9 @@ class Node : public DataOwner {
   ThreadPool* threadPool() const;
   /// The scene file this graph was read from ("" when built in code).
   const std::string& sceneFile() const;
-  /// Makes a file name from the scene absolute: relative to the scene file's folder when it exists
-  /// there, else relative to the working directory.
+  /// Makes a file name from the scene usable: relative to the scene file's folder when it exists
+  /// there, else to the working directory, else to the first folder of sofaDataPath() that has
+  /// it; as given when none has it.
   std::string resolveFile(const std::string& filename) const;
   void setEnvironment(const SceneEnvironment* environment) { environment_ = environment; }
 
@@ -129,7 +136,9 @@ class Node : public DataOwner {
   Data<Vec3> gravity_;
   Data<bool> activated_;
   Data<bool> animate_;
-  Data<Vec3> bbox_min_unused_;  // not read: accepted so SOFA scenes with a bbox load
+  Data<double> start_time_;
+  Data<bool> sleeping_;
+  Data<std::vector<double>> bbox_unused_;  // SOFA's display box: accepted, checked, not used
 
   Node* parent_ = nullptr;
   std::vector<std::unique_ptr<Node>> children_;

@@ -208,7 +208,17 @@ void Scene::init() {
   const int errors_before = diagnostics_.errorCount();
   resolveLinks();
   throwIfErrors(errors_before);
-  root_->forEachNode([&](Node& n) { pullAndValidate(n); });
+  root_->forEachNode([&](Node& n) {
+    pullAndValidate(n);
+    // SOFA's time is one for the whole graph: a child's would be silently overridden.
+    const BaseData* time = n.findField("time");
+    if (&n != root_.get() && time && time->isSet() &&
+        time->print() != root_->findField("time")->print())
+      diagnostics_.report({Severity::kWarning, n.source(), n.describe(), n.path(),
+                           "attribute 'time': only the root's is read (" +
+                               root_->findField("time")->print() + " s); this node's " +
+                               time->print() + " s is not used"});
+  });
   root_->forEachComponent([&](Component& c) {
     pullAndValidate(c);
     c.init();
@@ -219,7 +229,7 @@ void Scene::init() {
   root_->forEachComponent([&](Component& c) { all.push_back(&c); });
   for (auto it = all.rbegin(); it != all.rend(); ++it) (*it)->bwdInit();
   throwIfErrors(errors_before);
-  root_->setTime(0.0);
+  root_->setTime(root_->startTime());
   order_ = all;
   dependents_.clear();
   initialized_ = true;
@@ -313,7 +323,7 @@ int Scene::reinit(const std::vector<Component*>& edited) {
   const int count = static_cast<int>(last_reinitialized_.size());
   for (auto it = order_.rbegin(); it != order_.rend(); ++it) (*it)->bwdInit();
   throwIfErrors(errors_before);
-  root_->setTime(0.0);
+  root_->setTime(root_->startTime());
   initial_ = saveState();
   return count;
 }
@@ -359,7 +369,7 @@ void Scene::reinit() {
   root_->forEachComponent([&](Component& c) { all.push_back(&c); });
   for (auto it = all.rbegin(); it != all.rend(); ++it) (*it)->bwdInit();
   throwIfErrors(errors_before);
-  root_->setTime(0.0);
+  root_->setTime(root_->startTime());
   initial_ = saveState();
 }
 

@@ -208,7 +208,18 @@ class Builder {
         link->setPathText(a.value);
         continue;
       }
+      const std::string owner_class = component ? component->className() : "Node";
+      std::string reason;
+      if (factory_.isInertAttribute(owner_class, a.name, &reason)) {
+        if (ignored_reported_.insert(owner_class + "." + a.name).second)
+          scene_.diagnostics().report(
+              {Severity::kInfo, at(a.line), owner.describe(), "",
+               "attribute '" + a.name + "' accepted and ignored (" + reason + ")"});
+        continue;
+      }
       std::vector<std::string> names = owner.attributeNames();
+      for (auto& inert : factory_.inertAttributeNames(owner_class))
+        names.push_back(std::move(inert));
       names.push_back("name");
       if (component) names.push_back("template");
       names.push_back("src");

@@ -82,8 +82,50 @@ MechanicalObject<DataTypes>::MechanicalObject()
       rotation_(this, "rotation", Vec3::Zero(), "deg",
                 "rotation applied at init: Euler angles about x, y, z"),
       scale_(this, "scale3d", Vec3::Ones(), "1", "scale applied at init, per axis"),
-      size_(this, "size", 0, "1", "number of nodes when no position is given (at the origin)") {
+      size_(this, "size", 0, "1", "number of nodes when no position is given (at the origin)"),
+      rest_scale_(this, "restScale", 1.0, "1",
+                  "rest positions, when not given, are the initial ones times this (SOFA's "
+                  "pre-tension)"),
+      translation2_(this, "translation2", Vec3::Zero(), "m",
+                    "translation applied after the rest positions were taken"),
+      rotation2_(this, "rotation2", Vec3::Zero(), "deg",
+                 "rotation applied after the rest positions were taken (Euler angles)"),
+      use_topology_(this, "useTopology", true, "",
+                    "take the positions from the node's topology when none are given"),
+      uniform_scale_(this, "scale", 1.0, "1", "SOFA's uniform scale: scale3d = (s, s, s)"),
+      sx_(this, "sx", 1.0, "1", "SOFA's scale3d x"),
+      sy_(this, "sy", 1.0, "1", "SOFA's scale3d y"),
+      sz_(this, "sz", 1.0, "1", "SOFA's scale3d z"),
+      rx_(this, "rx", 0.0, "deg", "SOFA's rotation x"),
+      ry_(this, "ry", 0.0, "deg", "SOFA's rotation y"),
+      rz_(this, "rz", 0.0, "deg", "SOFA's rotation z"),
+      dx_(this, "dx", 0.0, "m", "SOFA's translation x"),
+      dy_(this, "dy", 0.0, "m", "SOFA's translation y"),
+      dz_(this, "dz", 0.0, "m", "SOFA's translation z"),
+      rx2_(this, "rx2", 0.0, "deg", "SOFA's rotation2 x"),
+      ry2_(this, "ry2", 0.0, "deg", "SOFA's rotation2 y"),
+      rz2_(this, "rz2", 0.0, "deg", "SOFA's rotation2 z"),
+      dx2_(this, "dx2", 0.0, "m", "SOFA's translation2 x"),
+      dy2_(this, "dy2", 0.0, "m", "SOFA's translation2 y"),
+      dz2_(this, "dz2", 0.0, "m", "SOFA's translation2 z") {
   this->addFieldAlias(&rest_position_, "restPosition");
+}
+
+template <class DataTypes>
+bool MechanicalObject<DataTypes>::transformVector(const Data<Vec3>& vector,
+                                                  std::array<const Data<double>*, 3> parts,
+                                                  double absent, Vec3& out) {
+  out = *vector;
+  const bool any = parts[0]->isSet() || parts[1]->isSet() || parts[2]->isSet();
+  if (!any) return true;
+  if (vector.isSet()) {
+    this->error(vector, "given together with " + parts[0]->name() + "/" + parts[1]->name() + "/" +
+                            parts[2]->name() + ": give one form");
+    return false;
+  }
+  // As SOFA: the parts not given take the identity's value.
+  for (int i = 0; i < 3; ++i) out[i] = parts[i]->isSet() ? **parts[i] : absent;
+  return true;
 }
 
 template <class DataTypes>
@@ -92,7 +134,8 @@ void MechanicalObject<DataTypes>::init() {
   if (x.empty()) {
     if (size_.isSet()) {
       x.assign(*size_, zeroCoord<Coord>());
-    } else if (auto* topology = this->node()->template get<BaseTopology>()) {
+    } else if (auto* topology =
+                   *use_topology_ ? this->node()->template get<BaseTopology>() : nullptr) {
       x = fromPoints<Coord>(topology->positions());
     }
   } else if (size_.isSet() && *size_ != x.size()) {
@@ -115,11 +158,34 @@ void MechanicalObject<DataTypes>::init() {
   }
   if (this->errorCount() > 0) return;
 
-  std::vector<Coord> rest = rest_position_->empty() ? x : *rest_position_;
-  const Quat rotation = rotationFromEulerDegrees(*rotation_);
-  if (*scale_ != Vec3::Ones() || *rotation_ != Vec3::Zero() || *translation_ != Vec3::Zero()) {
-    for (auto& p : x) transform(p, *scale_, rotation, *translation_);
-    for (auto& p : rest) transform(p, *scale_, rotation, *translation_);
+  Vec3 scale, rotation_degrees, translation, rotation2_degrees, translation2;
+  if (uniform_scale_.isSet() && (scale_.isSet() || sx_.isSet() || sy_.isSet() || sz_.isSet())) {
+    this->error(uniform_scale_, "given together with scale3d or sx/sy/sz: give one form");
+    return;
+  }
+  if (!transformVector(scale_, {&sx_, &sy_, &sz_}, 1.0, scale) ||
+      !transformVector(rotation_, {&rx_, &ry_, &rz_}, 0.0, rotation_degrees) ||
+      !transformVector(translation_, {&dx_, &dy_, &dz_}, 0.0, translation) ||
+      !transformVector(rotation2_, {&rx2_, &ry2_, &rz2_}, 0.0, rotation2_degrees) ||
+      !transformVector(translation2_, {&dx2_, &dy2_, &dz2_}, 0.0, translation2))
+    return;
+  if (uniform_scale_.isSet()) scale = Vec3::Constant(*uniform_scale_);
+
+  if (scale != Vec3::Ones() || rotation_degrees != Vec3::Zero() || translation != Vec3::Zero()) {
+    const Quat rotation = rotationFromEulerDegrees(rotation_degrees);
+    for (auto& p : x) transform(p, scale, rotation, translation);
+  }
+  // SOFA takes the rest positions after the transform, scaled by restScale about the origin.
+  std::vector<Coord> rest = *rest_position_;
+  if (rest.empty()) {
+    rest = x;
+    if (*rest_scale_ != 1.0)
+      for (auto& p : rest)
+        transform(p, Vec3::Constant(*rest_scale_), Quat::Identity(), Vec3::Zero());
+  }
+  if (rotation2_degrees != Vec3::Zero() || translation2 != Vec3::Zero()) {
+    const Quat rotation2 = rotationFromEulerDegrees(rotation2_degrees);
+    for (auto& p : x) transform(p, Vec3::Ones(), rotation2, translation2);
   }
   initial_x_ = x;
   x0_ = rest;

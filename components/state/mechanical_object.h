@@ -11,9 +11,13 @@ namespace haystack::components {
 
 /// The degrees of freedom of an object (SOFA's MechanicalObject): Vec3d points or Rigid3d frames.
 ///
-/// Parameters: the initial `position` (n), `velocity` (n or empty), `rest_position` (n or empty:
-/// the initial position), and a transform applied once at init (scale, then rotation, then
-/// translation). If `position` is empty, it is taken from a topology in the same node.
+/// Parameters, as SOFA reads them: the initial `position` (n), `velocity` (n or empty),
+/// `rest_position` (n, or empty: the initial positions times `restScale`, after the transform),
+/// and a transform applied once at init to the positions (scale, then rotation, then
+/// translation; SOFA's per-axis forms `sx sy sz`, `rx ry rz`, `dx dy dz` and the uniform `scale`
+/// set the same), then `rotation2` and `translation2`, applied after the rest positions were
+/// taken. A given `rest_position` is not transformed (as in SOFA). If `position` is empty, it is
+/// taken from a topology in the same node (`useTopology`).
 /// State: current positions x, rest positions x0 (constant today, saved so that a component
 /// that moves them stays restorable), every deriv vector (velocity, force, dx, df).
 template <class DataTypes>
@@ -55,6 +59,16 @@ class MechanicalObject : public MechanicalState<DataTypes> {
   Data<Vec3> rotation_;
   Data<Vec3> scale_;
   Data<Index> size_;
+  Data<double> rest_scale_;
+  Data<Vec3> translation2_;
+  Data<Vec3> rotation2_;
+  Data<bool> use_topology_;
+  // SOFA's one-number forms of the transforms (MechanicalObject::parse).
+  Data<double> uniform_scale_, sx_, sy_, sz_, rx_, ry_, rz_, dx_, dy_, dz_;
+  Data<double> rx2_, ry2_, rz2_, dx2_, dy2_, dz2_;
+  /// A transform's vector from the vector field or its one-number forms (not both: an error).
+  bool transformVector(const Data<Vec3>& vector, std::array<const Data<double>*, 3> parts,
+                       double absent, Vec3& out);
 
   std::vector<Coord> x_;
   std::vector<Coord> x0_;

@@ -6,8 +6,10 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <cstdlib>
 #include <filesystem>
 #include <map>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -370,14 +372,55 @@ INSTANTIATE_TEST_SUITE_P(
                       ": the file has no triangles, quads or line segments"}),
     caseName<MalformedCase>);
 
+/// Sets $SOFA_DATA_PATH for a test and puts it back after.
+class ScopedDataPath {
+ public:
+  explicit ScopedDataPath(const char* value) {
+    if (const char* old = std::getenv("SOFA_DATA_PATH")) old_ = old;
+    if (value)
+      setenv("SOFA_DATA_PATH", value, 1);
+    else
+      unsetenv("SOFA_DATA_PATH");
+  }
+  ~ScopedDataPath() {
+    if (old_)
+      setenv("SOFA_DATA_PATH", old_->c_str(), 1);
+    else
+      unsetenv("SOFA_DATA_PATH");
+  }
+
+ private:
+  std::optional<std::string> old_;
+};
+
 TEST_F(MeshLoaderTest, MissingFileNamesWhereItLooked) {
+  ScopedDataPath none(nullptr);
   const std::string label = kMalformedDir + "/scene.xml";
   const std::string cwd = std::filesystem::current_path().string();
   EXPECT_EQ(loadError(loaderScene("MeshGmshLoader", "missing.msh"), label),
             label +
                 ":2: error: MeshGmshLoader 'loader': attribute 'filename': cannot find the mesh "
                 "file \"missing.msh\" (looked in " +
-                kMalformedDir + " and in the working directory " + cwd + ")\n");
+                kMalformedDir + " and in the working directory " + cwd +
+                "; no SOFA_DATA_PATH or --data-path)\n");
+  ScopedDataPath two("/nonexistent/share:/also/not/here");
+  EXPECT_NE(loadError(loaderScene("MeshGmshLoader", "mesh/missing.msh"), label)
+                .find("and in SOFA's data path /nonexistent/share /also/not/here)"),
+            std::string::npos);
+}
+
+TEST_F(MeshLoaderTest, RelativeNamesResolveThroughSofasDataPath) {
+  // SOFA's scenes name meshes relative to its share/ folder ("mesh/cube.obj"): found through
+  // $SOFA_DATA_PATH after the scene's folder and the working directory, in the path's order.
+  const std::string share = testing::scratchDir("sofa_share");
+  std::filesystem::create_directories(share + "/mesh");
+  std::filesystem::copy_file(kMeshDir + "/cube_surface.obj", share + "/mesh/cube.obj");
+  const std::string path = std::string("/nonexistent/first:") + share;
+  ScopedDataPath data_path(path.c_str());
+  auto scene = loadText(loaderScene("MeshOBJLoader", "mesh/cube.obj"), "/elsewhere/scene.xml");
+  auto* loader = scene->root().findComponent("loader");
+  ASSERT_NE(loader, nullptr);
+  EXPECT_EQ(loader->findField("position")->print().empty(), false);
 }
 
 TEST_F(MeshLoaderTest, NoFileNameIsAnError) {

@@ -18,6 +18,13 @@ struct Command {
   const Factory* factory = nullptr;
 };
 
+/// `--data-path DIR` (repeatable) on a command that loads scenes: SOFA's data repository, where a
+/// scene's relative file names ("mesh/dragon.obj") are looked for after the scene's folder and the
+/// working directory, before $SOFA_DATA_PATH's folders.
+void addDataPathOption(CLI::App* command);
+/// Puts the folders given with --data-path in front of $SOFA_DATA_PATH (after parsing).
+void applyDataPath();
+
 std::unique_ptr<Command> addRunCommand(CLI::App& app);
 std::unique_ptr<Command> addListCommand(CLI::App& app);
 std::unique_ptr<Command> addDescribeCommand(CLI::App& app);

@@ -14,6 +14,7 @@ int main(int argc, char** argv) {
       "trajectory planning.\nRun `haystack COMMAND --help` for the options of each command.",
       "haystack"};
   app.require_subcommand(1);
+
   std::vector<std::unique_ptr<haystack::tools::Command>> commands;
   commands.push_back(haystack::tools::addRunCommand(app));
   commands.push_back(haystack::tools::addListCommand(app));
@@ -38,6 +39,7 @@ int main(int argc, char** argv) {
     // --help prints and succeeds; any usage error exits with 2.
     return app.exit(e) == 0 ? 0 : 2;
   }
+  haystack::tools::applyDataPath();
   for (auto& command : commands)
     if (command->app->parsed()) return command->run();
   return 2;

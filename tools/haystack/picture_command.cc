@@ -55,6 +55,7 @@ std::unique_ptr<Command> addPictureCommand(CLI::App& app) {
   sub->add_option("--height", command->height, "image height in pixels")
       ->capture_default_str()
       ->check(CLI::Range(16, 8192));
+  addDataPathOption(sub);
   return command;
 }
 

@@ -152,6 +152,7 @@ std::unique_ptr<Command> addPlanCommand(CLI::App& app) {
                       "(channels HAYSTACK_PLAN_PROGRESS, HAYSTACK_PLAN_RESULT; \"\": "
                       "$LCM_DEFAULT_URL or udpm://239.255.76.67:7667?ttl=0)")
           ->expected(0, 1);
+  addDataPathOption(sub);
   sub->add_flag("--quiet,-q", command->quiet, "print nothing but errors");
   return command;
 }

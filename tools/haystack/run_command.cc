@@ -312,6 +312,7 @@ std::unique_ptr<Command> addRunCommand(CLI::App& app) {
   sub->add_option("--lcm-rate", command->lcm_rate,
                   "with --lcm: messages a second on each channel (default 30; 0: every step)")
       ->check(CLI::NonNegativeNumber);
+  addDataPathOption(sub);
   sub->add_flag("--quiet,-q", command->quiet, "no progress bar and no timing summary");
   sub->add_flag("--verbose,-v", command->verbose, "also print information messages");
   return command;

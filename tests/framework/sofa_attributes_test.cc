@@ -1,0 +1,170 @@
+// SOFA's own attributes, as its example scenes write them: drawing flags and bookkeeping are
+// accepted and reported once as information (a misspelling is still an error with the closest
+// name); the Node's `time`, `sleeping` and six-number `bbox`, and MechanicalObject's one-number
+// transforms, `restScale`, `translation2`/`rotation2` and `useTopology` do what SOFA does.
+
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+
+#include "framework/base_mechanical_state.h"
+#include "tests/test_support.h"
+
+namespace haystack {
+namespace {
+
+class SofaAttributesTest : public testing::DiagnosticsTest {
+ protected:
+  MechanicalState<Vec3Types>& state(Scene& scene, const std::string& path) {
+    auto* s = dynamic_cast<MechanicalState<Vec3Types>*>(scene.root().findComponent(path));
+    EXPECT_NE(s, nullptr) << path;
+    return *s;
+  }
+};
+
+TEST_F(SofaAttributesTest, DrawingAndBookkeepingAttributesAreAcceptedAndReportedOnce) {
+  auto scene = loadText(R"(<Node name="root" dt="0.01" showBoundingTree="0" bbox="-1 -1 -1 1 1 1"
+      gravity="0 -9.81 0" time="0" showBehaviorModels="1">
+  <DefaultAnimationLoop computeBoundingBox="false" parallelODESolving="true"/>
+  <Node name="A" showForceFields="1">
+    <EulerImplicitSolver computeResidual="false" componentState="Valid"/>
+    <CGLinearSolver iterations="25" tolerance="1e-9" threshold="1e-9"/>
+    <MechanicalObject name="dofs" position="0 0 0  1 0 0" showObject="1" showObjectScale="5"
+                      drawMode="1" showColor="1 0 0 1" bbox="0 0 0 1 1 1"/>
+    <UniformMass totalMass="1"/>
+  </Node>
+  <Node name="B">
+    <MechanicalObject name="dofs" position="0 0 0" showObject="true"/>
+  </Node>
+</Node>)");
+  int show_object = 0, inert = 0;
+  for (const auto& d : seen()) {
+    if (d.severity != Severity::kInfo) continue;
+    if (d.message.find("accepted and ignored") != std::string::npos) ++inert;
+    if (d.message.find("attribute 'showObject' accepted and ignored") != std::string::npos)
+      ++show_object;
+  }
+  EXPECT_EQ(show_object, 1) << "once per class and attribute, not per object";
+  EXPECT_GE(inert, 9);
+  scene->step(3);
+  EXPECT_LT(state(*scene, "/A/dofs").x()[0].y(), 0.0) << "it simulates as without them";
+}
+
+TEST_F(SofaAttributesTest, AMisspeltSofaAttributeIsStillAnError) {
+  EXPECT_EQ(loadError(R"(<Node name="root">
+  <MechanicalObject position="0 0 0" showObjet="1"/>
+</Node>)"),
+            "bad.scn:2: error: MechanicalObject 'mechanicalObject': unknown attribute "
+            "'showObjet' (did you mean \"showObject\"?)\n");
+  EXPECT_NE(
+      loadError(R"(<Node name="root" bbox="0 0 0">
+</Node>)")
+          .find("attribute 'bbox': expected 6 numbers (xmin ymin zmin xmax ymax zmax), got 3"),
+      std::string::npos);
+}
+
+TEST_F(SofaAttributesTest, NodeTimeIsWhereTheRunStarts) {
+  auto scene = loadText(R"(<Node name="root" dt="0.5" time="2.5">
+  <MechanicalObject position="0 0 0"/>
+</Node>)");
+  EXPECT_DOUBLE_EQ(scene->time(), 2.5);
+  scene->step(2);
+  EXPECT_DOUBLE_EQ(scene->time(), 3.5);
+  scene->reset();
+  EXPECT_DOUBLE_EQ(scene->time(), 2.5);
+  expectDiagnostic("attribute 'time': only the root's is read \\(0 s\\); this node's 1 s");
+  loadText(R"(<Node name="root"><Node name="child" time="1"/></Node>)");
+}
+
+TEST_F(SofaAttributesTest, ASleepingNodeIsLeftOutOfTheSimulation) {
+  auto scene = loadText(R"(<Node name="root" gravity="0 -10 0">
+  <Node name="Awake">
+    <EulerImplicitSolver/>
+    <CGLinearSolver iterations="25" tolerance="1e-12" threshold="1e-12"/>
+    <MechanicalObject name="dofs" position="0 0 0"/>
+    <UniformMass totalMass="1"/>
+  </Node>
+  <Node name="Asleep" sleeping="1">
+    <EulerImplicitSolver/>
+    <CGLinearSolver iterations="25" tolerance="1e-12" threshold="1e-12"/>
+    <MechanicalObject name="dofs" position="0 0 0"/>
+    <UniformMass totalMass="1"/>
+  </Node>
+</Node>)");
+  scene->step(5);
+  EXPECT_LT(state(*scene, "/Awake/dofs").x()[0].y(), -1e-3);
+  EXPECT_EQ(state(*scene, "/Asleep/dofs").x()[0].y(), 0.0);
+}
+
+TEST_F(SofaAttributesTest, MechanicalObjectTransformsAsSofaParsesThem) {
+  // dx/dy/dz, rx/ry/rz and the uniform scale are SOFA's one-number forms; restScale scales the
+  // rest positions taken after the transform; rotation2/translation2 move the positions after.
+  auto scene = loadText(R"(<Node name="root" gravity="0 0 0">
+  <MechanicalObject name="a" position="1 0 0  0 1 0" scale="2" rz="90" dx="1" dz="0.5"/>
+  <MechanicalObject name="b" position="1 0 0" restScale="0.5"/>
+  <MechanicalObject name="c" position="1 0 0" translation2="0 0 3"/>
+  <MechanicalObject name="d" position="1 0 0" rest_position="4 0 0" translation="1 0 0"/>
+</Node>)");
+  const auto& a = state(*scene, "a");
+  // (1,0,0) scaled by 2, turned 90° about z: (0,2,0), moved by (1,0,0.5).
+  EXPECT_NEAR((a.x()[0] - Vec3(1, 2, 0.5)).norm(), 0.0, 1e-12);
+  EXPECT_NEAR((a.x()[1] - Vec3(-1, 0, 0.5)).norm(), 0.0, 1e-12);
+  EXPECT_NEAR((a.x0()[0] - a.x()[0]).norm(), 0.0, 1e-15);
+  const auto& b = state(*scene, "b");
+  EXPECT_EQ(b.x()[0], Vec3(1, 0, 0));
+  EXPECT_EQ(b.x0()[0], Vec3(0.5, 0, 0));
+  const auto& c = state(*scene, "c");
+  EXPECT_EQ(c.x()[0], Vec3(1, 0, 3));
+  EXPECT_EQ(c.x0()[0], Vec3(1, 0, 0)) << "rest taken before translation2";
+  const auto& d = state(*scene, "d");
+  EXPECT_EQ(d.x()[0], Vec3(2, 0, 0));
+  EXPECT_EQ(d.x0()[0], Vec3(4, 0, 0)) << "a given rest position is not transformed (SOFA)";
+  EXPECT_NE(loadError(R"(<Node name="root">
+  <MechanicalObject position="0 0 0" translation="1 0 0" dx="1"/>
+</Node>)")
+                .find("attribute 'translation': given together with dx/dy/dz: give one form"),
+            std::string::npos);
+}
+
+TEST_F(SofaAttributesTest, UseTopologyFalseKeepsTheTopologysPointsOut) {
+  auto scene = loadText(R"(<Node name="root">
+  <MeshTopology position="0 0 0  1 0 0" lines="0 1"/>
+  <MechanicalObject name="with"/>
+  <Node name="N">
+    <MeshTopology position="0 0 0  1 0 0" lines="0 1"/>
+    <MechanicalObject name="without" useTopology="false" size="1"/>
+  </Node>
+</Node>)");
+  EXPECT_EQ(state(*scene, "with").size(), 2u);
+  EXPECT_EQ(state(*scene, "/N/without").size(), 1u);
+}
+
+TEST(SofaDataPathTest, HaystackRunFindsMeshesThroughDataPath) {
+  // A scene naming its mesh as SOFA's examples do ("mesh/cube.obj", relative to SOFA's share/).
+  const std::string dir = testing::scratchDir("sofa_data_path");
+  std::filesystem::create_directories(dir + "/share/mesh");
+  std::filesystem::create_directories(dir + "/scenes");
+  std::filesystem::copy_file(std::string(HAYSTACK_TEST_DATA_DIR) + "/meshes/cube_surface.obj",
+                             dir + "/share/mesh/cube.obj");
+  std::ofstream(dir + "/scenes/cube.scn") << R"(<Node name="root">
+  <MeshOBJLoader name="loader" filename="mesh/cube.obj"/>
+  <MechanicalObject src="@loader"/>
+</Node>
+)";
+  const std::string run = "env -u SOFA_DATA_PATH " + testing::haystackBinary() + " run " + dir +
+                          "/scenes/cube.scn --steps 1 -q";
+  const auto without = testing::runCommand(run);
+  EXPECT_EQ(without.exit_code, 1);
+  EXPECT_NE(without.output.find("no SOFA_DATA_PATH or --data-path"), std::string::npos)
+      << without.output;
+  const auto with = testing::runCommand(run + " --data-path " + dir + "/share");
+  EXPECT_EQ(with.exit_code, 0) << with.output;
+  const auto from_env = testing::runCommand("env SOFA_DATA_PATH=/nowhere:" + dir + "/share " +
+                                            testing::haystackBinary() + " run " + dir +
+                                            "/scenes/cube.scn --steps 1 -q");
+  EXPECT_EQ(from_env.exit_code, 0) << from_env.output;
+}
+
+}  // namespace
+}  // namespace haystack
