@@ -86,6 +86,8 @@ void registerSofaCompatibility(Factory& factory) {
                              "SOFA's display bounding box");
   factory.addInertAttributes("EulerImplicitSolver", {"computeResidual"},
                              "SOFA's printed residual, no effect on the result");
+  factory.addInertAttributes("EulerImplicitSolver", {"threadSafeVisitor"},
+                             "SOFA's visitor memory option, no effect on the result");
 }
 
 }  // namespace haystack::components

@@ -13,9 +13,11 @@ namespace haystack::components {
 /// Backward Euler with one linearisation per step (paper Eq. 9; SOFA's EulerImplicitSolver).
 ///
 /// With K = ∂f/∂x, B = ∂f/∂v of the force fields, Rayleigh coefficients rm (rayleighMass) and
-/// rs (rayleighStiffness) and step h, it solves
-///   ((1 + h rm) M − h B − h (h + rs) K) dv = h (f − rm M v + (h + rs) K v)
-/// then v ← v + dv and x ← x + h v. Fixed DoFs keep v = 0.
+/// rs (rayleighStiffness), step h and τ = 1 (τ = 1/2 with `trapezoidalScheme`, SOFA's
+/// trapezoidal rule), it solves
+///   ((1 + τ h rm) M − τ h B − τ h (τ h + rs) K) dv = h (f − rm M v + (τ h + rs) K v)
+/// then v ← v + dv and x ← x + h v. With `firstOrder` (a first-order system M ẋ = f, SOFA's
+/// form) it solves (M − τ h K) v = f, then x ← x + h v. Fixed DoFs keep v = 0.
 class EulerImplicitSolver : public BaseOdeSolver {
  public:
   EulerImplicitSolver();
@@ -29,14 +31,19 @@ class EulerImplicitSolver : public BaseOdeSolver {
 
   MechanicalSystem* system() override { return &system_; }
   BaseLinearSolver* linearSolver() override { return linear_solver_.get(); }
-  /// Backward Euler: b = h (f + ...), x ← x + h v.
-  double velocityFactor() const override { return last_dt_; }
+  /// Backward Euler: b = h (f + ...), x ← x + h v; first order: b = f (a force's factor 1).
+  double velocityFactor() const override { return *first_order_ ? 1.0 : last_dt_; }
   double positionFactor() const override { return last_dt_; }
 
  private:
   Data<double> rayleigh_stiffness_;
   Data<double> rayleigh_mass_;
   Data<double> vdamping_;
+  Data<bool> trapezoidal_;
+  Data<bool> first_order_;
+  Data<bool> solve_constraint_;
+  /// The operator's coefficients (of M, B, K) for step h.
+  void setOperator(double h);
   Link<BaseLinearSolver> linear_solver_;
   MechanicalSystem system_;
   // The last step's operator, kept alive: solvers may be asked to solve with it after the step

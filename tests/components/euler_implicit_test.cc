@@ -1,5 +1,6 @@
 // Implicit Euler on a damped mass-spring oscillator against the analytic solution: the error
-// falls at first order in dt. CG and the sparse direct solver agree on the same systems.
+// falls at first order in dt. CG and the sparse direct solver agree on the same systems. SOFA's
+// trapezoidalScheme and firstOrder variants against their closed-form steps.
 
 #include <gtest/gtest.h>
 
@@ -119,6 +120,78 @@ TEST_F(EulerImplicitTest, UnconvergedCgFollowsSofasStoppingRules) {
       dynamic_cast<components::CGLinearSolver*>(loose->root().findComponent("/Block/solver"));
   EXPECT_LE(cg2->lastResidualRatio(), 1e-3);
   EXPECT_LT(cg2->lastIterations(), 1000);
+}
+
+/// A 2 kg point on a 50 N/m spring to the origin (RestShapeSpringsForceField), from x0, v0.
+std::string pointOnSpring(const std::string& solver_attributes, double x0, double v0, double dt) {
+  std::ostringstream xml;
+  xml.precision(17);
+  xml << "<Node name=\"root\" dt=\"" << dt << "\" gravity=\"0 0 0\">\n"
+      << "  <EulerImplicitSolver " << solver_attributes << "/>\n  <SparseLDLSolver/>\n"
+      << "  <MechanicalObject name=\"dofs\" position=\"" << x0 << " 0 0\" velocity=\"" << v0
+      << " 0 0\" rest_position=\"0 0 0\"/>\n"
+      << "  <UniformMass vertexMass=\"2\"/>\n"
+      << "  <RestShapeSpringsForceField stiffness=\"50\"/>\n</Node>\n";
+  return xml.str();
+}
+
+TEST_F(EulerImplicitTest, TrapezoidalSchemeTakesSofasStep) {
+  // SOFA's trapezoidal rule, τ = 1/2: (m + τ²h²k) dv = h (−k x − τ h k v), v += dv, x += h v.
+  constexpr double m = 2, k = 50, h = 0.05, x0 = 0.3, v0 = -0.7;
+  for (const bool trapezoidal : {false, true}) {
+    const double tau = trapezoidal ? 0.5 : 1.0;
+    auto scene =
+        loadText(pointOnSpring(trapezoidal ? "trapezoidalScheme=\"true\"" : "", x0, v0, h));
+    scene->step();
+    const auto& dofs =
+        *dynamic_cast<MechanicalState<Vec3Types>*>(scene->root().findComponent("dofs"));
+    const double dv = h * (-k * x0 - tau * h * k * v0) / (m + tau * tau * h * h * k);
+    EXPECT_NEAR(dofs.v()[0].x(), v0 + dv, 1e-12) << "tau " << tau;
+    EXPECT_NEAR(dofs.x()[0].x(), x0 + h * (v0 + dv), 1e-12) << "tau " << tau;
+  }
+  // Over a period, the trapezoidal rule keeps more of the energy than backward Euler.
+  auto energy = [&](bool trapezoidal) {
+    auto scene =
+        loadText(pointOnSpring(trapezoidal ? "trapezoidalScheme=\"1\"" : "", 0.1, 0, 0.01));
+    scene->step(126);  // 2π sqrt(m/k) = 1.257 s
+    const auto& d = *dynamic_cast<MechanicalState<Vec3Types>*>(scene->root().findComponent("dofs"));
+    return 0.5 * m * d.v()[0].squaredNorm() + 0.5 * k * d.x()[0].squaredNorm();
+  };
+  const double start = 0.5 * k * 0.1 * 0.1;
+  const double backward = energy(false), trapezoidal = energy(true);
+  EXPECT_LT(backward, 0.8 * start) << "backward Euler damps numerically";
+  EXPECT_GT(trapezoidal, backward + 0.1 * start);
+  EXPECT_LT(trapezoidal, start);
+}
+
+TEST_F(EulerImplicitTest, FirstOrderIsBackwardEulerOnPositions) {
+  // m dx/dt = −k x: backward Euler gives x_n = x0 / (1 + h k / m)^n (the velocity is the
+  // step's rate, not integrated from a force).
+  constexpr double m = 2, k = 50, h = 0.01, x0 = 0.4;
+  auto scene = loadText(pointOnSpring("firstOrder=\"true\"", x0, 5.0, h));
+  const int steps = 30;
+  scene->step(steps);
+  const auto& dofs =
+      *dynamic_cast<MechanicalState<Vec3Types>*>(scene->root().findComponent("dofs"));
+  const double expected = x0 / std::pow(1 + h * k / m, steps);
+  EXPECT_NEAR(dofs.x()[0].x(), expected, 1e-12);
+  EXPECT_NEAR(dofs.v()[0].x(), -k / m * expected, 1e-10) << "v = f(x_n+1) / m";
+  // Halving h halves the error against exp(−k t / m): first order.
+  auto error = [&](double dt, int n) {
+    auto s2 = loadText(pointOnSpring("firstOrder=\"1\"", x0, 0, dt));
+    s2->step(n);
+    const auto& d = *dynamic_cast<MechanicalState<Vec3Types>*>(s2->root().findComponent("dofs"));
+    return std::abs(d.x()[0].x() - x0 * std::exp(-k / m * dt * n));
+  };
+  const double ratio = error(0.002, 50) / error(0.001, 100);
+  EXPECT_NEAR(ratio, 2.0, 0.1);
+}
+
+TEST_F(EulerImplicitTest, SolveConstraintIsRefusedWithTheWayOut) {
+  EXPECT_NE(loadError(pointOnSpring("solveConstraint=\"1\"", 0, 0, 0.01))
+                .find("attribute 'solveConstraint': not supported: constraints are solved by a "
+                      "FreeMotionAnimationLoop here"),
+            std::string::npos);
 }
 
 }  // namespace

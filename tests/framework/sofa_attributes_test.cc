@@ -140,6 +140,25 @@ TEST_F(SofaAttributesTest, UseTopologyFalseKeepsTheTopologysPointsOut) {
   EXPECT_EQ(state(*scene, "/N/without").size(), 1u);
 }
 
+TEST_F(SofaAttributesTest, LinearSolversTakeSofasMatrixTemplates) {
+  // SOFA names the assembled matrix type as the template; the same solvers run here.
+  for (
+      const char* solver :
+      {R"(<CGLinearSolver template="CompressedRowSparseMatrixMat3x3d" iterations="50" tolerance="1e-12" threshold="1e-12"/>)",
+       R"(<CGLinearSolver template="CompressedRowSparseMatrixd" iterations="50" tolerance="1e-12" threshold="1e-12"/>)",
+       R"(<SparseLDLSolver template="CompressedRowSparseMatrix"/>)",
+       R"(<SparseLDLSolver template="CompressedRowSparseMatrixMat3x3d"/>)"}) {
+    auto scene = loadText(std::string(R"(<Node name="root" gravity="0 -10 0">
+  <EulerImplicitSolver/>
+  )") + solver + R"(
+  <MechanicalObject name="dofs" position="0 0 0"/>
+  <UniformMass totalMass="1"/>
+</Node>)");
+    scene->step();
+    EXPECT_NEAR(state(*scene, "dofs").v()[0].y(), -0.1, 1e-10) << solver;
+  }
+}
+
 TEST(SofaDataPathTest, HaystackRunFindsMeshesThroughDataPath) {
   // A scene naming its mesh as SOFA's examples do ("mesh/cube.obj", relative to SOFA's share/).
   const std::string dir = testing::scratchDir("sofa_data_path");
