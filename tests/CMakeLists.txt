@@ -3,6 +3,12 @@
 file(GLOB_RECURSE HAYSTACK_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cc)
 add_executable(haystack_tests ${HAYSTACK_TEST_SOURCES})
 haystack_target_defaults(haystack_tests)
+if(HAYSTACK_LCM_NO_VPTR)
+  # Subscribers through lcm-cpp.hpp (see plugins/lcm/CMakeLists.txt).
+  set_source_files_properties(lcm/lcm_messages_test.cc lcm/lcm_publisher_test.cc
+                              tools/lcm_cross_process_test.cc
+                              PROPERTIES COMPILE_OPTIONS ${HAYSTACK_LCM_NO_VPTR})
+endif()
 target_link_libraries(haystack_tests PRIVATE haystack_lcm haystack_planning haystack_render haystack_phantom haystack_surface
                       haystack_components haystack_framework
                       GTest::gtest GTest::gtest_main Threads::Threads)

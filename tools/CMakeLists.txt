@@ -93,6 +93,11 @@ add_executable(haystack
   haystack/replay_command.cc
 )
 haystack_target_defaults(haystack)
+if(HAYSTACK_LCM_NO_VPTR)
+  # Subscribers through lcm-cpp.hpp (see plugins/lcm/CMakeLists.txt).
+  set_source_files_properties(haystack/monitor_command.cc haystack/replay_command.cc
+                              PROPERTIES COMPILE_OPTIONS ${HAYSTACK_LCM_NO_VPTR})
+endif()
 target_include_directories(haystack SYSTEM PRIVATE ${CLI11_INCLUDE_DIR})
 # Default data folders of `haystack bench` (overridable on its command line).
 target_compile_definitions(haystack PRIVATE HAYSTACK_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

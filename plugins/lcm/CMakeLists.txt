@@ -63,3 +63,14 @@ else()
   set(HAYSTACK_LCM_JAR "" CACHE INTERNAL "")
   message(STATUS "haystack_msgs.jar (for lcm-spy) not built: needs a JDK and liblcm-java")
 endif()
+
+# GCC 12's -fsanitize=vptr breaks LCM 1.3.1's header-only subscriptions: a handler subscribed on
+# memq:// is called back with a wrong user pointer (a 15-line program using only LCM shows it;
+# without vptr, or without UBSan, it runs). The files that subscribe through lcm-cpp.hpp are
+# built without that one check; every other check stays.
+set(HAYSTACK_LCM_NO_VPTR "")
+if(HAYSTACK_SANITIZE)
+  set(HAYSTACK_LCM_NO_VPTR -fno-sanitize=vptr)
+  target_compile_options(haystack_lcm PRIVATE ${HAYSTACK_LCM_NO_VPTR})
+endif()
+set(HAYSTACK_LCM_NO_VPTR "${HAYSTACK_LCM_NO_VPTR}" CACHE INTERNAL "")
