@@ -85,7 +85,8 @@ MechanicalObject<DataTypes>::MechanicalObject()
       size_(this, "size", 0, "1", "number of nodes when no position is given (at the origin)"),
       rest_scale_(this, "restScale", 1.0, "1",
                   "rest positions, when not given, are the initial ones times this (SOFA's "
-                  "pre-tension)"),
+                  "pre-tension)",
+                  check::positiveNumber),
       translation2_(this, "translation2", Vec3::Zero(), "m",
                     "translation applied after the rest positions were taken"),
       rotation2_(this, "rotation2", Vec3::Zero(), "deg",

@@ -17,6 +17,7 @@
 #include "haystack_msgs/surface_init_t.hpp"
 #include "haystack_msgs/surface_update_t.hpp"
 #include "plugins/lcm/lcm_connection.h"
+#include "plugins/lcm/message_fields.h"
 
 namespace haystack::lcmio {
 
@@ -56,10 +57,6 @@ std::optional<std::string> checkBandwidth(const double& megabytes_per_second) {
 }
 
 double seconds(Clock::duration d) { return std::chrono::duration<double>(d).count(); }
-
-void copy3(double (&out)[3], const Vec3& v) {
-  for (int i = 0; i < 3; ++i) out[i] = v[i];
-}
 
 }  // namespace
 
@@ -155,50 +152,42 @@ void LCMPublisher::findSurfaces() {
         warning(state->path() + " has no triangles or tetrahedra in its node: not sent");
       continue;
     }
-    // Only the points the triangles use, renumbered in order.
+    // Only the points the triangles use, renumbered in the state's order.
+    bool valid = true;
     std::vector<Index> compact(state->size(), kUnused);
     for (const auto& t : triangles)
       for (Index v : t) {
-        if (v >= state->size()) continue;
-        if (compact[v] == kUnused) compact[v] = 0;
+        if (v >= state->size())
+          valid = false;
+        else
+          compact[v] = 0;  // used
       }
+    if (!valid) {
+      warning(state->path() + ": its triangles use points it does not have: not sent");
+      continue;
+    }
     for (Index v = 0; v < state->size(); ++v)
       if (compact[v] != kUnused) {
         compact[v] = static_cast<Index>(surface.vertices.size());
         surface.vertices.push_back(v);
       }
-    bool valid = true;
-    for (const auto& t : triangles) {
-      if (t[0] >= state->size() || t[1] >= state->size() || t[2] >= state->size()) {
-        valid = false;
-        break;
-      }
+    for (const auto& t : triangles)
       surface.triangles.push_back({compact[t[0]], compact[t[1]], compact[t[2]]});
-    }
-    if (!valid) {
-      warning(state->path() + ": its triangles use points it does not have: not sent");
-      continue;
-    }
     surfaces_found_.push_back(std::move(surface));
   }
 }
 
-void LCMPublisher::saveState(StateArchive& out) const {
-  out.save(steps_);
-  out.save(time_);
-}
+void LCMPublisher::saveState(StateArchive& out) const { out.save(steps_); }
 
 void LCMPublisher::restoreState(const StateArchive& in) {
   in.restore(steps_);
-  in.restore(time_);
   pending_ = false;
   last_status_ = -1;
   for (auto& s : surfaces_found_) s.last_sent.clear();
 }
 
-void LCMPublisher::onStepCompleted(double time, double /*dt*/) {
+void LCMPublisher::onStepCompleted(double /*time*/, double /*dt*/) {
   ++steps_;
-  time_ = time;
   if (!broadcaster_) return;
   const int status = controller_ ? static_cast<int>(controller_->status()) : -1;
   const bool status_changed = status != last_status_;
@@ -265,7 +254,7 @@ void LCMPublisher::sendSurfaces() {
     haystack_msgs::surface_update_t m;
     m.utime = wallMicroseconds();
     m.step = steps_;
-    m.time = time_;
+    m.time = node()->time();
     m.name = s.state->path();
     m.num_vertices = static_cast<std::int32_t>(s.vertices.size());
     m.num_values = static_cast<std::int32_t>(positions.size());
@@ -282,7 +271,7 @@ void LCMPublisher::sendNeedle(bool status_changed) {
   haystack_msgs::needle_state_t m;
   m.utime = wallMicroseconds();
   m.step = steps_;
-  m.time = time_;
+  m.time = node()->time();
   m.scene = node()->sceneFile();
   const auto& frames = needle ? needle->x() : std::vector<Rigid3>{};
   m.num_frames = static_cast<std::int32_t>(frames.size());
@@ -292,11 +281,11 @@ void LCMPublisher::sendNeedle(bool status_changed) {
         {f.orientation.w(), f.orientation.x(), f.orientation.y(), f.orientation.z()});
   }
   const Vec3 tip = frames.empty() ? Vec3::Zero() : frames.back().center;
-  copy3(m.tip, tip);
+  setVec3(m.tip, tip);
   Vec3 direction = Vec3::Zero();
   if (frames.size() >= 2) direction = (frames.back().center - frames[frames.size() - 2].center);
   if (direction.norm() > 0) direction.normalize();
-  copy3(m.tip_direction, direction);
+  setVec3(m.tip_direction, direction);
   m.depth = c.depth();
   m.max_depth = c.maxDepth();
   m.status = static_cast<std::int8_t>(c.status());
@@ -309,7 +298,7 @@ void LCMPublisher::sendNeedle(bool status_changed) {
     for (const auto& p : target->x()) centre += p;
     centre /= static_cast<double>(target->size());
   }
-  copy3(m.target_centre, centre);
+  setVec3(m.target_centre, centre);
   m.tip_to_target = m.has_target ? (tip - centre).norm() : -1.0;
   m.num_tissues = static_cast<std::int32_t>(constraints_.size());
   for (const auto* k : constraints_) {
@@ -323,7 +312,7 @@ void LCMPublisher::sendNeedle(bool status_changed) {
     t.contact_force = k->contactForce();
     t.cutting_force = k->cuttingResistance();
     t.axial_force = k->axialForce();
-    copy3(t.needle_force, k->needleForce());
+    setVec3(t.needle_force, k->needleForce());
     m.tissues.push_back(std::move(t));
   }
   if (solver_) {

@@ -38,8 +38,8 @@ namespace haystack::lcmio {
 /// queue's capacity bounds it, what overflows is dropped and counted).
 /// A step where the insertion's status changes is always sent.
 ///
-/// State: the number of steps seen (the messages' step numbers). The clock of the rate, the
-/// broadcaster and the surfaces' last sent positions are caches.
+/// State: the number of steps seen (the messages' step numbers; their time is the scene's). The
+/// clock of the rate, the broadcaster and the surfaces' last sent positions are caches.
 class LCMPublisher : public Component {
  public:
   LCMPublisher();
@@ -95,7 +95,6 @@ class LCMPublisher : public Component {
   components::GenericConstraintSolver* solver_ = nullptr;
   std::vector<Surface> surfaces_found_;
   std::int64_t steps_ = 0;  // state
-  double time_ = 0;         // s, of the last step seen
   int last_status_ = -1;
   bool pending_ = false;  // a step not sent because of the rate
   std::chrono::steady_clock::time_point last_sent_{}, last_inits_{};

@@ -5,24 +5,19 @@
 
 #include "haystack_msgs/plan_progress_t.hpp"
 #include "haystack_msgs/plan_result_t.hpp"
+#include "plugins/lcm/message_fields.h"
 
 namespace haystack::lcmio {
 
-namespace {
-
-void copy3(double (&out)[3], const Vec3& v) {
-  for (int i = 0; i < 3; ++i) out[i] = v[i];
-}
-
-}  // namespace
+namespace {}  // namespace
 
 haystack_msgs::plan_candidate_t candidateMessage(const planning::Evaluation& e) {
   haystack_msgs::plan_candidate_t m;
   m.index = e.index;
   m.phase = e.phase;
   m.iteration = e.iteration;
-  copy3(m.entry, e.settings.entry);
-  copy3(m.direction, e.settings.direction);
+  setVec3(m.entry, e.settings.entry);
+  setVec3(m.direction, e.settings.direction);
   m.depth = e.settings.depth;
   const planning::DirectionAngles angles = planning::directionAngles(e.settings.direction);
   m.azimuth = angles.azimuth;
@@ -36,8 +31,8 @@ haystack_msgs::plan_candidate_t candidateMessage(const planning::Evaluation& e) 
   m.reason = e.reason;
   // LCM has no infinity on every receiver's screen: -1 when there was no path.
   m.distance_to_centre = std::isfinite(e.distance_to_centre) ? e.distance_to_centre : -1.0;
-  copy3(m.tip, e.tip);
-  copy3(m.target_centre_after, e.target_centre_after);
+  setVec3(m.tip, e.tip);
+  setVec3(m.target_centre_after, e.target_centre_after);
   m.steps = e.steps;
   m.simulation_seconds = e.simulation_seconds;
   m.num_needle_points = static_cast<std::int32_t>(e.needle.size());
