@@ -5,6 +5,7 @@
 #include <set>
 
 #include "components/animationloop/default_animation_loop.h"
+#include "framework/base_mapping.h"
 #include "framework/base_ode_solver.h"
 #include "framework/node.h"
 #include "framework/thread_pool.h"
@@ -66,6 +67,95 @@ void FreeMotionAnimationLoop::restoreState(const StateArchive& /*in*/) {
   last_parallel_tasks_ = 0;
 }
 
+std::vector<std::pair<BaseConstraintCorrection*, ConstraintJacobian>>
+FreeMotionAnimationLoop::respondingObjects(Node& root) {
+  std::vector<BaseConstraintCorrection*> corrections;
+  collectActive(root, corrections);
+  std::vector<BaseMapping*> mappings;
+  collectActive(root, mappings);
+  auto correctionOf = [&](const BaseMechanicalState* state) -> BaseConstraintCorrection* {
+    BaseConstraintCorrection* found = nullptr;
+    for (auto* c : corrections)
+      if (c->state() == state) found = c;
+    return found;
+  };
+  auto mappingTo = [&](const BaseMechanicalState* state) -> BaseMapping* {
+    for (auto* m : mappings)
+      if (m->output() == state && m->input()) return m;
+    return nullptr;
+  };
+  std::vector<std::pair<BaseConstraintCorrection*, ConstraintJacobian>> responders;
+  // Rows still to be placed, (state, H of that state), in the order the states were first used.
+  std::vector<std::pair<BaseMechanicalState*, ConstraintJacobian>> pending;
+  std::vector<std::size_t> hops;  // mappings passed through so far, per pending entry
+  for (auto* state : set_.states()) {
+    pending.emplace_back(state, set_.jacobian(state));
+    hops.push_back(0);
+  }
+  for (std::size_t next = 0; next < pending.size(); ++next) {
+    BaseMechanicalState* state = pending[next].first;
+    ConstraintJacobian h = std::move(pending[next].second);
+    if (hops[next] > mappings.size()) {
+      error("the mappings above " + state->path() + " form a cycle");
+      continue;
+    }
+    if (BaseConstraintCorrection* correction = correctionOf(state)) {
+      auto same = std::find_if(responders.begin(), responders.end(),
+                               [&](const auto& r) { return r.first == correction; });
+      if (same == responders.end())
+        responders.emplace_back(correction, std::move(h));
+      else
+        same->second += h;
+      continue;
+    }
+    if (BaseMapping* mapping = mappingTo(state)) {
+      // A mapped state's rows act on its input through the mapping: H_in = H_out J (SOFA's
+      // mappings apply Jᵀ to the constraint matrix), until a state that responds.
+      Eigen::SparseMatrix<double> j;
+      mapping->getJ(j);
+      ConstraintJacobian mapped = h * j;
+      pending.emplace_back(mapping->input(), std::move(mapped));
+      hops.push_back(hops[next] + 1);
+      continue;
+    }
+    if (!state->node() || state->node()->get<BaseOdeSolver>(Search::kUp) == nullptr) {
+      // Nothing integrates it: it stays where it is, a fixed anchor for the rows.
+      if (anchors_reported_.insert(state).second)
+        info("constraint rows on " + state->describe() + " (" + state->path() +
+             "), which no ODE solver integrates: it is held where it is");
+      continue;
+    }
+    error("constraint rows act on " + state->describe() + " (" + state->path() +
+          "), which has no constraint correction (add a LinearSolverConstraintCorrection or an "
+          "UncoupledConstraintCorrection beside it, or beside the input of its mapping)");
+  }
+  return responders;
+}
+
+void FreeMotionAnimationLoop::followCorrections(
+    Node& root,
+    const std::vector<std::pair<BaseConstraintCorrection*, ConstraintJacobian>>& responders) {
+  // The states below a corrected one through mappings take its new positions and velocities
+  // (a correction that moves its state directly does not map them; mapping again what one did
+  // map gives the same values).
+  std::vector<BaseMapping*> mappings;
+  collectActive(root, mappings);
+  std::set<const BaseMechanicalState*> moved;
+  for (const auto& responder : responders) moved.insert(responder.first->state());
+  bool progress = true;
+  std::set<const BaseMapping*> applied;
+  while (progress) {
+    progress = false;
+    for (auto* m : mappings) {
+      if (applied.count(m) || !moved.count(m->input()) || !m->output()) continue;
+      m->apply();
+      applied.insert(m);
+      moved.insert(m->output());
+      progress = true;
+    }
+  }
+}
+
 void FreeMotionAnimationLoop::step(Node& root, double dt) {
   const double t = root.time();
   TimingStats& timing = root.timing();
@@ -100,21 +190,8 @@ void FreeMotionAnimationLoop::step(Node& root, double dt) {
   lambda_.setZero(rows);
   w_.setZero(rows, rows);
   if (rows > 0 && constraint_solver_) {
-    std::vector<BaseConstraintCorrection*> corrections;
-    collectActive(root, corrections);
-    std::vector<std::pair<BaseConstraintCorrection*, ConstraintJacobian>> responders;
-    for (auto* state : set_.states()) {
-      BaseConstraintCorrection* found = nullptr;
-      for (auto* c : corrections)
-        if (c->state() == state) found = c;
-      if (!found) {
-        error("constraint rows act on " + state->describe() +
-              ", which has no constraint correction (add a LinearSolverConstraintCorrection "
-              "beside it)");
-        continue;
-      }
-      responders.emplace_back(found, set_.jacobian(state));
-    }
+    const std::vector<std::pair<BaseConstraintCorrection*, ConstraintJacobian>> responders =
+        respondingObjects(root);
     // Each object adds its H A⁻¹ Hᵀ to W and its rows' motion to `moved`: side by side, each into
     // a zero matrix or vector of its own, then summed in the objects' order (each entry gets
     // the same additions in the same order as one after the other).
@@ -189,6 +266,7 @@ void FreeMotionAnimationLoop::step(Node& root, double dt) {
         lambda_ = next;
       }
       set_.replaceViolations(free_violations);
+      followCorrections(root, responders);
     } else {
       lambda_.setZero(rows);
     }

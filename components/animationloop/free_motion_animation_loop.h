@@ -1,5 +1,7 @@
 #pragma once
 
+#include <set>
+#include <utility>
 #include <vector>
 
 #include <Eigen/Core>
@@ -51,6 +53,17 @@ class FreeMotionAnimationLoop : public BaseAnimationLoop {
   int lastParallelTasks() const { return last_parallel_tasks_; }
 
  private:
+  /// Each constraint correction with the rows it responds to: a state's own rows, and those of
+  /// the states mapped from it (sent through the mappings' Jacobians, H_in = H_out J, as SOFA
+  /// does). Rows on an object that no ODE solver integrates and that has no correction hold it
+  /// where it is (a fixed anchor); rows on an integrated object without one are an error.
+  std::vector<std::pair<BaseConstraintCorrection*, ConstraintJacobian>> respondingObjects(
+      Node& root);
+  /// Maps the corrected states' new positions and velocities down to the states below them.
+  void followCorrections(
+      Node& root,
+      const std::vector<std::pair<BaseConstraintCorrection*, ConstraintJacobian>>& responders);
+
   Data<int> refinements_;
   Data<double> refinement_tolerance_;
   Data<bool> parallel_ode_solving_;
@@ -64,6 +77,8 @@ class FreeMotionAnimationLoop : public BaseAnimationLoop {
   // between steps so that their storage is reused).
   std::vector<Eigen::MatrixXd> w_parts_;
   std::vector<Eigen::VectorXd> moved_parts_;
+  // Anchors already reported (diagnostics only).
+  std::set<const BaseMechanicalState*> anchors_reported_;
 };
 
 }  // namespace haystack::components

@@ -204,9 +204,11 @@ std::uint64_t hashOf(const std::vector<T>& values) {
 
 bool BarycentricMapping::bind() {
   binding_ = std::make_shared<const Binding>();
-  BaseTopology* topology = in()->node()->get<BaseTopology>();
+  // As SOFA's, the input's topology is its node's or the nearest one above (a mapped copy of a
+  // mesh has its parent's).
+  BaseTopology* topology = in()->node()->get<BaseTopology>(Search::kUp);
   if (!topology) {
-    error("no topology in the input's node " + in()->node()->path() +
+    error("no topology in the input's node " + in()->node()->path() + " or above" +
           " (add a MeshTopology or TetrahedronSetTopologyContainer beside " + in()->path() + ")");
     return false;
   }

@@ -14,7 +14,8 @@ namespace haystack::components {
 /// of the input's rest positions (x0) that contains it, so it follows the tetrahedron's
 /// deformation: x_out = Σ_k w_k x_in[n_k], J = [w_k I₃] (affine inside each tetrahedron).
 ///
-/// The tetrahedra are those of the BaseTopology in the input's node. A point outside every
+/// The tetrahedra are those of the BaseTopology in the input's node or the nearest above (as
+/// SOFA's: a mapped copy of a mesh uses its parent's). A point outside every
 /// tetrahedron takes the nearest one (Euclidean distance) with extrapolated coordinates; this is
 /// reported once as an info with the count and the largest distance. The search uses a uniform
 /// grid of buckets over the tetrahedra's bounding boxes; its result is shared, through the

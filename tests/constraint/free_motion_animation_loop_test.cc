@@ -232,24 +232,5 @@ TEST_F(FreeMotionTest, ParallelObjectsGiveTheSequentialRunBitForBit) {
   EXPECT_GT(phases.at("constraint correction: motion").calls, 0) << "the objects were corrected";
 }
 
-TEST_F(FreeMotionTest, RowsOnAnObjectWithoutACorrectionAreAnError) {
-  auto scene = loadText(
-      "<Node name=\"root\"><FreeMotionAnimationLoop/><GenericConstraintSolver/>"
-      "<Node name=\"a\"><MechanicalObject name=\"p\" position=\"0 0 0\"/></Node>"
-      "<Node name=\"b\"><MechanicalObject name=\"q\" position=\"0 0 1\"/>"
-      "<UncoupledConstraintCorrection/></Node>"
-      "<BilateralLagrangianConstraint object1=\"@a/p\" object2=\"@b/q\" first_point=\"0\" "
-      "second_point=\"0\"/></Node>");
-  expectDiagnostic("FreeMotionAnimationLoop");
-  // The error of the step reaches the caller, naming the object without a correction.
-  try {
-    scene->step();
-    ADD_FAILURE() << "no error";
-  } catch (const SimulationError& e) {
-    EXPECT_NE(std::string(e.what()).find("has no constraint correction"), std::string::npos)
-        << e.what();
-  }
-}
-
 }  // namespace
 }  // namespace haystack

@@ -230,7 +230,8 @@ TEST_F(MappingTest, MalformedSetUpsAreErrors) {
     <BarycentricMapping name="map"/>
   </Node>
 </Node>)"),
-            "bad.scn:5: error: BarycentricMapping 'map': no topology in the input's node / (add a "
+            "bad.scn:5: error: BarycentricMapping 'map': no topology in the input's node / or "
+            "above (add a "
             "MeshTopology or TetrahedronSetTopologyContainer beside /dofs)");
   EXPECT_EQ(errors(R"(<Node name="root">
   <MeshTopology name="topo" position="0 0 0  1 0 0  0 1 0" triangles="0 1 2"/>
