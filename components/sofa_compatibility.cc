@@ -84,6 +84,8 @@ void registerSofaCompatibility(Factory& factory) {
                              "the solvers run one after the other here, with the same result");
   factory.addInertAttributes("FreeMotionAnimationLoop", {"computeBoundingBox"},
                              "SOFA's display bounding box");
+  factory.addInertAttributes("MeshOBJLoader", {"loadMaterial", "computeMaterialFaces"},
+                             "SOFA's materials, for drawing only");
   factory.addInertAttributes("EulerImplicitSolver", {"computeResidual"},
                              "SOFA's printed residual, no effect on the result");
   factory.addInertAttributes("EulerImplicitSolver", {"threadSafeVisitor"},

@@ -1,9 +1,11 @@
 #include "components/loader/mesh_loader.h"
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <filesystem>
 #include <numbers>
+#include <set>
 #include <system_error>
 
 #include "framework/node.h"
@@ -54,7 +56,10 @@ MeshLoader::MeshLoader() {
   for (BaseData* input :
        {static_cast<BaseData*>(&translation_), static_cast<BaseData*>(&rotation_),
         static_cast<BaseData*>(&scale3d_), static_cast<BaseData*>(&scale_),
-        static_cast<BaseData*>(&flip_normals_), static_cast<BaseData*>(&filename_)})
+        static_cast<BaseData*>(&flip_normals_), static_cast<BaseData*>(&filename_),
+        static_cast<BaseData*>(&transformation_), static_cast<BaseData*>(&triangulate_),
+        static_cast<BaseData*>(&create_subelements_),
+        static_cast<BaseData*>(&only_attached_points_)})
     input->excludeFromSourceLinks();
 }
 
@@ -82,8 +87,8 @@ void MeshLoader::init() {
   const auto size = fs::file_size(path, ec);
   const auto mtime = fs::last_write_time(path, ec).time_since_epoch().count();
   const std::string absolute = fs::absolute(path, ec).lexically_normal().string();
-  const std::string key = std::string("mesh:") + formatKey() + ":" + absolute + ":" +
-                          std::to_string(size) + ":" + std::to_string(mtime);
+  const std::string key = std::string("mesh:") + formatKey() + readVariant() + ":" + absolute +
+                          ":" + std::to_string(size) + ":" + std::to_string(mtime);
 
   std::string problem;
   auto make = [&]() -> std::shared_ptr<const MeshData> {
@@ -99,34 +104,165 @@ void MeshLoader::init() {
   }
   mesh_ = mesh;
 
+  std::vector<Vec3> moved;
+  const bool transformed = transformPositions(mesh->positions, moved);
+  MeshData edited;
+  std::vector<Index> kept;
+  if (!editElements(*mesh, edited, kept)) {
+    edges_.setShared(share(mesh, mesh->edges));
+    triangles_.setShared(share(mesh, mesh->triangles));
+    quads_.setShared(share(mesh, mesh->quads));
+    tetrahedra_.setShared(share(mesh, mesh->tetrahedra));
+  } else {
+    edges_.setValue(std::move(edited.edges));
+    triangles_.setValue(std::move(edited.triangles));
+    quads_.setValue(std::move(edited.quads));
+    tetrahedra_.setValue(std::move(edited.tetrahedra));
+  }
+  if (!kept.empty()) {
+    const std::vector<Vec3>& all = transformed ? moved : mesh->positions;
+    std::vector<Vec3> attached;
+    attached.reserve(kept.size());
+    for (Index old : kept) attached.push_back(all[old]);
+    position_.setValue(std::move(attached));
+  } else if (transformed) {
+    position_.setValue(std::move(moved));
+  } else {
+    position_.setShared(share(mesh, mesh->positions));
+  }
+}
+
+std::optional<std::string> MeshLoader::affineMatrix(const std::vector<double>& m) {
+  if (m.size() != 16)
+    return "expected 16 numbers (a 4x4 matrix, row by row), got " + std::to_string(m.size());
+  for (double v : m)
+    if (!std::isfinite(v)) return std::string("expected finite numbers");
+  if (m[12] != 0 || m[13] != 0 || m[14] != 0 || m[15] != 1)
+    return std::string("not an affine transformation: the last row must be 0 0 0 1");
+  return std::nullopt;
+}
+
+bool MeshLoader::transformPositions(const std::vector<Vec3>& positions,
+                                    std::vector<Vec3>& moved) const {
+  const auto& t = *transformation_;
+  Eigen::Matrix4d matrix = Eigen::Matrix4d::Identity();
+  if (t.size() == 16)
+    for (int r = 0; r < 4; ++r)
+      for (int c = 0; c < 4; ++c) matrix(r, c) = t[static_cast<std::size_t>(4 * r + c)];
   const Vec3 scale = *scale3d_ * *scale_;
   const Vec3 angles = *rotation_ * (std::numbers::pi / 180.0);
-  const bool identity = translation_->isZero(0) && angles.isZero(0) && scale == Vec3::Ones();
-  if (identity) {
-    position_.setShared(share(mesh, mesh->positions));
+  const bool trs_identity = translation_->isZero(0) && angles.isZero(0) && scale == Vec3::Ones();
+  Mat3 linear;
+  Vec3 offset;
+  if (!matrix.isIdentity(0)) {
+    if (!trs_identity)
+      info("'transformation' is given: 'translation', 'rotation' and 'scale' are not used");
+    linear = matrix.topLeftCorner<3, 3>();
+    offset = matrix.topRightCorner<3, 1>();
   } else {
+    if (trs_identity) return false;
     const Mat3 rotation = (Eigen::AngleAxisd(angles.z(), Vec3::UnitZ()) *
                            Eigen::AngleAxisd(angles.y(), Vec3::UnitY()) *
                            Eigen::AngleAxisd(angles.x(), Vec3::UnitX()))
                               .toRotationMatrix();
-    std::vector<Vec3> moved(mesh->positions.size());
-    for (std::size_t i = 0; i < moved.size(); ++i)
-      moved[i] = *translation_ + rotation * scale.cwiseProduct(mesh->positions[i]);
-    position_.setValue(std::move(moved));
+    linear = rotation * scale.asDiagonal();
+    offset = *translation_;
   }
-  edges_.setShared(share(mesh, mesh->edges));
-  tetrahedra_.setShared(share(mesh, mesh->tetrahedra));
+  moved.resize(positions.size());
+  for (std::size_t i = 0; i < moved.size(); ++i) moved[i] = offset + linear * positions[i];
+  return true;
+}
+
+namespace {
+
+/// The vertices of an element in increasing order: the same element in any orientation.
+template <std::size_t N>
+std::array<Index, N> sortedCopy(std::array<Index, N> e) {
+  std::sort(e.begin(), e.end());
+  return e;
+}
+
+/// Appends to `list` the `candidates` not already in it (in any orientation).
+template <std::size_t N>
+void addMissing(std::vector<std::array<Index, N>>& list,
+                const std::vector<std::array<Index, N>>& candidates) {
+  std::set<std::array<Index, N>> present;
+  for (const auto& e : list) present.insert(sortedCopy(e));
+  for (const auto& e : candidates)
+    if (present.insert(sortedCopy(e)).second) list.push_back(e);
+}
+
+}  // namespace
+
+bool MeshLoader::editElements(const MeshData& mesh, MeshData& edited,
+                              std::vector<Index>& kept) const {
+  kept.clear();
+  if (!*flip_normals_ && !*triangulate_ && !*create_subelements_ && !*only_attached_points_)
+    return false;
+  edited.edges = mesh.edges;
+  edited.triangles = mesh.triangles;
+  edited.quads = mesh.quads;
+  edited.tetrahedra = mesh.tetrahedra;
   if (*flip_normals_) {
-    std::vector<Triangle> triangles = mesh->triangles;
-    for (auto& t : triangles) std::swap(t[1], t[2]);
-    std::vector<Quad> quads = mesh->quads;
-    for (auto& q : quads) std::swap(q[1], q[3]);
-    triangles_.setValue(std::move(triangles));
-    quads_.setValue(std::move(quads));
-  } else {
-    triangles_.setShared(share(mesh, mesh->triangles));
-    quads_.setShared(share(mesh, mesh->quads));
+    for (auto& t : edited.triangles) std::reverse(t.begin(), t.end());
+    for (auto& q : edited.quads) std::reverse(q.begin(), q.end());
   }
+  if (*triangulate_) {
+    for (const Quad& q : edited.quads) {
+      edited.triangles.push_back({q[0], q[1], q[2]});
+      edited.triangles.push_back({q[0], q[2], q[3]});
+    }
+    edited.quads.clear();
+  }
+  if (*create_subelements_) {
+    // Faces of a positively oriented tetrahedron, each seen from outside (VTK's numbering).
+    std::vector<Triangle> faces;
+    for (const Tetrahedron& t : edited.tetrahedra) {
+      faces.push_back({t[0], t[2], t[1]});
+      faces.push_back({t[0], t[1], t[3]});
+      faces.push_back({t[0], t[3], t[2]});
+      faces.push_back({t[1], t[2], t[3]});
+    }
+    addMissing(edited.triangles, faces);
+    std::vector<Edge> sides;
+    for (const Quad& q : edited.quads)
+      for (std::size_t j = 0; j < 4; ++j) sides.push_back({q[(j + 1) % 4], q[(j + 2) % 4]});
+    addMissing(edited.edges, sides);
+    sides.clear();
+    for (const Triangle& t : edited.triangles)
+      for (std::size_t j = 0; j < 3; ++j) sides.push_back({t[(j + 1) % 3], t[(j + 2) % 3]});
+    addMissing(edited.edges, sides);
+  }
+  if (*only_attached_points_) {
+    std::vector<char> used(mesh.positions.size(), 0);
+    auto mark = [&](const auto& list) {
+      for (const auto& e : list)
+        for (Index v : e) used[v] = 1;
+    };
+    mark(edited.edges);
+    mark(edited.triangles);
+    mark(edited.quads);
+    mark(edited.tetrahedra);
+    std::vector<Index> renumbered(mesh.positions.size(), 0);
+    for (Index v = 0; v < mesh.positions.size(); ++v)
+      if (used[v]) {
+        renumbered[v] = kept.size();
+        kept.push_back(v);
+      }
+    if (kept.size() == mesh.positions.size()) {
+      kept.clear();  // all attached: nothing to renumber
+    } else {
+      auto apply = [&](auto& list) {
+        for (auto& e : list)
+          for (Index& v : e) v = renumbered[v];
+      };
+      apply(edited.edges);
+      apply(edited.triangles);
+      apply(edited.quads);
+      apply(edited.tetrahedra);
+    }
+  }
+  return true;
 }
 
 }  // namespace haystack::components

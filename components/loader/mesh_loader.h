@@ -19,8 +19,15 @@ namespace haystack::components {
 ///
 /// Transform (SOFA's order): p' = translation + R · (scale3d ∘ p), with
 /// R = Rz(rotation.z) · Ry(rotation.y) · Rx(rotation.x) (SOFA's Euler angles, in degrees: about x
-/// first, then y, then z, fixed axes). When the transform is the identity and flipNormals is off,
-/// the outputs share the cached mesh instead of copying it.
+/// first, then y, then z, fixed axes); or, when `transformation` (a 4x4 affine matrix, row by
+/// row) is not the identity, p' = T p instead (SOFA's rule; giving both is reported).
+///
+/// Then, per instance and in SOFA's order: flipNormals reverses each triangle's and quad's
+/// vertex order; triangulate splits each quad (0 1 2, 0 2 3); createSubelements adds the
+/// missing boundary elements (the faces of tetrahedra as triangles, the sides of quads and
+/// triangles as edges; an element already present in either orientation is not added again);
+/// onlyAttachedPoints drops the vertices no element uses and renumbers the rest in their order.
+/// When none of these applies, the outputs share the cached mesh instead of copying it.
 ///
 /// Units: coordinates are taken as written in the file (no unit conversion); `translation` is in
 /// the same unit.
@@ -49,6 +56,8 @@ class MeshLoader : public Component {
   /// The format's name in cache keys ("gmsh", "vtk", ...), so that one file read by loaders of two
   /// formats makes two entries.
   virtual const char* formatKey() const = 0;
+  /// What of this instance's fields read() depends on, for the cache key ("" if nothing).
+  virtual std::string readVariant() const { return ""; }
 
   Data<std::string> filename_{this, "filename", "", "",
                               "mesh file to read; a relative name is relative to the scene file's "
@@ -72,6 +81,23 @@ class MeshLoader : public Component {
                       nonZeroFactor};
   Data<bool> flip_normals_{this, "flipNormals", false, "",
                            "reverse the vertex order of triangles and quads (flips their normals)"};
+  Data<std::vector<double>> transformation_{
+      this,
+      "transformation",
+      {1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1},
+      "m",
+      "4x4 affine matrix, row by row (translation in the file's length unit); when not the "
+      "identity it replaces translation, rotation and scale",
+      affineMatrix};
+  Data<bool> triangulate_{this, "triangulate", false, "",
+                          "split every quad into two triangles (0 1 2, 0 2 3)"};
+  Data<bool> create_subelements_{
+      this, "createSubelements", false, "",
+      "add the missing boundary elements: tetrahedra's faces as triangles, quads' and "
+      "triangles' sides as edges"};
+  Data<bool> only_attached_points_{
+      this, "onlyAttachedPoints", false, "",
+      "drop the vertices that no element uses (the others are renumbered in their order)"};
 
   Data<std::vector<Vec3>> position_{
       this, "position", {}, "m", "output: vertex positions after the transform (n x 3)"};
@@ -87,6 +113,13 @@ class MeshLoader : public Component {
  private:
   static std::optional<std::string> nonZeroScale(const Vec3& s);
   static std::optional<std::string> nonZeroFactor(const double& s);
+  static std::optional<std::string> affineMatrix(const std::vector<double>& m);
+  /// Positions after the transform; false (and `moved` untouched) when it is the identity.
+  bool transformPositions(const std::vector<Vec3>& positions, std::vector<Vec3>& moved) const;
+  /// The elements after flipNormals, triangulate, createSubelements and onlyAttachedPoints, and
+  /// with onlyAttachedPoints the old index of each vertex kept (`kept`, empty when all are);
+  /// false when none applies (the cached mesh's are used as they are).
+  bool editElements(const MeshData& mesh, MeshData& edited, std::vector<Index>& kept) const;
 
   std::shared_ptr<const MeshData> mesh_;
 };

@@ -10,6 +10,7 @@
 #include <filesystem>
 #include <map>
 #include <optional>
+#include <set>
 #include <string>
 #include <vector>
 
@@ -154,14 +155,119 @@ TEST_F(MeshLoaderTest, VtuPiecesAreConcatenated) {
   EXPECT_EQ(loader.tetrahedra().value()[3], (Tetrahedron{t[0] + 8, t[1] + 8, t[2] + 8, t[3] + 8}));
 }
 
-TEST_F(MeshLoaderTest, ObjNumbersVerticesInTheOrderFacesUseThem) {
-  // Documented: assimp does not keep the file's vertex order.
+TEST_F(MeshLoaderTest, ObjKeepsTheFilesVertexOrder) {
+  // As SOFA's reader: indices written against the file mean the same vertices here.
   auto scene = load("MeshOBJLoader", "cube_surface.obj");
   MeshLoader& loader = loaderOf(*scene);
-  const std::vector<Index> first_use = {0, 1, 4, 3, 2, 6, 5, 7};
-  ASSERT_EQ(loader.position()->size(), first_use.size());
-  for (std::size_t i = 0; i < first_use.size(); ++i)
-    EXPECT_EQ(loader.position().value()[i], kCubePositions[first_use[i]]) << "vertex " << i;
+  EXPECT_EQ(loader.position().value(), kCubePositions);
+  EXPECT_EQ(loader.triangles().value(), kCubeBoundary);
+}
+
+TEST_F(MeshLoaderTest, ObjReadsEveryCornerFormUnusedVerticesAndPolyLines) {
+  // v/vt/vn corners, negative indices, a trailing comment, groups and materials skipped; the
+  // unused vertex 1 is kept (SOFA keeps it); `l 1 3 4` is two segments.
+  auto scene = load("MeshOBJLoader", "seams.obj");
+  MeshLoader& loader = loaderOf(*scene);
+  EXPECT_EQ(loader.position().value(),
+            (std::vector<Vec3>{{0, 0, 0}, {5, 5, 5}, {1, 0, 0}, {1, 1, 0}, {0, 1, 0}}));
+  EXPECT_EQ(loader.triangles().value(), (std::vector<Triangle>{{0, 2, 3}, {0, 3, 4}}));
+  EXPECT_EQ(loader.edges().value(), (std::vector<Edge>{{0, 2}, {2, 3}}));
+  EXPECT_TRUE(loader.quads()->empty());
+}
+
+TEST_F(MeshLoaderTest, ObjHandleSeamsMakesAVertexPerTextureCoordinateAndNormal) {
+  // Per position, one vertex per (vt, vn) pair it is used with, in the pairs' order; the line's
+  // corners have no vt/vn (a pair of their own); the unused vertex is dropped.
+  auto scene = load("MeshOBJLoader", "seams.obj", "handleSeams=\"1\"");
+  MeshLoader& loader = loaderOf(*scene);
+  const Vec3 a(0, 0, 0), b(1, 0, 0), c(1, 1, 0), d(0, 1, 0);
+  EXPECT_EQ(loader.position().value(), (std::vector<Vec3>{a, a, b, b, c, c, c, d}));
+  EXPECT_EQ(loader.triangles().value(), (std::vector<Triangle>{{1, 3, 5}, {1, 6, 7}}));
+  EXPECT_EQ(loader.edges().value(), (std::vector<Edge>{{0, 2}, {2, 4}}));
+}
+
+TEST_F(MeshLoaderTest, ObjPolygonsAreFansAndAFileOfPointsLoads) {
+  auto scene = load("MeshOBJLoader", "pentagon.obj");
+  EXPECT_EQ(loaderOf(*scene).triangles().value(),
+            (std::vector<Triangle>{{0, 1, 2}, {0, 2, 3}, {0, 3, 4}}));
+  auto points = load("MeshOBJLoader", "points_only.obj");
+  EXPECT_EQ(loaderOf(*points).position()->size(), 3u);
+  EXPECT_TRUE(loaderOf(*points).triangles()->empty());
+}
+
+TEST_F(MeshLoaderTest, TriangulateSplitsQuadsOfEveryFormat) {
+  auto obj = load("MeshOBJLoader", "cube_quads.obj", "triangulate=\"1\"");
+  MeshLoader& loader = loaderOf(*obj);
+  EXPECT_TRUE(loader.quads()->empty());
+  ASSERT_EQ(loader.triangles()->size(), 12u);
+  double volume = 0;
+  const auto& p = loader.position().value();
+  for (const Triangle& t : loader.triangles().value())
+    volume += p[t[0]].dot(p[t[1]].cross(p[t[2]])) / 6;
+  EXPECT_NEAR(volume, 1.0, 1e-12) << "still outward";
+  // A Gmsh quad: its two triangles come after the file's triangles.
+  auto gmsh = load("MeshGmshLoader", "strip_mixed_v22.msh", "triangulate=\"1\"");
+  EXPECT_EQ(loaderOf(*gmsh).triangles().value(),
+            (std::vector<Triangle>{{1, 2, 5}, {1, 5, 4}, {0, 1, 4}, {0, 4, 3}}));
+  EXPECT_TRUE(loaderOf(*gmsh).quads()->empty());
+}
+
+TEST_F(MeshLoaderTest, CreateSubelementsAddsTheMissingFacesAndEdges) {
+  // Five tetrahedra of the cube: 16 distinct faces (the middle one shares its 4), 18 edges (12
+  // of the cube, 6 diagonals); none twice in any orientation.
+  auto scene = load("MeshGmshLoader", "cube_v22.msh", "createSubelements=\"1\"");
+  MeshLoader& loader = loaderOf(*scene);
+  const auto& triangles = loader.triangles().value();
+  const auto& edges = loader.edges().value();
+  EXPECT_EQ(triangles.size(), 16u);
+  EXPECT_EQ(edges.size(), 18u);
+  std::set<std::array<Index, 3>> faces;
+  for (Triangle t : triangles) {
+    std::sort(t.begin(), t.end());
+    faces.insert(t);
+  }
+  EXPECT_EQ(faces.size(), triangles.size());
+  std::set<std::array<Index, 2>> sides;
+  for (Edge e : edges) sides.insert({std::min(e[0], e[1]), std::max(e[0], e[1])});
+  EXPECT_EQ(sides.size(), edges.size());
+  // The faces of the boundary are outward, as the tetrahedra are positive.
+  const auto& p = loader.position().value();
+  double volume = 0;
+  for (const Triangle& t : triangles)
+    if (std::any_of(kCubeBoundary.begin(), kCubeBoundary.end(), [&](const Triangle& b) {
+          return std::is_permutation(b.begin(), b.end(), t.begin());
+        }))
+      volume += p[t[0]].dot(p[t[1]].cross(p[t[2]])) / 6;
+  EXPECT_NEAR(volume, 1.0, 1e-12);
+}
+
+TEST_F(MeshLoaderTest, OnlyAttachedPointsDropsAndRenumbers) {
+  auto scene = load("MeshOBJLoader", "seams.obj", "onlyAttachedPoints=\"1\"");
+  MeshLoader& loader = loaderOf(*scene);
+  EXPECT_EQ(loader.position().value(),
+            (std::vector<Vec3>{{0, 0, 0}, {1, 0, 0}, {1, 1, 0}, {0, 1, 0}}));
+  EXPECT_EQ(loader.triangles().value(), (std::vector<Triangle>{{0, 1, 2}, {0, 2, 3}}));
+  EXPECT_EQ(loader.edges().value(), (std::vector<Edge>{{0, 1}, {1, 2}}));
+}
+
+TEST_F(MeshLoaderTest, TransformationMatrixReplacesTranslationRotationAndScale) {
+  // A quarter turn about z and a translation, as SOFA's 4x4 `transformation` (row by row).
+  const std::string matrix = "transformation=\"0 -1 0 1  1 0 0 2  0 0 1 3  0 0 0 1\"";
+  auto scene = load("MeshGmshLoader", "cube_v22.msh", matrix);
+  const auto& p = loaderOf(*scene).position().value();
+  EXPECT_EQ(p[1], Vec3(1, 3, 3));  // (1, 0, 0)
+  EXPECT_EQ(p[3], Vec3(0, 2, 3));  // (0, 1, 0)
+  auto both = load("MeshGmshLoader", "cube_v22.msh", matrix + " translation=\"5 5 5\"");
+  EXPECT_EQ(loaderOf(*both).position().value(), p) << "the matrix wins";
+  int infos = 0;
+  for (const auto& d : seen())
+    if (d.message.find("'transformation' is given") != std::string::npos) ++infos;
+  EXPECT_EQ(infos, 1);
+  EXPECT_NE(loadError(loaderScene("MeshGmshLoader", "cube_v22.msh",
+                                  "transformation=\"1 0 0 0  0 1 0 0  0 0 1 0  1 0 0 1\""),
+                      kMeshDir + "/scene.xml")
+                .find("not an affine transformation: the last row must be 0 0 0 1"),
+            std::string::npos);
 }
 
 TEST_F(MeshLoaderTest, ObjKeepsQuads) {
@@ -233,12 +339,12 @@ TEST_F(MeshLoaderTest, FlipNormalsReversesTrianglesAndQuads) {
   const auto& plain = loaderOf(*scene, "plain").quads().value();
   ASSERT_EQ(flipped.size(), plain.size());
   for (std::size_t i = 0; i < plain.size(); ++i)
-    EXPECT_EQ(flipped[i], (Quad{plain[i][0], plain[i][3], plain[i][2], plain[i][1]}));
+    EXPECT_EQ(flipped[i], (Quad{plain[i][3], plain[i][2], plain[i][1], plain[i][0]}));
   const auto& triangles = loaderOf(*scene, "surface").triangles().value();
   ASSERT_EQ(triangles.size(), kCubeBoundary.size());
   for (std::size_t i = 0; i < triangles.size(); ++i)
     EXPECT_EQ(triangles[i],
-              (Triangle{kCubeBoundary[i][0], kCubeBoundary[i][2], kCubeBoundary[i][1]}));
+              (Triangle{kCubeBoundary[i][2], kCubeBoundary[i][1], kCubeBoundary[i][0]}));
 }
 
 TEST_F(MeshLoaderTest, InstancesShareTheParsedMesh) {
@@ -361,10 +467,19 @@ INSTANTIATE_TEST_SUITE_P(
                       ":5: malformed XML: XML_ERROR_MISMATCHED_ELEMENT"},
         MalformedCase{"MeshVTKLoader", "vtu_bad_value.vtu",
                       ":8: expected a number for a value in the DataArray in <Points>, got \"x\""},
-        MalformedCase{"MeshOBJLoader", "pentagon.obj",
-                      ": face 0 has 5 vertices; only triangles and quads are supported"},
-        MalformedCase{"MeshOBJLoader", "no_faces.obj",
-                      ": the file has no triangles, quads or line segments"},
+        MalformedCase{"MeshOBJLoader", "obj_index_zero.obj",
+                      ":4: vertex index 0 is out of range (3 defined so far; indices start at 1, "
+                      "negative ones count back from the last)"},
+        MalformedCase{"MeshOBJLoader", "obj_index_range.obj",
+                      ":5: vertex index 4 is out of range (3 defined so far; indices start at 1, "
+                      "negative ones count back from the last)"},
+        MalformedCase{"MeshOBJLoader", "obj_texture_range.obj",
+                      ":4: texture coordinate index 1 is out of range (0 defined so far; indices "
+                      "start at 1, negative ones count back from the last)"},
+        MalformedCase{"MeshOBJLoader", "obj_repeated_vertex.obj",
+                      ":4: the face uses a vertex twice (a degenerate face)"},
+        MalformedCase{"MeshOBJLoader", "obj_bad_number.obj",
+                      ":2: expected a number for a vertex coordinate, got \"x\""},
         MalformedCase{"MeshSTLLoader", "degenerate.stl",
                       ": face 1 is degenerate: its vertices 1 and 2 are at the same "
                       "position"},
