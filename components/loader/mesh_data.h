@@ -2,6 +2,7 @@
 
 #include <vector>
 
+#include "components/topology/hexahedron.h"
 #include "framework/types.h"
 
 namespace haystack::components {
@@ -24,11 +25,13 @@ struct MeshData {
   std::vector<Triangle> triangles;      // (n_t x 3)
   std::vector<Quad> quads;              // (n_q x 4)
   std::vector<Tetrahedron> tetrahedra;  // (n_tet x 4)
+  std::vector<Hexahedron> hexahedra;    // (n_hex x 8)
 
   Tags edge_tags;
   Tags triangle_tags;
   Tags quad_tags;
   Tags tetrahedron_tags;
+  Tags hexahedron_tags;
 };
 
 }  // namespace haystack::components

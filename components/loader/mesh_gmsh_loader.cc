@@ -16,7 +16,7 @@ namespace {
 constexpr long long kMaxCount = std::numeric_limits<Index>::max();
 constexpr long long kMaxTag = std::numeric_limits<long long>::max();
 
-enum class Kind { kPoint, kLine, kTriangle, kQuad, kTetrahedron };
+enum class Kind { kPoint, kLine, kTriangle, kQuad, kTetrahedron, kHexahedron };
 
 struct ElementType {
   int nodes;
@@ -39,6 +39,9 @@ bool supportedType(long long type, ElementType& out) {
     case 4:
       out = {4, Kind::kTetrahedron, "a tetrahedron"};
       return true;
+    case 5:
+      out = {8, Kind::kHexahedron, "a hexahedron"};
+      return true;
     case 15:
       out = {1, Kind::kPoint, "a point"};
       return true;
@@ -49,7 +52,6 @@ bool supportedType(long long type, ElementType& out) {
 
 std::string unsupportedTypeMessage(long long type) {
   static const std::map<long long, const char*> kNames = {
-      {5, "8-node hexahedron"},
       {6, "6-node prism"},
       {7, "5-node pyramid"},
       {8, "3-node second-order line"},
@@ -68,7 +70,7 @@ std::string unsupportedTypeMessage(long long type) {
   if (auto it = kNames.find(type); it != kNames.end()) text += std::string(" (") + it->second + ")";
   return text +
          " is not supported; supported: 1 (line), 2 (triangle), 3 (quadrangle), "
-         "4 (tetrahedron), 15 (point, ignored)";
+         "4 (tetrahedron), 5 (hexahedron), 15 (point, ignored)";
 }
 
 class GmshParser {
@@ -222,7 +224,7 @@ class GmshParser {
       cursor_.fail("expected " + std::to_string(info.nodes) + " node " +
                    (info.nodes == 1 ? "index" : "indices") + " for " + info.name + ", got " +
                    std::to_string(count));
-    std::array<Index, 4> v{};
+    std::array<Index, 8> v{};
     for (std::size_t k = 0; k < count; ++k) {
       long long node = 0;
       if (!parseMeshInteger(nodes[k], node))
@@ -253,6 +255,9 @@ class GmshParser {
         break;
       case Kind::kTetrahedron:
         add(out_.tetrahedra, out_.tetrahedron_tags, Tetrahedron{});
+        break;
+      case Kind::kHexahedron:
+        add(out_.hexahedra, out_.hexahedron_tags, Hexahedron{});
         break;
     }
   }

@@ -11,8 +11,9 @@ namespace haystack::components {
 /// Formats: MSH 4.1 ASCII (node tags may be sparse; physical tags from $Entities), MSH 2.x ASCII
 /// (2.0, 2.1, 2.2) and the old MSH 1 format ($NOD ... $ENDNOD, $ELM ... $ENDELM) of SOFA's
 /// example meshes. Node tags are mapped to 0-based indices in the order the nodes are written.
-/// Elements: 1 line → edges, 2 triangle, 3 quadrangle, 4 tetrahedron; 15 point is ignored. Any
-/// other type (hexahedra, prisms, second-order elements, ...) is an error naming the type, as are
+/// Elements: 1 line → edges, 2 triangle, 3 quadrangle, 4 tetrahedron, 5 hexahedron; 15 point is
+/// ignored. Any other type (prisms, pyramids, second-order elements, ...) is an error naming the
+/// type, as are
 /// binary files and MSH 3 and 4.0. Sections other than nodes, elements and entities are skipped.
 /// Physical and elementary tags per element are kept in meshData().
 class MeshGmshLoader : public MeshLoader {

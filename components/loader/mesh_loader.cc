@@ -1,46 +1,17 @@
 #include "components/loader/mesh_loader.h"
 
 #include <algorithm>
-#include <chrono>
 #include <cmath>
-#include <filesystem>
 #include <numbers>
 #include <set>
-#include <system_error>
 
+#include "components/loader/mesh_file.h"
+#include "components/topology/topology_algorithms.h"
 #include "framework/node.h"
-#include "framework/resource_cache.h"
 
 namespace haystack::components {
 
 namespace {
-
-template <std::size_t N>
-bool checkIndices(const std::vector<std::array<Index, N>>& elements, std::size_t num_vertices,
-                  const char* kind, const std::string& path, std::string& error) {
-  for (std::size_t i = 0; i < elements.size(); ++i)
-    for (Index v : elements[i])
-      if (v >= num_vertices) {
-        error = path + ": " + kind + " " + std::to_string(i) + " refers to vertex " +
-                std::to_string(v) + ", but the mesh has " + std::to_string(num_vertices) +
-                " vertices";
-        return false;
-      }
-  return true;
-}
-
-/// Checks what every reader must deliver: vertices, and element indices within range.
-bool checkMesh(const MeshData& mesh, const std::string& path, std::string& error) {
-  if (mesh.positions.empty()) {
-    error = path + ": the mesh has no vertices";
-    return false;
-  }
-  const std::size_t n = mesh.positions.size();
-  return checkIndices(mesh.edges, n, "edge", path, error) &&
-         checkIndices(mesh.triangles, n, "triangle", path, error) &&
-         checkIndices(mesh.quads, n, "quad", path, error) &&
-         checkIndices(mesh.tetrahedra, n, "tetrahedron", path, error);
-}
 
 /// Shares a member of the cached mesh without copying it (aliasing shared_ptr).
 template <class T>
@@ -52,6 +23,7 @@ std::shared_ptr<const T> share(const std::shared_ptr<const MeshData>& mesh, cons
 
 MeshLoader::MeshLoader() {
   addFieldAlias(&tetrahedra_, "tetras");
+  addFieldAlias(&hexahedra_, "hexas");
   // The transform is applied here; a consumer with src="@loader" must not apply it again.
   for (BaseData* input :
        {static_cast<BaseData*>(&translation_), static_cast<BaseData*>(&rotation_),
@@ -75,7 +47,6 @@ std::optional<std::string> MeshLoader::nonZeroFactor(const double& s) {
 }
 
 void MeshLoader::init() {
-  namespace fs = std::filesystem;
   mesh_.reset();
   if (filename_->empty()) {
     error(filename_, "no mesh file given");
@@ -83,21 +54,11 @@ void MeshLoader::init() {
   }
   const std::string path = findInputFile(filename_, "mesh");
   if (path.empty()) return;
-  std::error_code ec;
-  const auto size = fs::file_size(path, ec);
-  const auto mtime = fs::last_write_time(path, ec).time_since_epoch().count();
-  const std::string absolute = fs::absolute(path, ec).lexically_normal().string();
-  const std::string key = std::string("mesh:") + formatKey() + readVariant() + ":" + absolute +
-                          ":" + std::to_string(size) + ":" + std::to_string(mtime);
-
   std::string problem;
-  auto make = [&]() -> std::shared_ptr<const MeshData> {
-    auto data = std::make_shared<MeshData>();
-    if (!read(path, *data, problem) || !checkMesh(*data, path, problem)) return nullptr;
-    return data;
-  };
-  std::shared_ptr<const MeshData> mesh =
-      node() ? node()->resources().getOrMake<MeshData>(key, make) : make();
+  const std::shared_ptr<const MeshData> mesh = readMeshShared(
+      node(), path, formatKey() + readVariant(),
+      [this](const std::string& p, MeshData& out, std::string& e) { return read(p, out, e); },
+      problem);
   if (!mesh) {
     error(filename_, problem);
     return;
@@ -113,11 +74,13 @@ void MeshLoader::init() {
     triangles_.setShared(share(mesh, mesh->triangles));
     quads_.setShared(share(mesh, mesh->quads));
     tetrahedra_.setShared(share(mesh, mesh->tetrahedra));
+    hexahedra_.setShared(share(mesh, mesh->hexahedra));
   } else {
     edges_.setValue(std::move(edited.edges));
     triangles_.setValue(std::move(edited.triangles));
     quads_.setValue(std::move(edited.quads));
     tetrahedra_.setValue(std::move(edited.tetrahedra));
+    hexahedra_.setValue(std::move(edited.hexahedra));
   }
   if (!kept.empty()) {
     const std::vector<Vec3>& all = transformed ? moved : mesh->positions;
@@ -203,6 +166,7 @@ bool MeshLoader::editElements(const MeshData& mesh, MeshData& edited,
   edited.triangles = mesh.triangles;
   edited.quads = mesh.quads;
   edited.tetrahedra = mesh.tetrahedra;
+  edited.hexahedra = mesh.hexahedra;
   if (*flip_normals_) {
     for (auto& t : edited.triangles) std::reverse(t.begin(), t.end());
     for (auto& q : edited.quads) std::reverse(q.begin(), q.end());
@@ -215,6 +179,7 @@ bool MeshLoader::editElements(const MeshData& mesh, MeshData& edited,
     edited.quads.clear();
   }
   if (*create_subelements_) {
+    addMissing(edited.quads, hexahedronFaces(edited.hexahedra));
     // Faces of a positively oriented tetrahedron, each seen from outside (VTK's numbering).
     std::vector<Triangle> faces;
     for (const Tetrahedron& t : edited.tetrahedra) {
@@ -243,6 +208,7 @@ bool MeshLoader::editElements(const MeshData& mesh, MeshData& edited,
     mark(edited.triangles);
     mark(edited.quads);
     mark(edited.tetrahedra);
+    mark(edited.hexahedra);
     std::vector<Index> renumbered(mesh.positions.size(), 0);
     for (Index v = 0; v < mesh.positions.size(); ++v)
       if (used[v]) {
@@ -260,6 +226,7 @@ bool MeshLoader::editElements(const MeshData& mesh, MeshData& edited,
       apply(edited.triangles);
       apply(edited.quads);
       apply(edited.tetrahedra);
+      apply(edited.hexahedra);
     }
   }
   return true;

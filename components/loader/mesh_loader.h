@@ -24,10 +24,11 @@ namespace haystack::components {
 ///
 /// Then, per instance and in SOFA's order: flipNormals reverses each triangle's and quad's
 /// vertex order; triangulate splits each quad (0 1 2, 0 2 3); createSubelements adds the
-/// missing boundary elements (the faces of tetrahedra as triangles, the sides of quads and
-/// triangles as edges; an element already present in either orientation is not added again);
-/// onlyAttachedPoints drops the vertices no element uses and renumbers the rest in their order.
-/// When none of these applies, the outputs share the cached mesh instead of copying it.
+/// missing boundary elements (the faces of hexahedra as quads, of tetrahedra as triangles, the
+/// sides of quads and triangles as edges; an element already present in either orientation is not
+/// added again); onlyAttachedPoints drops the vertices no element uses and renumbers the rest in
+/// their order. When none of these applies, the outputs share the cached mesh instead of copying
+/// it.
 ///
 /// Units: coordinates are taken as written in the file (no unit conversion); `translation` is in
 /// the same unit.
@@ -44,6 +45,7 @@ class MeshLoader : public Component {
   const Data<std::vector<Triangle>>& triangles() const { return triangles_; }
   const Data<std::vector<Quad>>& quads() const { return quads_; }
   const Data<std::vector<Tetrahedron>>& tetrahedra() const { return tetrahedra_; }
+  const Data<std::vector<Hexahedron>>& hexahedra() const { return hexahedra_; }
   /// The mesh as read from the file, untransformed, with Gmsh's tags (shared between instances);
   /// null before a successful init().
   const std::shared_ptr<const MeshData>& meshData() const { return mesh_; }
@@ -93,8 +95,8 @@ class MeshLoader : public Component {
                           "split every quad into two triangles (0 1 2, 0 2 3)"};
   Data<bool> create_subelements_{
       this, "createSubelements", false, "",
-      "add the missing boundary elements: tetrahedra's faces as triangles, quads' and "
-      "triangles' sides as edges"};
+      "add the missing boundary elements: hexahedra's faces as quads, tetrahedra's as triangles, "
+      "quads' and triangles' sides as edges"};
   Data<bool> only_attached_points_{
       this, "onlyAttachedPoints", false, "",
       "drop the vertices that no element uses (the others are renumbered in their order)"};
@@ -109,6 +111,12 @@ class MeshLoader : public Component {
       this, "quads", {}, "", "output: quadrangles, vertex index quadruples (n_q x 4)"};
   Data<std::vector<Tetrahedron>> tetrahedra_{
       this, "tetrahedra", {}, "", "output: tetrahedra, vertex index quadruples (n_tet x 4)"};
+  Data<std::vector<Hexahedron>> hexahedra_{
+      this,
+      "hexahedra",
+      {},
+      "",
+      "output: hexahedra, vertex index octuples (n_hex x 8, VTK's order); alias 'hexas'"};
 
  private:
   static std::optional<std::string> nonZeroScale(const Vec3& s);

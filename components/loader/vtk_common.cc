@@ -153,12 +153,21 @@ bool appendVtkCells(const VtkCellList& cells, long long num_points, Index first_
         if (!expect(4)) return false;
         out.tetrahedra.push_back({v[0], v[1], v[2], v[3]});
         break;
+      case kVtkVoxel:
+        if (!expect(8)) return false;
+        out.hexahedra.push_back({v[0], v[1], v[3], v[2], v[4], v[5], v[7], v[6]});
+        break;
+      case kVtkHexahedron:
+        if (!expect(8)) return false;
+        out.hexahedra.push_back({v[0], v[1], v[2], v[3], v[4], v[5], v[6], v[7]});
+        break;
       default:
         line = cells.type_lines[c];
         error = cell() + " has cell " + describeType(type) +
                 ", which is not supported; supported: 1 (vertex, ignored), 2 (poly-vertex, "
                 "ignored), 3 (line), 4 (poly-line), 5 (triangle), 6 (triangle strip), 7 (polygon "
-                "of 3 or 4 points), 8 (pixel), 9 (quad), 10 (tetrahedron)";
+                "of 3 or 4 points), 8 (pixel), 9 (quad), 10 (tetrahedron), 11 (voxel), 12 "
+                "(hexahedron)";
         return false;
     }
   }

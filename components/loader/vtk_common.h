@@ -23,6 +23,8 @@ enum VtkCellType : int {
   kVtkPixel = 8,          // → quad, reordered (pixel order 0 1 3 2)
   kVtkQuad = 9,           // → 1 quad
   kVtkTetra = 10,         // → 1 tetrahedron
+  kVtkVoxel = 11,         // → 1 hexahedron, reordered (voxel order 0 1 3 2 4 5 7 6)
+  kVtkHexahedron = 12,    // → 1 hexahedron
 };
 
 /// Cells as flat arrays: cell i uses connectivity[offsets[i] .. offsets[i+1]).

@@ -1,12 +1,63 @@
 #include "components/topology/mesh_topology.h"
 
+#include "components/loader/mesh_file.h"
+
 namespace haystack::components {
 
 MeshTopology::MeshTopology() {
   addFieldAlias(&position_, "points");
   addFieldAlias(&edges_, "lines");
   addFieldAlias(&tetrahedra_, "tetras");
-  setFields({&position_, nullptr, &edges_, &triangles_, &quads_, &tetrahedra_});
+  addFieldAlias(&hexahedra_, "hexas");
+  Fields fields;
+  fields.position = &position_;
+  fields.edges = &edges_;
+  fields.triangles = &triangles_;
+  fields.quads = &quads_;
+  fields.tetrahedra = &tetrahedra_;
+  fields.hexahedra = &hexahedra_;
+  setFields(fields);
+}
+
+void MeshTopology::init() {
+  if (!filename_->empty() && !readFile()) return;
+  TopologyContainer::init();
+}
+
+bool MeshTopology::readFile() {
+  // What the scene gave besides the file would be overwritten: refused (at the first init; later
+  // ones read the file again into the fields it filled).
+  if (read_file_.empty())
+    for (const BaseData* field : std::initializer_list<const BaseData*>{
+             &position_, &edges_, &triangles_, &quads_, &tetrahedra_, &hexahedra_})
+      if (field->isSet()) {
+        error(filename_, "give either a mesh file or '" + field->name() +
+                             "' (and the other arrays), not both");
+        return false;
+      }
+  const std::string path = findInputFile(filename_, "mesh");
+  if (path.empty()) return false;
+  std::string supported;
+  const MeshReader reader = meshReaderFor(path, supported);
+  if (!reader) {
+    error(filename_, "cannot tell the format of \"" + *filename_ + "\" from its extension (" +
+                         supported + ")");
+    return false;
+  }
+  std::string problem;
+  const auto mesh = readMeshShared(node(), path, "topology", reader, problem);
+  if (!mesh) {
+    error(filename_, problem);
+    return false;
+  }
+  position_.setValue(mesh->positions);
+  edges_.setValue(mesh->edges);
+  triangles_.setValue(mesh->triangles);
+  quads_.setValue(mesh->quads);
+  tetrahedra_.setValue(mesh->tetrahedra);
+  hexahedra_.setValue(mesh->hexahedra);
+  read_file_ = path;
+  return true;
 }
 
 }  // namespace haystack::components

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cstdint>
+#include <set>
 
 namespace haystack::components {
 
@@ -159,6 +160,21 @@ std::vector<Edge> computeSurfaceEdges(const std::vector<Triangle>& triangles,
       if (inserted) edges.push_back(key);
     }
   return edges;
+}
+
+std::vector<Quad> hexahedronFaces(const std::vector<Hexahedron>& hexahedra) {
+  static constexpr int kFaces[6][4] = {{0, 3, 2, 1}, {4, 5, 6, 7}, {0, 1, 5, 4},
+                                       {1, 2, 6, 5}, {2, 3, 7, 6}, {3, 0, 4, 7}};
+  std::vector<Quad> faces;
+  std::set<Quad> seen;
+  for (const Hexahedron& h : hexahedra)
+    for (const auto& f : kFaces) {
+      const Quad face{h[f[0]], h[f[1]], h[f[2]], h[f[3]]};
+      Quad key = face;
+      std::sort(key.begin(), key.end());
+      if (seen.insert(key).second) faces.push_back(face);
+    }
+  return faces;
 }
 
 }  // namespace haystack::components

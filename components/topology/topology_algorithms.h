@@ -4,6 +4,7 @@
 #include <string>
 #include <vector>
 
+#include "components/topology/hexahedron.h"
 #include "framework/types.h"
 
 namespace haystack::components {
@@ -45,5 +46,8 @@ std::vector<Edge> computeTetrahedronEdges(const std::vector<Tetrahedron>& tetrah
 /// (q[j+1], q[j+2]) written (smaller, larger).
 std::vector<Edge> computeSurfaceEdges(const std::vector<Triangle>& triangles,
                                       const std::vector<Quad>& quads);
+/// The unique faces of `hexahedra`, hexahedron by hexahedron, each as first met and seen from
+/// outside for VTK's numbering: 0 3 2 1, 4 5 6 7, 0 1 5 4, 1 2 6 5, 2 3 7 6, 3 0 4 7.
+std::vector<Quad> hexahedronFaces(const std::vector<Hexahedron>& hexahedra);
 
 }  // namespace haystack::components

@@ -61,6 +61,9 @@ bool sameContent(const std::shared_ptr<const T>& a, const std::shared_ptr<const 
 
 const std::vector<Vec3>& TopologyContainer::positions() const { return valueOr(fields_.position); }
 const std::vector<Edge>& TopologyContainer::edges() const { return valueOr(fields_.edges); }
+const std::vector<Hexahedron>& TopologyContainer::hexahedra() const {
+  return valueOr(fields_.hexahedra);
+}
 const std::vector<Triangle>& TopologyContainer::triangles() const {
   return valueOr(fields_.triangles);
 }
@@ -82,6 +85,7 @@ void TopologyContainer::init() {
   ok = checkElements(fields_.triangles, "triangle") && ok;
   ok = checkElements(fields_.quads, "quad") && ok;
   ok = checkElements(fields_.tetrahedra, "tetrahedron") && ok;
+  ok = checkElements(fields_.hexahedra, "hexahedron") && ok;
   if (ok) derive();
 }
 
@@ -110,6 +114,7 @@ bool TopologyContainer::countPoints() {
   scan(fields_.triangles);
   scan(fields_.quads);
   scan(fields_.tetrahedra);
+  scan(fields_.hexahedra);
   num_points_ = used;
   return true;
 }
@@ -147,6 +152,17 @@ void TopologyContainer::derive() {
   auto ours = [](const auto* field, const auto& derived) {
     return field && (field->value().empty() || (derived && field->shared() == derived));
   };
+  // Quads from hexahedra (SOFA's MeshTopology does the same when none are given).
+  const auto& hexahedra = valueOr(fields_.hexahedra);
+  if (!hexahedra.empty() && ours(fields_.quads, derived_quads_)) {
+    auto quads = std::make_shared<const std::vector<Quad>>(hexahedronFaces(hexahedra));
+    fields_.quads->setShared(quads);
+    derived_quads_ = quads;
+  } else if (hexahedra.empty() && derived_quads_ && fields_.quads &&
+             fields_.quads->shared() == derived_quads_) {
+    fields_.quads->setValue({});
+    derived_quads_.reset();
+  }
   const auto* tetrahedra_field = fields_.tetrahedra;
   if (tetrahedra_field && !tetrahedra_field->value().empty()) {
     auto tetrahedra = tetrahedra_field->shared();

@@ -4,6 +4,7 @@
 #include <string>
 #include <vector>
 
+#include "components/topology/hexahedron.h"
 #include "framework/base_topology.h"
 #include "framework/data.h"
 #include "framework/types.h"
@@ -15,6 +16,7 @@ namespace haystack::components {
 /// points, and derives what SOFA derives when it is not given:
 /// - edges, when empty: from the tetrahedra if any, else from the triangles and quads;
 /// - triangles, when empty and the container has tetrahedra: every face of the tetrahedra;
+/// - quads, when empty and the container has hexahedra: every face of the hexahedra (once);
 /// - boundaryTriangles(): the faces of exactly one tetrahedron, oriented outward.
 /// Derived arrays are written into the container's fields (so `@topology.edges` sees them) and
 /// shared between scene instances through the ResourceCache.
@@ -31,6 +33,8 @@ class TopologyContainer : public BaseTopology {
   const std::vector<Triangle>& triangles() const override;
   const std::vector<Quad>& quads() const override;
   const std::vector<Tetrahedron>& tetrahedra() const override;
+  /// Empty for the containers without hexahedra.
+  const std::vector<Hexahedron>& hexahedra() const;
   /// positions().size() when positions are given, else nbPoints if set, else largest index + 1.
   Index numPoints() const override { return num_points_; }
   /// The boundary of the tetrahedra: faces of exactly one tetrahedron, normals (right-hand rule)
@@ -47,6 +51,7 @@ class TopologyContainer : public BaseTopology {
     Data<std::vector<Triangle>>* triangles = nullptr;
     Data<std::vector<Quad>>* quads = nullptr;
     Data<std::vector<Tetrahedron>>* tetrahedra = nullptr;
+    Data<std::vector<Hexahedron>>* hexahedra = nullptr;
   };
   /// Called by each container's constructor.
   void setFields(const Fields& fields) { fields_ = fields; }
@@ -64,6 +69,7 @@ class TopologyContainer : public BaseTopology {
   // field was given another value in between.
   std::shared_ptr<const std::vector<Edge>> derived_edges_;
   std::shared_ptr<const std::vector<Triangle>> derived_triangles_;
+  std::shared_ptr<const std::vector<Quad>> derived_quads_;
 };
 
 }  // namespace haystack::components

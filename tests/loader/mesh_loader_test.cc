@@ -428,8 +428,8 @@ INSTANTIATE_TEST_SUITE_P(
                       ":9: the z coordinate of node 4 is not a finite number: \"nan\""},
         MalformedCase{"MeshGmshLoader", "second_order.msh",
                       ":19: element type 11 (10-node second-order tetrahedron) is not supported; "
-                      "supported: 1 (line), 2 (triangle), 3 (quadrangle), 4 (tetrahedron), 15 "
-                      "(point, ignored)"},
+                      "supported: 1 (line), 2 (triangle), 3 (quadrangle), 4 (tetrahedron), 5 "
+                      "(hexahedron), 15 (point, ignored)"},
         MalformedCase{"MeshGmshLoader", "v41_node_count.msh",
                       ":5: $Nodes declares 5 nodes, but its blocks hold 4"},
         MalformedCase{"MeshGmshLoader", "duplicate_node.msh", ":8: node 2 is defined twice"},
@@ -441,11 +441,12 @@ INSTANTIATE_TEST_SUITE_P(
                       "got \"solid\""},
         MalformedCase{"MeshVTKLoader", "bad_index.vtk",
                       ":13: cell 1 refers to point 9, but there are 5 points"},
-        MalformedCase{"MeshVTKLoader", "hexahedron.vtk",
-                      ":11: cell 0 has cell type 12 (hexahedron), which is not supported; "
+        MalformedCase{"MeshVTKLoader", "wedge.vtk",
+                      ":11: cell 0 has cell type 13 (wedge), which is not supported; "
                       "supported: 1 (vertex, ignored), 2 (poly-vertex, ignored), 3 (line), 4 "
                       "(poly-line), 5 (triangle), 6 (triangle strip), 7 (polygon of 3 or 4 "
-                      "points), 8 (pixel), 9 (quad), 10 (tetrahedron)"},
+                      "points), 8 (pixel), 9 (quad), 10 (tetrahedron), 11 (voxel), 12 "
+                      "(hexahedron)"},
         MalformedCase{"MeshVTKLoader", "structured_points.vtk",
                       ":4: DATASET STRUCTURED_POINTS is not supported; expected "
                       "UNSTRUCTURED_GRID or POLYDATA"},

@@ -7,6 +7,7 @@
 #include <string>
 #include <vector>
 
+#include "components/topology/mesh_topology.h"
 #include "components/topology/tetrahedron_set_topology_container.h"
 #include "components/topology/topology_algorithms.h"
 #include "components/topology/topology_container.h"
@@ -216,6 +217,80 @@ TEST_F(TopologyTest, FaceOfThreeTetrahedraIsAnError) {
                       "scene.xml"),
             "scene.xml:2: error: MeshTopology 't': attribute 'tetrahedra': the face (0 1 2) "
             "belongs to tetrahedra 0, 1 and 2; a face belongs to at most 2\n");
+}
+
+TEST_F(TopologyTest, HexahedraFromGmshAndVtkGiveTheirFacesAndEdges) {
+  // Two unit cubes side by side: 11 distinct faces (one shared), 20 edges (4 shared); the 10
+  // outer faces, seen from outside, enclose the volume 2.
+  auto scene = load(sceneWith("MeshGmshLoader", "two_hexahedra_v22.msh", "MeshTopology"));
+  TopologyContainer& mesh = topologyOf(*scene);
+  const auto& p = mesh.positions();
+  EXPECT_EQ(mesh.quads().size(), 11u);
+  EXPECT_EQ(mesh.edges().size(), 20u);
+  double volume = 0;
+  int outer = 0;
+  for (const Quad& q : mesh.quads()) {
+    if (p[q[0]].x() == 1 && p[q[1]].x() == 1 && p[q[2]].x() == 1 && p[q[3]].x() == 1) continue;
+    ++outer;
+    volume += p[q[0]].dot(p[q[1]].cross(p[q[2]])) / 6;
+    volume += p[q[0]].dot(p[q[2]].cross(p[q[3]])) / 6;
+  }
+  EXPECT_EQ(outer, 10);
+  EXPECT_NEAR(volume, 2.0, 1e-12);
+  // A VTK hexahedron and a voxel (VTK's other point order) are the same cube.
+  auto hexahedron = load(sceneWith("MeshVTKLoader", "hexahedron.vtk", "MeshTopology"));
+  auto voxel = load(sceneWith("MeshVTKLoader", "voxel.vtk", "MeshTopology"));
+  auto corners = [](Scene& s) {
+    auto& t = topologyOf(s);
+    std::set<std::set<std::vector<double>>> out;
+    for (const Quad& q : t.quads()) {
+      std::set<std::vector<double>> face;
+      for (Index v : q)
+        face.insert({t.positions()[v].x(), t.positions()[v].y(), t.positions()[v].z()});
+      out.insert(face);
+    }
+    return out;
+  };
+  EXPECT_EQ(topologyOf(*hexahedron).quads().size(), 6u);
+  EXPECT_EQ(corners(*hexahedron), corners(*voxel));
+}
+
+TEST_F(TopologyTest, MeshTopologyReadsAFileItself) {
+  // SOFA's MeshTopology `filename`: the same mesh as a loader's, and what is derived from it.
+  auto direct = load(
+      "<Node name=\"root\"><MeshTopology name=\"topology\" "
+      "filename=\"cube_v22.msh\"/></Node>");
+  auto through = load(sceneWith("MeshGmshLoader", "cube_v22.msh", "MeshTopology"));
+  EXPECT_EQ(topologyOf(*direct).positions(), topologyOf(*through).positions());
+  EXPECT_EQ(topologyOf(*direct).tetrahedra(), topologyOf(*through).tetrahedra());
+  EXPECT_EQ(topologyOf(*direct).triangles(), topologyOf(*through).triangles());
+  EXPECT_EQ(topologyOf(*direct).edges(), topologyOf(*through).edges());
+  EXPECT_EQ(topologyOf(*direct).tetrahedra().size(), 5u);
+  auto surface = load(
+      "<Node name=\"root\"><MeshTopology name=\"topology\" "
+      "filename=\"cube_quads.obj\"/></Node>");
+  EXPECT_EQ(topologyOf(*surface).quads().size(), 6u);
+  EXPECT_EQ(topologyOf(*surface).edges().size(), 12u);
+}
+
+TEST_F(TopologyTest, MeshTopologyFileErrors) {
+  EXPECT_NE(loadError("<Node name=\"root\">\n  <MeshTopology name=\"t\" filename=\"" + kMeshDir +
+                          "/cube_v22.msh\" position=\"0 0 0\"/>\n</Node>\n",
+                      "scene.xml")
+                .find("attribute 'filename': give either a mesh file or 'position' (and the other "
+                      "arrays), not both"),
+            std::string::npos);
+  EXPECT_NE(loadError("<Node name=\"root\">\n  <MeshTopology name=\"t\" filename=\"" + kMeshDir +
+                          "/cube_v22.msh.bak\"/>\n</Node>\n",
+                      "scene.xml")
+                .find("cannot find the mesh file"),
+            std::string::npos);
+  EXPECT_EQ(loadError("<Node name=\"root\">\n  <MeshTopology name=\"t\" position=\"0 0 0  1 0 0  "
+                      "1 1 0  0 1 0  0 0 1  1 0 1  1 1 1  0 1 1\" hexas=\"0 1 2 3 4 5 6 9\"/>\n"
+                      "</Node>\n",
+                      "scene.xml"),
+            "scene.xml:2: error: MeshTopology 't': attribute 'hexahedra': hexahedron 0 refers to "
+            "point 9, but there are 8 points (the size of 'position')\n");
 }
 
 TEST(TopologyAlgorithms, SignedVolumeIsPositiveForSofasOrientation) {
