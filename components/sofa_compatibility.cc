@@ -2,6 +2,167 @@
 
 namespace haystack::components {
 
+namespace {
+
+/// SOFA's attributes of each class that have no effect headless (drawing, statistics, thread
+/// counts, outputs nobody reads here) and those accepted only at SOFA's default, from a
+/// comparison of each class with SOFA's own list of its Data (docs/sofa-compatibility.md).
+void registerSofaAudit(Factory& factory) {
+  const std::string drawing = "SOFA's drawing, no effect headless";
+  const std::string threads = "SOFA's task scheduler, no effect on the result";
+  const std::string outputs = "an output of SOFA's that nothing reads here";
+  for (const char* mass : {"UniformMass", "DiagonalMass", "MeshMatrixMass"}) {
+    factory.addInertAttributes(
+        mass, {"showGravityCenter", "showAxisSizeFactor", "showInitialCenterOfGravity", "showX0"},
+        drawing);
+    factory.addDefaultOnlyAttributes(mass, {{"rayleighMass", "0"}, {"separateGravity", "0"}},
+                                     "give Rayleigh damping on the EulerImplicitSolver");
+  }
+  factory.addInertAttributes("MeshMatrixMass", {"printMass", "graph", "vertexMass", "edgeMass"},
+                             outputs);
+  factory.addDefaultOnlyAttributes("MeshMatrixMass", {{"computeMassOnRest", "0"}},
+                                   "the mass is computed on the rest positions here, always");
+  for (const char* field :
+       {"TetrahedronFEMForceField", "BeamFEMForceField", "ConstantForceField", "SpringForceField",
+        "StiffSpringForceField", "MeshSpringForceField", "RestShapeSpringsForceField"})
+    factory.addDefaultOnlyAttributes(
+        field, {{"rayleighStiffness", "0"}},
+        "SOFA's per-force-field Rayleigh coefficient: give rayleighStiffness on the "
+        "EulerImplicitSolver");
+  factory.addInertAttributes(
+      "TetrahedronFEMForceField",
+      {"drawHeterogeneousTetra", "showStressColorMap", "showStressAlpha",
+       "showVonMisesStressPerNode", "showVonMisesStressPerNodeColorMap",
+       "showVonMisesStressPerElement", "showElementGapScale", "computeVonMisesStress",
+       "vonMisesPerElement", "vonMisesPerNode", "vonMisesStressColors", "drawing", "drawAsEdges",
+       "gatherPt", "gatherBsize", "updateStiffnessMatrix", "updateStiffness"},
+      "SOFA's stress display and GPU options; the element stiffness is recomputed whenever it "
+      "can change here");
+  factory.addDefaultOnlyAttributes("TetrahedronFEMForceField", {{"plasticMaxThreshold", "0"}},
+                                   "plasticity is not implemented (0 turns it off)");
+  factory.addInertAttributes("TetrahedronFEMForceField", {"plasticYieldThreshold", "plasticCreep"},
+                             "plasticity parameters, unused while plasticMaxThreshold is 0");
+  for (const char* springs : {"SpringForceField", "StiffSpringForceField", "MeshSpringForceField"})
+    factory.addInertAttributes(springs,
+                               {"showArrowSize", "drawMode", "drawMinElongationRange",
+                                "drawMaxElongationRange", "drawSpringSize"},
+                               drawing);
+  factory.addDefaultOnlyAttributes("MeshSpringForceField", {{"noCompression", "0"}},
+                                   "springs here push and pull");
+  factory.addInertAttributes("RestShapeSpringsForceField", {"springColor", "drawSpring"}, drawing);
+  factory.addDefaultOnlyAttributes("RestShapeSpringsForceField", {{"recompute_indices", "1"}},
+                                   "the indices are read at init");
+  factory.addInertAttributes("ConstantForceField", {"showArrowSize", "showColor"}, drawing);
+  factory.addDefaultOnlyAttributes("ConstantForceField", {{"indexFromEnd", "0"}},
+                                   "indices count from the first node");
+  factory.addInertAttributes("FixedProjectiveConstraint", {"showObject", "drawSize"}, drawing);
+  factory.addDefaultOnlyAttributes("FixedProjectiveConstraint", {{"endTime", "-1"}, {"group", "0"}},
+                                   "the nodes stay fixed for the whole run");
+  factory.addInertAttributes("FixedProjectiveConstraint", {"activate_projectVelocity"},
+                             "the velocity of a fixed node is zero here, always");
+  for (const char* mapping : {"BarycentricMapping", "IdentityMapping", "RigidMapping"})
+    factory.addDefaultOnlyAttributes(
+        mapping,
+        {{"mapForces", "1"}, {"mapConstraints", "1"}, {"mapMasses", "1"}, {"mapMatrices", "0"}},
+        "a mapping here carries forces, constraints and masses to its input");
+  factory.addDefaultOnlyAttributes(
+      "RigidMapping", {{"indexFromEnd", "0"}, {"useX0", "0"}, {"applyRestPosition", "0"}},
+      "not implemented");
+  factory.addInertAttributes("RigidMapping", {"geometricStiffness"},
+                             "the geometric stiffness is left out here (see `describe`)");
+  factory.addDefaultOnlyAttributes("BarycentricMapping", {{"applyRestPosition", "0"}},
+                                   "not implemented");
+  factory.addDefaultOnlyAttributes("IdentityMapping", {{"applyRestPosition", "0"}},
+                                   "not implemented");
+  for (const char* solver :
+       {"CGLinearSolver", "PCGLinearSolver", "SparseLDLSolver", "WarpPreconditioner"})
+    factory.addInertAttributes(solver,
+                               {"nbThreads", "taskSchedulerType", "parallelInverseProduct",
+                                "factorizationInvalidation", "graph", "L_nnz"},
+                               threads + "; outputs of SOFA's");
+  factory.addInertAttributes("SparseLDLSolver", {"precomputeSymbolicDecomposition"},
+                             "the symbolic analysis is kept while the pattern holds, always");
+  factory.addInertAttributes("WarpPreconditioner", {"useRotationFinder", "update_step"},
+                             "SOFA's deprecated options (the rotations come from the force field "
+                             "here)");
+  factory.addInertAttributes("EulerImplicitSolver", {"computeFinalAcceleration"}, outputs);
+  factory.addDefaultOnlyAttributes("EulerImplicitSolver", {{"impulseBased", "0"}},
+                                   "the right-hand side is in forces here");
+  factory.addInertAttributes("FreeMotionAnimationLoop",
+                             {"nbThreads", "taskSchedulerType", "threadSafeVisitor",
+                              "parallelCollisionDetectionAndFreeMotion"},
+                             threads);
+  factory.addDefaultOnlyAttributes("FreeMotionAnimationLoop",
+                                   {{"solveVelocityConstraintFirst", "0"}},
+                                   "the constraints are solved on positions only");
+  factory.addInertAttributes(
+      "GenericConstraintSolver",
+      {"multithreading", "computeGraphs", "graphErrors", "graphConstraints", "graphForces",
+       "graphViolations", "currentNumConstraints", "currentNumConstraintGroups",
+       "currentIterations", "currentError", "constraintForces", "computeConstraintForces",
+       "nbThreads", "taskSchedulerType"},
+      "SOFA's statistics and threads; the forces are kept by each "
+      "constraint here");
+  factory.addDefaultOnlyAttributes("GenericConstraintSolver",
+                                   {{"allVerified", "0"}, {"reverseAccumulateOrder", "0"}},
+                                   "not implemented");
+  factory.addInertAttributes("GenericConstraintSolver", {"newtonIterations"},
+                             "used by SOFA's NNCG method only");
+  factory.addDefaultOnlyAttributes("LinearSolverConstraintCorrection",
+                                   {{"wire_optimization", "0"}, {"regularizationTerm", "0"}},
+                                   "not implemented");
+  factory.addInertAttributes("UncoupledConstraintCorrection", {"verbose"}, "SOFA's matrix dump");
+  factory.addDefaultOnlyAttributes(
+      "UncoupledConstraintCorrection",
+      {{"correctionVelocityFactor", "1"}, {"correctionPositionFactor", "1"}},
+      "the correction is the compliance's, unscaled");
+  factory.addDefaultOnlyAttributes("BilateralLagrangianConstraint",
+                                   {{"group", "0"},
+                                    {"endTime", "-1"},
+                                    {"activate", "1"},
+                                    {"keepOrientationDifference", "0"},
+                                    {"load", "1"}},
+                                   "not implemented");
+  factory.addInertAttributes("BilateralLagrangianConstraint",
+                             {"constraintIndex", "numericalTolerance"},
+                             "SOFA's bookkeeping; the solver's tolerance applies here");
+  factory.addInertAttributes("MeshTopology",
+                             {"drawEdges", "drawTriangles", "drawQuads", "drawTetrahedra",
+                              "drawHexahedra", "computeAllBuffers", "uv"},
+                             drawing + "; the derived arrays are computed at init here");
+  for (const char* container : {"EdgeSetTopologyContainer", "TriangleSetTopologyContainer",
+                                "QuadSetTopologyContainer", "TetrahedronSetTopologyContainer"})
+    factory.addDefaultOnlyAttributes(container, {{"checkConnexity", "0"}}, "not implemented");
+  for (const char* loader : {"MeshGmshLoader", "MeshOBJLoader", "MeshSTLLoader", "MeshVTKLoader"})
+    factory.addInertAttributes(
+        loader,
+        {"polylines", "polygons", "highOrderEdgePositions", "highOrderTrianglePositions",
+         "highOrderQuadPositions", "highOrderTetrahedronPositions", "highOrderHexahedronPositions",
+         "prisms", "pyramids", "normals", "edgesGroups", "trianglesGroups", "quadsGroups",
+         "polygonsGroups", "tetrahedraGroups", "hexahedraGroups", "prismsGroups", "pyramidsGroups"},
+        outputs);
+  factory.addInertAttributes("MeshOBJLoader",
+                             {"defaultMaterial", "materials", "faceList", "positionsDefinition",
+                              "normalsIndex", "normalsDefinition", "vertPosIdx", "vertNormIdx",
+                              "texcoordsIndex", "texcoordsDefinition", "texcoords"},
+                             outputs + " (materials, texture coordinates, normals)");
+  factory.addInertAttributes("MeshSTLLoader",
+                             {"headerSize", "forceBinary", "mergePositionUsingMap"},
+                             "the STL reader tells ASCII from binary and merges vertices itself");
+  for (const char* roi : {"BoxROI", "SphereROI"})
+    factory.addInertAttributes(
+        roi,
+        {"drawPoints", "drawEdges", "drawTriangles", "drawQuads", "drawTetrahedra", "drawHexahedra",
+         "drawSize", "drawBoxes", "drawSphere", "isVisible"},
+        drawing);
+  factory.addInertAttributes(
+      "MechanicalObject",
+      {"force", "derivX", "free_position", "free_velocity", "constraint", "mappingJacobian"},
+      "SOFA's working vectors, computed before they are read");
+}
+
+}  // namespace
+
 void registerSofaCompatibility(Factory& factory) {
   // Drawing, cameras, lights and GUI helpers: no effect on a headless simulation.
   for (const char* name : {"OglModel",
@@ -86,6 +247,7 @@ void registerSofaCompatibility(Factory& factory) {
                              "SOFA's display bounding box");
   factory.addInertAttributes("MeshOBJLoader", {"loadMaterial", "computeMaterialFaces"},
                              "SOFA's materials, for drawing only");
+  registerSofaAudit(factory);
   factory.addInertAttributes("EulerImplicitSolver", {"computeResidual"},
                              "SOFA's printed residual, no effect on the result");
   factory.addInertAttributes("EulerImplicitSolver", {"threadSafeVisitor"},

@@ -84,6 +84,9 @@ class Component : public DataOwner {
   /// Called once every component's onEndStep() has run: for observers that must see the whole
   /// step's results whatever their place in the scene (a publisher after the controller's status).
   virtual void onStepCompleted(double /*time*/, double /*dt*/) {}
+  /// Called once when the scene is destroyed, before any component is (SOFA's cleanup()): for
+  /// work at the end of a run, such as an exporter's last file. Report problems with error().
+  virtual void cleanup() {}
 
   /// Reports a problem with this component (or one of its fields) at its source line.
   void error(const std::string& message) const;

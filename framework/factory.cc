@@ -53,9 +53,32 @@ bool Factory::isInertAttribute(const std::string& class_name, const std::string&
   return false;
 }
 
+void Factory::addDefaultOnlyAttributes(const std::string& class_name,
+                                       const std::map<std::string, std::string>& names,
+                                       const std::string& reason) {
+  for (const auto& [name, value] : names)
+    default_only_attributes_[{class_name, name}] = {value, reason};
+}
+
+bool Factory::isDefaultOnlyAttribute(const std::string& class_name, const std::string& attribute,
+                                     std::string* default_value, std::string* reason) const {
+  for (const std::string& owner : {class_name, std::string()}) {
+    if (owner.empty() && class_name == "Node") continue;
+    auto it = default_only_attributes_.find({owner, attribute});
+    if (it == default_only_attributes_.end()) continue;
+    if (default_value) *default_value = it->second.first;
+    if (reason) *reason = it->second.second;
+    return true;
+  }
+  return false;
+}
+
 std::vector<std::string> Factory::inertAttributeNames(const std::string& class_name) const {
   std::vector<std::string> names;
   for (const auto& [key, reason] : inert_attributes_)
+    if (key.first == class_name || (key.first.empty() && class_name != "Node"))
+      names.push_back(key.second);
+  for (const auto& [key, entry] : default_only_attributes_)
     if (key.first == class_name || (key.first.empty() && class_name != "Node"))
       names.push_back(key.second);
   return names;

@@ -53,6 +53,17 @@ class Factory {
                         std::string* reason = nullptr) const;
   /// The inert attributes of `class_name` and of every component (for suggestions).
   std::vector<std::string> inertAttributeNames(const std::string& class_name) const;
+  /// Attributes SOFA's `class_name` accepts whose other values are not implemented here:
+  /// accepted at SOFA's default (`names` maps each to its default as written, compared word by
+  /// word, booleans as 0/1), reported once as information; any other value is an error that
+  /// says `reason`.
+  void addDefaultOnlyAttributes(const std::string& class_name,
+                                const std::map<std::string, std::string>& names,
+                                const std::string& reason);
+  /// Whether `attribute` of `class_name` (or of every component) is one; sets its default and
+  /// the reason.
+  bool isDefaultOnlyAttribute(const std::string& class_name, const std::string& attribute,
+                              std::string* default_value, std::string* reason) const;
   /// The entry for a class or alias; nullptr when unknown.
   const Entry* find(const std::string& class_name) const;
   /// The canonical spelling of a template, resolving aliases.
@@ -76,6 +87,8 @@ class Factory {
   std::map<std::string, std::string> template_aliases_;
   std::map<std::string, std::string> ignored_;
   std::map<std::pair<std::string, std::string>, std::string> inert_attributes_;
+  std::map<std::pair<std::string, std::string>, std::pair<std::string, std::string>>
+      default_only_attributes_;  // (class, attribute) → (default, reason)
 };
 
 }  // namespace haystack

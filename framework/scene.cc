@@ -63,10 +63,23 @@ Scene::Scene(std::shared_ptr<ResourceCache> resources, std::string scene_file,
   root_->setEnvironment(&environment_);
 }
 
-Scene::~Scene() = default;
+Scene::~Scene() {
+  // Every component still exists while any of them cleans up.
+  if (root_) root_->forEachComponent([](Component& c) { c.cleanup(); });
+}
 
 void Scene::resolveLink(DataOwner& owner, Node& context, const Component* self, BaseLink& link,
                         const std::string& text) {
+  if (!text.empty() && text[0] != '@' && text.find_first_of(" \t\n") == std::string::npos &&
+      (link.name() == "object1" || link.name() == "object2")) {
+    // SOFA's older scenes name an interaction's objects without '@' (object1="M1"): taken as
+    // "@M1", with a warning.
+    diagnostics_.report({Severity::kWarning, owner.source(), owner.describe(), owner.path(),
+                         "attribute '" + link.name() + "': \"" + text +
+                             "\" is read as the link \"@" + text + "\" (SOFA's older syntax)"});
+    resolveLink(owner, context, self, link, "@" + text);
+    return;
+  }
   if (text.size() < 2 || text[0] != '@') {
     reportAt(diagnostics_, owner,
              "attribute '" + link.name() + "': expected a link such as \"@../dofs\", got \"" +

@@ -1,6 +1,7 @@
 #include "framework/scene_loader.h"
 
 #include <cctype>
+#include <cstdlib>
 #include <fstream>
 #include <set>
 #include <sstream>
@@ -82,6 +83,29 @@ std::string describeXmlError(const tinyxml2::XMLDocument& document) {
   return what;
 }
 
+/// Whether two attribute values say the same: word by word, numbers by value, booleans as 0/1.
+bool sameWords(const std::string& a, const std::string& b) {
+  std::istringstream sa(a), sb(b);
+  std::vector<std::string> wa, wb;
+  for (std::string w; sa >> w;) wa.push_back(w);
+  for (std::string w; sb >> w;) wb.push_back(w);
+  if (wa.size() != wb.size()) return false;
+  auto normal = [](const std::string& w) -> std::string {
+    if (w == "true" || w == "True") return "1";
+    if (w == "false" || w == "False") return "0";
+    return w;
+  };
+  for (std::size_t i = 0; i < wa.size(); ++i) {
+    const std::string x = normal(wa[i]), y = normal(wb[i]);
+    if (x == y) continue;
+    char* end_x = nullptr;
+    char* end_y = nullptr;
+    const double vx = std::strtod(x.c_str(), &end_x), vy = std::strtod(y.c_str(), &end_y);
+    if (*end_x != '\0' || *end_y != '\0' || end_x == x.c_str() || vx != vy) return false;
+  }
+  return true;
+}
+
 SceneElement convert(const tinyxml2::XMLElement& xml, const std::vector<std::string>& lines) {
   SceneElement element;
   element.tag = xml.Name();
@@ -126,7 +150,7 @@ class Builder {
         applyAttributes(sub, child, nullptr);
         buildChildren(sub, child);
       } else {
-        buildComponent(node, child);
+        buildComponent(node, child, element);
       }
     }
   }
@@ -137,13 +161,53 @@ class Builder {
     return "";
   }
 
-  void buildComponent(Node& node, const SceneElement& element) {
+  static std::string attribute(const SceneElement& element, const std::string& name) {
+    for (const auto& a : element.attributes)
+      if (a.name == name) return a.value;
+    return "";
+  }
+
+  /// The ignored component (a visual model) that a mapping's output names, or that it maps onto
+  /// by default (its node has no MechanicalObject but one); "" if none. Such a mapping only moves
+  /// a drawing: it is left out with the visual model.
+  std::string visualOutput(const SceneElement& mapping, const SceneElement& parent) const {
+    std::string output = attribute(mapping, "output");
+    if (output.empty()) output = attribute(mapping, "object2");  // SOFA's older name
+    if (!output.empty() && output[0] == '@') output = output.substr(1);
+    if (const auto slash = output.rfind('/'); slash != std::string::npos)
+      output = output.substr(slash + 1);
+    bool has_state = false;
+    std::string visual;
+    for (const auto& sibling : parent.children) {
+      if (sibling.tag == "MechanicalObject") has_state = true;
+      if (sibling.tag == "Node" || !factory_.isIgnored(sibling.tag)) continue;
+      const std::string name = attribute(sibling, "name");
+      if (!output.empty() && name == output) return sibling.tag + " '" + name + "'";
+      if (visual.empty() && sibling.tag.find("Model") != std::string::npos)
+        visual = sibling.tag + (name.empty() ? "" : " '" + name + "'");
+    }
+    return output.empty() && !has_state ? visual : "";
+  }
+
+  void buildComponent(Node& node, const SceneElement& element, const SceneElement& parent) {
     std::string reason;
     if (factory_.isIgnored(element.tag, &reason)) {
       if (ignored_reported_.insert(element.tag).second)
         scene_.diagnostics().report({Severity::kInfo, at(element.line), "", "",
                                      "ignoring " + element.tag + " (" + reason + ")"});
       return;
+    }
+    if (const Factory::Entry* entry = factory_.find(element.tag);
+        entry && entry->class_name.size() > 7 &&
+        entry->class_name.compare(entry->class_name.size() - 7, 7, "Mapping") == 0) {
+      const std::string visual = visualOutput(element, parent);
+      if (!visual.empty()) {
+        scene_.diagnostics().report({Severity::kInfo, at(element.line), "", "",
+                                     "leaving out " + element.tag +
+                                         ": it maps onto the visual model " + visual +
+                                         ", ignored headless"});
+        return;
+      }
     }
     std::string template_name, name;
     int template_line = element.line;
@@ -215,6 +279,20 @@ class Builder {
           scene_.diagnostics().report(
               {Severity::kInfo, at(a.line), owner.describe(), "",
                "attribute '" + a.name + "' accepted and ignored (" + reason + ")"});
+        continue;
+      }
+      std::string default_value;
+      if (factory_.isDefaultOnlyAttribute(owner_class, a.name, &default_value, &reason)) {
+        if (!sameWords(a.value, default_value)) {
+          error(a.line, owner.describe(),
+                "attribute '" + a.name + "': SOFA's " + a.name + "=\"" + a.value +
+                    "\" is not implemented here, only its default \"" + default_value + "\" (" +
+                    reason + ")");
+        } else if (ignored_reported_.insert(owner_class + "." + a.name).second) {
+          scene_.diagnostics().report(
+              {Severity::kInfo, at(a.line), owner.describe(), "",
+               "attribute '" + a.name + "' accepted at SOFA's default (" + reason + ")"});
+        }
         continue;
       }
       std::vector<std::string> names = owner.attributeNames();

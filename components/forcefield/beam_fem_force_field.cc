@@ -123,7 +123,7 @@ BeamFEMForceField::BeamFEMForceField()
                     check::nonNegativeNumber),
       young_modulus_(this, "youngModulus", 5000.0, "Pa", "Young's modulus E",
                      check::positiveNumber),
-      poisson_ratio_(this, "poissonRatio", 0.49, "1",
+      poisson_ratio_(this, "poissonRatio", 0.45, "1",
                      "Poisson's ratio (shear modulus G = E / (2 (1 + nu)))", check::poissonRatio),
       tangent_(this, "tangent", BeamTangent::kCorotated, "",
                "stiffness given to solvers: corotated (material part only, as SOFA; robust), "

@@ -8,8 +8,9 @@ namespace haystack::components {
 
 RestShapeSpringsForceField::RestShapeSpringsForceField()
     : points_(this, "points", {}, "", "nodes pulled back to their rest positions (empty: all)"),
-      stiffness_(this, "stiffness", {1.0}, "N/m",
-                 "spring stiffness: one value for every point, or one per point",
+      stiffness_(this, "stiffness", {100.0}, "N/m",
+                 "spring stiffness: one value for every point, or one per point (SOFA's default "
+                 "100)",
                  check::nonNegativeNumbers),
       mstate_(this, "mstate", "MechanicalObject", "the state (default: the node's)") {}
 

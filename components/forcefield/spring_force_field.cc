@@ -26,6 +26,10 @@ void SpringForceField::init() {
   springs_.clear();
   if (!object1_) findState<Vec3Types>(*this, object1_);
   if (!object2_) object2_.set(object1_.get());
+}
+
+void SpringForceField::bwdInit() {
+  springs_.clear();
   if (!object1_ || !object2_) return;
   std::vector<Spring> springs;
   if (!makeSprings(springs)) return;

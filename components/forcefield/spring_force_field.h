@@ -29,7 +29,14 @@ struct Spring {
 class SpringForceField : public BaseForceField {
  public:
   SpringForceField();
+  /// Finds the states; the springs are made in bwdInit(), once every state is initialised (the
+  /// objects may sit in child nodes, initialised after this one).
   void init() override;
+  void bwdInit() override;
+  void reinit() override {
+    init();
+    bwdInit();
+  }
   void addForce() override;
   void addDForce(double kFactor, double bFactor) override;
   void addToMatrix(MatrixAccumulator& matrix, double kFactor, double bFactor) override;
@@ -47,7 +54,7 @@ class SpringForceField : public BaseForceField {
   };
   explicit SpringForceField(const Meaning& meaning);
 
-  /// Subclasses make their springs here (called by init() after the states are found);
+  /// Subclasses make their springs here (called by bwdInit() after the states are found);
   /// return false after reporting an error.
   virtual bool makeSprings(std::vector<Spring>& springs);
   MechanicalState<Vec3Types>* first() const { return object1_.get(); }

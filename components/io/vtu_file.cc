@@ -90,7 +90,8 @@ std::string xmlEscape(const std::string& text) {
 
 bool writeVtuFile(const std::string& path, const std::string& comment,
                   const std::vector<double>& xyz, const VtkCells& cells,
-                  const std::vector<VtkPointArray>& point_data, bool binary) {
+                  const std::vector<VtkPointArray>& point_data, bool binary,
+                  const std::vector<VtkPointArray>& cell_data) {
   std::ofstream out(path);
   if (!out) return false;
   out << std::setprecision(17);
@@ -103,18 +104,21 @@ bool writeVtuFile(const std::string& path, const std::string& comment,
       << "  <UnstructuredGrid>\n"
       << "    <Piece NumberOfPoints=\"" << xyz.size() / 3 << "\" NumberOfCells=\""
       << cells.types.size() << "\">\n";
-  if (!point_data.empty()) {
-    out << "      <PointData";
-    for (const auto& a : point_data)
+  auto writeData = [&](const std::vector<VtkPointArray>& arrays, const char* element) {
+    if (arrays.empty()) return;
+    out << "      <" << element;
+    for (const auto& a : arrays)
       if (a.components == 3) {
         out << " Vectors=\"" << xmlEscape(a.name) << "\"";
         break;
       }
     out << ">\n";
-    for (const auto& a : point_data)
-      writeArray(out, "Float64", a.name.c_str(), a.components, a.values, binary);
-    out << "      </PointData>\n";
-  }
+    for (const auto& a : arrays)
+      writeArray(out, "Float64", xmlEscape(a.name).c_str(), a.components, a.values, binary);
+    out << "      </" << element << ">\n";
+  };
+  writeData(point_data, "PointData");
+  writeData(cell_data, "CellData");
   out << "      <Points>\n";
   writeArray(out, "Float64", "Points", 3, xyz, binary);
   out << "      </Points>\n      <Cells>\n";

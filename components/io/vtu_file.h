@@ -27,10 +27,12 @@ struct VtkPointArray {
 /// Writes `xyz` (3 per point, m) and `cells` as an UnstructuredGrid, with `comment` in an XML
 /// comment; ascii with 17 digits (exact for doubles) or, with `binary`, inline base64
 /// (uncompressed, little-endian, UInt64 headers). The first point array with 3 components is the
-/// Vectors attribute. Returns false when the file cannot be written.
+/// Vectors attribute; `cell_data` (one tuple per cell) likewise. Returns false when the file
+/// cannot be written.
 bool writeVtuFile(const std::string& path, const std::string& comment,
                   const std::vector<double>& xyz, const VtkCells& cells,
-                  const std::vector<VtkPointArray>& point_data, bool binary);
+                  const std::vector<VtkPointArray>& point_data, bool binary,
+                  const std::vector<VtkPointArray>& cell_data = {});
 
 /// Writes a collection listing (time in s, file name relative to the .pvd) in order. Returns false
 /// when the file cannot be written.

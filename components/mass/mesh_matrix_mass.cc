@@ -6,9 +6,11 @@
 namespace haystack::components {
 
 MeshMatrixMass::MeshMatrixMass()
-    : mass_density_(this, "massDensity", 1000.0, "kg/m^3", "density of the material",
+    : mass_density_(this, "massDensity", 1000.0, "kg/m^3",
+                    "density of the material; when not given, the total mass is totalMass (as "
+                    "SOFA: 1 kg by default)",
                     check::positiveNumber),
-      total_mass_(this, "totalMass", 1.0, "kg", "total mass, instead of a density",
+      total_mass_(this, "totalMass", 1.0, "kg", "total mass, used unless massDensity is given",
                   check::positiveNumber),
       lumping_(this, "lumping", false, "", "lump the mass matrix to its diagonal"),
       mstate_(this, "mstate", "MechanicalObject<Vec3d>", "the state (default: the node's)"),
@@ -45,7 +47,8 @@ void MeshMatrixMass::init() {
         std::abs((x0[k[1]] - x0[k[0]]).dot((x0[k[2]] - x0[k[0]]).cross(x0[k[3]] - x0[k[0]]))) / 6.0;
     volume += volumes[t];
   }
-  const double density = total_mass_.isSet() ? *total_mass_ / volume : *mass_density_;
+  // SOFA's rule: the density when given, else the total mass (its default included).
+  const double density = mass_density_.isSet() ? *mass_density_ : *total_mass_ / volume;
   element_masses_.resize(tets.size());
   node_masses_.assign(x0.size(), 0.0);
   for (std::size_t t = 0; t < tets.size(); ++t) {

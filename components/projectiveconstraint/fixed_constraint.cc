@@ -6,7 +6,8 @@ namespace haystack::components {
 
 template <class DataTypes>
 FixedConstraint<DataTypes>::FixedConstraint()
-    : indices_(this, "indices", {}, "", "indices of the fixed nodes"),
+    : indices_(this, "indices", {0}, "",
+               "indices of the fixed nodes (default: node 0, as SOFA's FixedProjectiveConstraint)"),
       fix_all_(this, "fixAll", false, "", "fix every node of the state"),
       mstate_(this, "mstate", "MechanicalObject", "the state (default: the node's)") {}
 

@@ -8,6 +8,7 @@
 #include <filesystem>
 #include <fstream>
 
+#include "framework/base_mass.h"
 #include "framework/base_mechanical_state.h"
 #include "tests/test_support.h"
 
@@ -157,6 +158,86 @@ TEST_F(SofaAttributesTest, LinearSolversTakeSofasMatrixTemplates) {
     scene->step();
     EXPECT_NEAR(state(*scene, "dofs").v()[0].y(), -0.1, 1e-10) << solver;
   }
+}
+
+TEST_F(SofaAttributesTest, AttributesOnlyAtSofasDefaultAreAcceptedThereAndRefusedElsewhere) {
+  auto scene = loadText(R"(<Node name="root">
+  <EulerImplicitSolver impulseBased="false"/><CGLinearSolver/>
+  <MechanicalObject position="0 0 0  1 0 0"/>
+  <UniformMass totalMass="1" rayleighMass="0.0" separateGravity="0"/>
+  <StiffSpringForceField spring="0 1 10 0 1" rayleighStiffness="0"/>
+</Node>)");
+  int accepted = 0;
+  for (const auto& d : seen())
+    if (d.message.find("accepted at SOFA's default") != std::string::npos) ++accepted;
+  EXPECT_EQ(accepted, 4);
+  EXPECT_EQ(loadError(R"(<Node name="root">
+  <MechanicalObject position="0 0 0"/>
+  <UniformMass rayleighMass="0.1"/>
+</Node>)"),
+            "bad.scn:3: error: UniformMass 'uniformMass': attribute 'rayleighMass': SOFA's "
+            "rayleighMass=\"0.1\" is not implemented here, only its default \"0\" (give Rayleigh "
+            "damping on the EulerImplicitSolver)\n");
+}
+
+TEST_F(SofaAttributesTest, AMappingOntoAVisualModelIsLeftOutWithIt) {
+  // SOFA's usual visual child: an OglModel carried by a mapping (named, or the node's only
+  // model). Headless, both go; the simulation is the same.
+  auto scene = loadText(R"(<Node name="root" gravity="0 -10 0">
+  <EulerImplicitSolver/><CGLinearSolver iterations="50" tolerance="1e-12" threshold="1e-20"/>
+  <MeshTopology name="topo" position="0 0 0  1 0 0  0 1 0  0 0 1" tetrahedra="0 1 2 3"/>
+  <MechanicalObject name="dofs"/>
+  <UniformMass totalMass="1"/>
+  <FixedConstraint indices="0 1 2"/>
+  <TetrahedronFEMForceField youngModulus="100" poissonRatio="0.3"/>
+  <Node name="named"><OglModel name="Visual" color="red"/>
+    <BarycentricMapping input="@.." output="@Visual"/></Node>
+  <Node name="implicit"><OglModel color="red"/><IdentityMapping/></Node>
+</Node>)");
+  int left_out = 0;
+  for (const auto& d : seen())
+    if (d.message.find("it maps onto the visual model") != std::string::npos) ++left_out;
+  EXPECT_EQ(left_out, 2);
+  EXPECT_TRUE(scene->root().findNode("named")->components().empty());
+  scene->step(2);
+  EXPECT_LT(state(*scene, "/dofs").x()[3].y(), 0.0);
+}
+
+TEST_F(SofaAttributesTest, InteractionSpringsBetweenObjectsOfChildNodes) {
+  // SOFA's pendulum tutorial: the spring at the root names the child nodes (their mechanical
+  // objects); the objects are initialised after the spring.
+  auto scene = loadText(R"(<Node name="root" gravity="0 0 -9.81" dt="0.01">
+  <EulerImplicitSolver/><CGLinearSolver iterations="50" tolerance="1e-12" threshold="1e-20"/>
+  <Node name="First"><MechanicalObject name="p" position="0 0 0  1 0 0"/><UniformMass/>
+    <FixedConstraint indices="0"/></Node>
+  <Node name="Second"><MechanicalObject name="p" position="2 0 0"/><UniformMass/></Node>
+  <StiffSpringForceField object1="@First" object2="@Second" spring="1 0 10 0.1 1"/>
+  <StiffSpringForceField name="old" object1="First" object2="Second" spring="1 0 10 0.1 1"/>
+</Node>)");
+  expectDiagnostic("is read as the link \"@First\" \\(SOFA's older syntax\\)");
+  expectDiagnostic("is read as the link \"@Second\"");
+  const double before = state(*scene, "/Second/p").x()[0].z();
+  scene->step(5);
+  EXPECT_LT(state(*scene, "/Second/p").x()[0].z(), before) << "it falls, held by the springs";
+}
+
+TEST_F(SofaAttributesTest, DefaultsAsSofas) {
+  // FixedProjectiveConstraint fixes node 0 when no index is given; MeshMatrixMass without a
+  // density weighs totalMass (1 kg).
+  auto scene = loadText(R"(<Node name="root" gravity="0 -10 0">
+  <EulerImplicitSolver/><CGLinearSolver iterations="50" tolerance="1e-12" threshold="1e-20"/>
+  <MeshTopology position="0 0 0  1 0 0  0 1 0  0 0 1" tetrahedra="0 1 2 3"/>
+  <MechanicalObject name="dofs"/>
+  <MeshMatrixMass name="mass"/>
+  <FixedConstraint/>
+  <TetrahedronFEMForceField youngModulus="100" poissonRatio="0.3"/>
+</Node>)");
+  scene->step(3);
+  EXPECT_EQ(state(*scene, "/dofs").x()[0], Vec3(0, 0, 0)) << "node 0 fixed";
+  EXPECT_LT(state(*scene, "/dofs").x()[1].y(), 0.0);
+  auto* mass = dynamic_cast<BaseMass*>(scene->root().findComponent("mass"));
+  ASSERT_NE(mass, nullptr);
+  EXPECT_NEAR(mass->totalMass(), 1.0, 1e-12);
 }
 
 TEST(SofaDataPathTest, HaystackRunFindsMeshesThroughDataPath) {

@@ -54,13 +54,13 @@ TEST(HangingChainTest, ExportsVtkFilesEveryKSteps) {
       " --steps 20 --export-vtk " + dir + " --every 5 --quiet");
   ASSERT_EQ(result.exit_code, 0) << result.output;
   for (const char* name :
-       {"Chain_dofs_00000.vtk", "Chain_dofs_00001.vtk", "Chain_dofs_00004.vtk"}) {
+       {"Chain_dofs_0.vtk", "Chain_dofs_1.vtk", "Chain_dofs_4.vtk"}) {
     const std::string text = testing::readFile(dir + "/" + name);
     EXPECT_NE(text.find("DATASET UNSTRUCTURED_GRID"), std::string::npos) << name;
     EXPECT_NE(text.find("POINTS 11 double"), std::string::npos) << name;
     EXPECT_NE(text.find("CELLS 10 30"), std::string::npos) << name << ": the chain's 10 lines";
   }
-  EXPECT_EQ(testing::readFile(dir + "/Chain_dofs_00005.vtk"), "")
+  EXPECT_EQ(testing::readFile(dir + "/Chain_dofs_5.vtk"), "")
       << "20 steps / 5 = 4 files + the initial one";
 }
 

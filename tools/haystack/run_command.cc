@@ -218,7 +218,12 @@ struct RunCommand : Command {
       std::string error;
       const std::string prefix =
           (std::filesystem::path(vtk_dir) / fileStem(state->path())).string();
-      ok &= exporter->findField("filename")->read(prefix, error);
+      // Legacy .vtk files of every cell, the initial state first: <prefix>_<k>.vtk.
+      ok &= exporter->findField("filename")->read(prefix + ".vtk", error);
+      ok &= exporter->findField("XMLformat")->read("0", error);
+      for (const char* cells : {"edges", "triangles", "quads", "tetras"})
+        ok &= exporter->findField(cells)->read("1", error);
+      ok &= exporter->findField("exportAtBegin")->read("1", error);
       ok &= exporter->findField("exportEveryNumberOfSteps")->read(std::to_string(every), error);
       node.addComponent(std::move(exporter));
     });
