@@ -8,11 +8,13 @@ template <class DataTypes>
 UniformMass<DataTypes>::UniformMass()
     : vertex_mass_(this, "vertexMass", {1.0}, "kg",
                    "mass of each node; Rigid3d: also \"mass volume I11 I12 ... I33\", the 3x3 "
-                   "inertia per unit mass in m^2 (body frame)",
+                   "inertia per unit mass in m^2 (body frame); alias 'mass' (SOFA's older name)",
                    check::nonNegativeNumbers),
       total_mass_(this, "totalMass", 1.0, "kg", "total mass, spread evenly over the nodes",
                   check::nonNegativeNumber),
-      mstate_(this, "mstate", "MechanicalObject", "the state (default: the node's)") {}
+      mstate_(this, "mstate", "MechanicalObject", "the state (default: the node's)") {
+  this->addFieldAlias(&vertex_mass_, "mass");  // SOFA's older name of vertexMass
+}
 
 template <class DataTypes>
 void UniformMass<DataTypes>::init() {

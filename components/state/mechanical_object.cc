@@ -73,11 +73,13 @@ std::vector<Rigid3> fromPoints<Rigid3>(const std::vector<Vec3>& points) {
 template <class DataTypes>
 MechanicalObject<DataTypes>::MechanicalObject()
     : position_(this, "position", {}, "m", "initial positions (n), world frame"),
-      velocity_(this, "velocity", {}, "m/s", "initial velocities (n, or empty for zero)"),
+      velocity_(this, "velocity", {}, "m/s",
+                "initial velocities (n, or empty for zero; zeros of any count too, as SOFA's "
+                "saved scenes write them)"),
       rest_position_(this, "rest_position", {}, "m",
                      "rest positions (n, or empty for the initial positions)"),
       external_force_(this, "externalForce", {}, "N",
-                      "SOFA's external forces; accepted only when empty"),
+                      "SOFA's external forces; accepted only when empty or zero"),
       translation_(this, "translation", Vec3::Zero(), "m", "translation applied at init"),
       rotation_(this, "rotation", Vec3::Zero(), "deg",
                 "rotation applied at init: Euler angles about x, y, z"),
@@ -144,7 +146,15 @@ void MechanicalObject<DataTypes>::init() {
                            std::to_string(x.size()) + " positions given");
   }
   const Index n = static_cast<Index>(x.size());
-  if (!velocity_->empty() && velocity_->size() != n) {
+  // SOFA writes zero vectors of any length in the scenes it saves ("0 0 0" for every object):
+  // all-zero velocities or external forces mean no velocity, no force, whatever their count.
+  auto allZero = [](const std::vector<Deriv>& list) {
+    for (const auto& d : list)
+      if (!d.isZero(0)) return false;
+    return true;
+  };
+  const bool zero_velocity = allZero(*velocity_);
+  if (!velocity_->empty() && velocity_->size() != n && !zero_velocity) {
     this->error(velocity_, "expected " + std::to_string(n) +
                                " velocities (one per position), got " +
                                std::to_string(velocity_->size()));
@@ -154,7 +164,7 @@ void MechanicalObject<DataTypes>::init() {
                                     " rest positions (one per position), got " +
                                     std::to_string(rest_position_->size()));
   }
-  if (!external_force_->empty()) {
+  if (!allZero(*external_force_)) {
     this->error(external_force_, "not supported: use a ConstantForceField");
   }
   if (this->errorCount() > 0) return;
@@ -192,7 +202,8 @@ void MechanicalObject<DataTypes>::init() {
   x0_ = rest;
   x_ = initial_x_;
   for (auto& v : vecs_) v.assign(n, Deriv::Zero());
-  if (!velocity_->empty()) vecs_[static_cast<int>(DerivVec::kVelocity)] = *velocity_;
+  if (!velocity_->empty() && !zero_velocity)
+    vecs_[static_cast<int>(DerivVec::kVelocity)] = *velocity_;
 }
 
 template <class DataTypes>

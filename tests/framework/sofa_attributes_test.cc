@@ -8,6 +8,7 @@
 #include <filesystem>
 #include <fstream>
 
+#include "framework/base_force_field.h"
 #include "framework/base_mass.h"
 #include "framework/base_mechanical_state.h"
 #include "tests/test_support.h"
@@ -180,6 +181,23 @@ TEST_F(SofaAttributesTest, AttributesOnlyAtSofasDefaultAreAcceptedThereAndRefuse
             "damping on the EulerImplicitSolver)\n");
 }
 
+TEST_F(SofaAttributesTest, ZeroVectorsAsSofasSavedScenesWriteThem) {
+  // SOFA saves "0 0 0" for the velocity and the external force of every object, whatever its
+  // size, and its working vectors (force, derivX) too.
+  auto scene = loadText(R"(<Node name="root">
+  <MechanicalObject name="m" position="0 0 0  1 0 0  2 0 0" velocity="0 0 0" force="0 0 0"
+                    externalForce="0 0 0" derivX="0 0 0" restScale="1"/>
+  <UniformMass mass="0.1"/>
+</Node>)");
+  EXPECT_EQ(state(*scene, "/m").v(), std::vector<Vec3>(3, Vec3::Zero()));
+  EXPECT_NE(loadError(R"(<Node name="root">
+  <MechanicalObject position="0 0 0  1 0 0" velocity="1 0 0"/>
+</Node>)")
+                .find("expected 2 velocities (one per position), got 1"),
+            std::string::npos)
+      << "a velocity that is not zero still needs one per position";
+}
+
 TEST_F(SofaAttributesTest, AMappingOntoAVisualModelIsLeftOutWithIt) {
   // SOFA's usual visual child: an OglModel carried by a mapping (named, or the node's only
   // model). Headless, both go; the simulation is the same.
@@ -238,6 +256,24 @@ TEST_F(SofaAttributesTest, DefaultsAsSofas) {
   auto* mass = dynamic_cast<BaseMass*>(scene->root().findComponent("mass"));
   ASSERT_NE(mass, nullptr);
   EXPECT_NEAR(mass->totalMass(), 1.0, 1e-12);
+
+  // RestShapeSpringsForceField pulls with 100 N/m when no stiffness is given: 1 N at 1 cm.
+  auto springs = loadText(R"(<Node name="root" gravity="0 0 0">
+  <MechanicalObject name="p" position="0.01 0 0" rest_position="0 0 0"/>
+  <RestShapeSpringsForceField name="springs" points="0"/>
+</Node>)");
+  auto& p = state(*springs, "/p");
+  auto* field = dynamic_cast<BaseForceField*>(springs->root().findComponent("springs"));
+  ASSERT_NE(field, nullptr);
+  p.vec(DerivVec::kForce).assign(1, Vec3::Zero());
+  field->addForce();
+  EXPECT_NEAR(p.vec(DerivVec::kForce)[0].x(), -1.0, 1e-12);
+
+  // BeamFEMForceField's Poisson's ratio: SOFA's 0.45.
+  std::string problem;
+  auto beam = testing::testFactory().create("BeamFEMForceField", "Rigid3d", "", problem);
+  ASSERT_NE(beam, nullptr) << problem;
+  EXPECT_EQ(beam->findField("poissonRatio")->print(), "0.45");
 }
 
 TEST(SofaDataPathTest, HaystackRunFindsMeshesThroughDataPath) {
