@@ -15,13 +15,17 @@ void registerSofaAudit(Factory& factory) {
     factory.addInertAttributes(
         mass, {"showGravityCenter", "showAxisSizeFactor", "showInitialCenterOfGravity", "showX0"},
         drawing);
-    factory.addDefaultOnlyAttributes(mass, {{"rayleighMass", "0"}, {"separateGravity", "0"}},
+    factory.addDefaultOnlyAttributes(mass, {{"rayleighMass", "0"}},
                                      "give Rayleigh damping on the EulerImplicitSolver");
+    factory.addDefaultOnlyAttributes(mass, {{"separateGravity", "0"}},
+                                     "gravity acts through the mass in the implicit solve here");
   }
-  factory.addInertAttributes("MeshMatrixMass", {"printMass", "graph", "vertexMass", "edgeMass"},
-                             outputs);
-  factory.addDefaultOnlyAttributes("MeshMatrixMass", {{"computeMassOnRest", "0"}},
-                                   "the mass is computed on the rest positions here, always");
+  factory.addInertAttributes("MeshMatrixMass", {"printMass", "graph"}, outputs);
+  factory.addDefaultOnlyAttributes("MeshMatrixMass", {{"vertexMass", ""}, {"edgeMass", ""}},
+                                   "give massDensity or totalMass");
+  factory.addInertAttributes("MeshMatrixMass", {"computeMassOnRest"},
+                             "the mass is computed on the rest positions here (SOFA's 0 takes the "
+                             "initial ones: the same unless rest_position is given apart)");
   for (const char* field :
        {"TetrahedronFEMForceField", "BeamFEMForceField", "ConstantForceField", "SpringForceField",
         "StiffSpringForceField", "MeshSpringForceField", "RestShapeSpringsForceField"})

@@ -174,8 +174,10 @@ class Builder {
     std::string output = attribute(mapping, "output");
     if (output.empty()) output = attribute(mapping, "object2");  // SOFA's older name
     if (!output.empty() && output[0] == '@') output = output.substr(1);
-    if (const auto slash = output.rfind('/'); slash != std::string::npos)
-      output = output.substr(slash + 1);
+    if (output.rfind("./", 0) == 0) output = output.substr(2);
+    // A path to another node is resolved with the links (and fails there when it names a
+    // visual model); a name here is a sibling's.
+    if (output.find('/') != std::string::npos) return "";
     bool has_state = false;
     std::string visual;
     for (const auto& sibling : parent.children) {

@@ -35,6 +35,13 @@ Mat3 edgeFrame(const Vec3& p0, const Vec3& p1, const Vec3& p2) {
   return frame;
 }
 
+/// The orthogonal factor P of M = P S (S symmetric positive semi-definite): U Vᵀ of M's SVD; a
+/// reflection when det M < 0.
+Mat3 polarRotation(const Mat3& m) {
+  Eigen::JacobiSVD<Mat3> svd(m, Eigen::ComputeFullU | Eigen::ComputeFullV);
+  return svd.matrixU() * svd.matrixV().transpose();
+}
+
 /// Applies a 3x3 matrix to each node block of an element vector.
 Vec12 blockApply(const Mat3& r, const Vec12& v) {
   Vec12 out;
@@ -114,6 +121,7 @@ void TetrahedronFEMForceField::init() {
     }
     e.rest_inverse = dm.inverse();
     e.rest_frame = edgeFrame(e.rest[0], e.rest[1], e.rest[2]);
+    e.rest_polar = polarRotation(dm);
     // Shape-function gradients: rows of Dm⁻¹ for nodes 1..3, minus their sum for node 0.
     std::array<Vec3, 4> g;
     for (int i = 0; i < 3; ++i) g[i + 1] = e.rest_inverse.row(i).transpose();
@@ -181,14 +189,19 @@ Mat3 TetrahedronFEMForceField::computeRotation(const Element& e,
     case FemMethod::kSvd: {
       Mat3 ds;
       ds << x[1] - x[0], x[2] - x[0], x[3] - x[0];
-      const Mat3 f = ds * e.rest_inverse;
-      Eigen::JacobiSVD<Mat3> svd(f, Eigen::ComputeFullU | Eigen::ComputeFullV);
-      Mat3 u = svd.matrixU();
-      const Mat3 v = svd.matrixV();
-      // polar keeps R = U Vᵀ, a reflection for an inverted element (as a polar decomposition
-      // does); svd flips the axis of the smallest stretch so R stays a rotation.
-      if (*method_ == FemMethod::kSvd && (u * v.transpose()).determinant() < 0) u.col(2) *= -1;
-      return u * v.transpose();
+      if (svdBranch(e, ds)) {
+        // An inverted or flat element: the rotation of F's SVD, the axis of the smallest
+        // stretch flipped so that R stays a rotation.
+        Eigen::JacobiSVD<Mat3> svd(ds * e.rest_inverse, Eigen::ComputeFullU | Eigen::ComputeFullV);
+        Mat3 u = svd.matrixU();
+        const Mat3 v = svd.matrixV();
+        if ((u * v.transpose()).determinant() < 0) u.col(2) *= -1;
+        return u * v.transpose();
+      }
+      // SOFA's: the polar rotation of the current edges times that of the rest edges (which is
+      // not the polar rotation of F = Ds Dm⁻¹ when the rest element is not a scaled rotation of
+      // the current one); a reflection for an element inverted against its rest shape.
+      return polarRotation(ds) * e.rest_polar.transpose();
     }
   }
   return Mat3::Identity();
@@ -219,19 +232,23 @@ Mat3 TetrahedronFEMForceField::rotationDerivative(const Element& e, const std::a
     }
     case FemMethod::kPolar:
     case FemMethod::kSvd: {
-      // F = R S with S symmetric: dR = R [ω]×, (tr(S) I − S) ω = axial(Rᵀ dF − dFᵀ R).
+      // M = P S with S symmetric: dP = P [ω]×, (tr(S) I − S) ω = axial(Pᵀ dM − dMᵀ P); for
+      // SOFA's rotation M = Ds, P = R P0 (P0 the rest polar rotation) and dR = dP P0ᵀ; for the
+      // svd branch M = F, P = R.
       Mat3 ds, dds;
       ds << x[1] - x[0], x[2] - x[0], x[3] - x[0];
       dds << dx.segment<3>(3) - dx.segment<3>(0), dx.segment<3>(6) - dx.segment<3>(0),
           dx.segment<3>(9) - dx.segment<3>(0);
-      const Mat3 f = ds * e.rest_inverse;
-      const Mat3 df = dds * e.rest_inverse;
-      const Mat3 s = rotation.transpose() * f;
+      const bool of_f = svdBranch(e, ds);
+      const Mat3 m = of_f ? Mat3(ds * e.rest_inverse) : ds;
+      const Mat3 dm = of_f ? Mat3(dds * e.rest_inverse) : dds;
+      const Mat3 p = of_f ? rotation : Mat3(rotation * e.rest_polar);
+      const Mat3 s = p.transpose() * m;
       const Mat3 a = s.trace() * Mat3::Identity() - s;
-      const Vec3 rhs = axial(rotation.transpose() * df - df.transpose() * rotation);
+      const Vec3 rhs = axial(p.transpose() * dm - dm.transpose() * p);
       // Singular only when two principal stretches sum to zero (a flattened element).
       const Vec3 w = a.fullPivLu().solve(rhs);
-      return rotation * skew(w);
+      return of_f ? Mat3(p * skew(w)) : Mat3(p * skew(w) * e.rest_polar.transpose());
     }
   }
   return Mat3::Zero();

@@ -19,8 +19,8 @@ namespace haystack::components {
 enum class FemMethod {
   kSmall,  // linear elasticity, no rotation: fast, wrong under large rotations
   kLarge,  // corotational, rotation from the element's edges as SOFA does
-  kPolar,  // corotational, rotation from the polar decomposition of F
-  kSvd,    // as polar, but a proper rotation even for inverted elements
+  kPolar,  // corotational, SOFA's: polar rotation of the edges, polar(Ds) polar(Dm)ᵀ
+  kSvd,    // as polar, and for an inverted or flat element a proper rotation from F's SVD
 };
 
 /// Which stiffness matrix K = ∂f/∂x the solvers get for corotational elements.
@@ -63,8 +63,9 @@ LameCoefficients lameCoefficients(double young_modulus, double poisson_ratio);
 /// Linear tetrahedra (P1) with linear or corotational elasticity (SOFA's
 /// TetrahedronFEMForceField; paper Eq. 7): per element f = −R K0 (Rᵀ x − X), with K0 = V Bᵀ D B
 /// from the rest shape X, and R the element's rotation (identity for method small).
-/// Potential energy ½ dᵀ K0 d with d = Rᵀ x − X; f is its exact gradient for small, polar and svd
-/// (the polar rotation makes the rotation term vanish for isotropic materials), not for large.
+/// Potential energy ½ dᵀ K0 d with d = Rᵀ x − X; f is its exact gradient for small only: SOFA's
+/// rotations (large's edge frame; polar's and svd's P(Ds) P(Dm)ᵀ, the edges' polar factors, not
+/// F's) leave a rotation term in ∂E/∂x, as in SOFA.
 class TetrahedronFEMForceField : public BaseForceField, public BaseRotationFinder {
  public:
   TetrahedronFEMForceField();
@@ -97,6 +98,7 @@ class TetrahedronFEMForceField : public BaseForceField, public BaseRotationFinde
     std::array<Vec3, 4> rest;          // X, m
     Mat3 rest_inverse;                 // [X1−X0, X2−X0, X3−X0]⁻¹, 1/m
     Mat3 rest_frame;                   // SOFA's edge frame of the rest shape (rows = axes)
+    Mat3 rest_polar;                   // the polar rotation of [X1−X0, X2−X0, X3−X0]
     Eigen::Matrix<double, 12, 12> k0;  // rest stiffness, N/m (assembly; restStiffness())
     // K0 as the element loops apply it: K0 u = V Bᵀ D B u from the shape-function gradients
     // (1/m), the rest volume (m³) and Lamé's coefficients (Pa); 15 numbers read instead of 144.
@@ -110,6 +112,11 @@ class TetrahedronFEMForceField : public BaseForceField, public BaseRotationFinde
 
   /// Rotation (rest to current) of an element at positions x.
   Mat3 computeRotation(const Element& e, const std::array<Vec3, 4>& x) const;
+  /// Whether the svd method takes the element's rotation from F's SVD (SOFA's rule: det F below
+  /// 1e-6, an inverted or flat element) rather than as polar does.
+  bool svdBranch(const Element& e, const Mat3& ds) const {
+    return *method_ == FemMethod::kSvd && (ds * e.rest_inverse).determinant() < 1e-6;
+  }
   /// d(rotation) for a change dx of the element's nodes (exact tangent).
   Mat3 rotationDerivative(const Element& e, const std::array<Vec3, 4>& x, const Mat3& rotation,
                           const Eigen::Matrix<double, 12, 1>& dx) const;

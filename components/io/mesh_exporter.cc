@@ -46,7 +46,8 @@ void MeshExporter::init() {
   }
   steps_ = 0;
   written_ = 0;
-  last_time_ = 0;
+  last_time_ = node()->time();
+  cleaned_up_ = false;
   clearWritten();
   ready_ = true;
 }
@@ -133,7 +134,8 @@ void MeshExporter::onEndStep(double time, double) {
 }
 
 void MeshExporter::cleanup() {
-  if (!ready_ || !*export_at_end_) return;
+  if (!ready_ || !*export_at_end_ || cleaned_up_) return;
+  cleaned_up_ = true;
   write(numbered_in_order_ ? written_++ : ++written_, last_time_);
 }
 

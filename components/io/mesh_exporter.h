@@ -44,7 +44,8 @@ class MeshExporter : public Component {
   void restoreState(const StateArchive& in) override;
   void onBeginStep(double time, double dt) override;
   void onEndStep(double time, double dt) override;
-  /// Writes the last file when `exportAtEnd` asks for it (the scene is being destroyed).
+  /// Writes the last file when `exportAtEnd` asks for it (the end of the run, or the scene
+  /// being destroyed), once.
   void cleanup() override;
   /// Writes the current state as file number `index` at `time` (s); returns the path written,
   /// "" on failure (reported).
@@ -102,7 +103,8 @@ class MeshExporter : public Component {
   int steps_ = 0;
   int written_ = 0;
   double last_time_ = 0;
-  bool ready_ = false;  // init() found what it needs
+  bool ready_ = false;       // init() found what it needs
+  bool cleaned_up_ = false;  // the file at the end was written (cleanup() runs once)
 };
 
 }  // namespace haystack::components

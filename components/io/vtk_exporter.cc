@@ -1,5 +1,6 @@
 #include "components/io/vtk_exporter.h"
 
+#include <algorithm>
 #include <cstdint>
 #include <fstream>
 #include <iomanip>
@@ -109,12 +110,15 @@ std::string VTKExporter::writeLegacy(const std::string& path, double time) {
   }
   out << "CELL_TYPES " << c.types.size() << '\n';
   for (const std::uint8_t type : c.types) out << int(type) << '\n';
-  std::vector<VtkPointArray> point_arrays;
-  if (mstate_ && mstate_->derivDim() == 3 && mstate_->size() == p.size()) {
+  std::vector<VtkPointArray> point_arrays = pointData(p.size());
+  const bool named_velocity =
+      std::any_of(point_arrays.begin(), point_arrays.end(),
+                  [](const VtkPointArray& a) { return a.name == "velocity"; });
+  if (!named_velocity && mstate_ && mstate_->derivDim() == 3 && mstate_->size() == p.size()) {
     const auto v = mstate_->deriv(DerivVec::kVelocity);
-    point_arrays.push_back({"velocity", 3, std::vector<double>(v.data(), v.data() + v.size())});
+    point_arrays.insert(point_arrays.begin(),
+                        {"velocity", 3, std::vector<double>(v.data(), v.data() + v.size())});
   }
-  for (auto& a : pointData(p.size())) point_arrays.push_back(std::move(a));
   if (!point_arrays.empty()) {
     out << "POINT_DATA " << p.size() << '\n';
     for (const auto& a : point_arrays) writeLegacyArray(out, a);

@@ -102,6 +102,9 @@ std::optional<std::string> MeshLoader::affineMatrix(const std::vector<double>& m
     if (!std::isfinite(v)) return std::string("expected finite numbers");
   if (m[12] != 0 || m[13] != 0 || m[14] != 0 || m[15] != 1)
     return std::string("not an affine transformation: the last row must be 0 0 0 1");
+  Mat3 linear;
+  linear << m[0], m[1], m[2], m[4], m[5], m[6], m[8], m[9], m[10];
+  if (linear.determinant() == 0) return std::string("a singular matrix: it would flatten the mesh");
   return std::nullopt;
 }
 
@@ -215,7 +218,9 @@ bool MeshLoader::editElements(const MeshData& mesh, MeshData& edited,
         renumbered[v] = kept.size();
         kept.push_back(v);
       }
-    if (kept.size() == mesh.positions.size()) {
+    if (kept.empty()) {
+      error(only_attached_points_, "no element uses any vertex: no point would be left");
+    } else if (kept.size() == mesh.positions.size()) {
       kept.clear();  // all attached: nothing to renumber
     } else {
       auto apply = [&](auto& list) {

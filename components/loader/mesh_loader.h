@@ -22,13 +22,14 @@ namespace haystack::components {
 /// first, then y, then z, fixed axes); or, when `transformation` (a 4x4 affine matrix, row by
 /// row) is not the identity, p' = T p instead (SOFA's rule; giving both is reported).
 ///
-/// Then, per instance and in SOFA's order: flipNormals reverses each triangle's and quad's
-/// vertex order; triangulate splits each quad (0 1 2, 0 2 3); createSubelements adds the
-/// missing boundary elements (the faces of hexahedra as quads, of tetrahedra as triangles, the
-/// sides of quads and triangles as edges; an element already present in either orientation is not
-/// added again); onlyAttachedPoints drops the vertices no element uses and renumbers the rest in
-/// their order. When none of these applies, the outputs share the cached mesh instead of copying
-/// it.
+/// Then, per instance and in SOFA's order (but for flipNormals then triangulate: SOFA flips the
+/// triangulated quads a second time, here they keep the flipped orientation): flipNormals reverses
+/// each triangle's and quad's vertex order; triangulate splits each quad (0 1 2, 0 2 3);
+/// createSubelements adds the missing boundary elements (the faces of hexahedra as quads, of
+/// tetrahedra as triangles, the sides of quads and triangles as edges; an element already present
+/// in either orientation is not added again); onlyAttachedPoints drops the vertices no element uses
+/// and renumbers the rest in their order. When none of these applies, the outputs share the cached
+/// mesh instead of copying it.
 ///
 /// Units: coordinates are taken as written in the file (no unit conversion); `translation` is in
 /// the same unit.
@@ -87,7 +88,7 @@ class MeshLoader : public Component {
       this,
       "transformation",
       {1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1},
-      "m",
+      "",
       "4x4 affine matrix, row by row (translation in the file's length unit); when not the "
       "identity it replaces translation, rotation and scale",
       affineMatrix};

@@ -19,7 +19,6 @@ struct Corner {
 struct Face {
   std::vector<Corner> corners;
   bool is_line = false;
-  int line = 0;  // of the file, for messages
 };
 
 /// Resolves one index of a corner: 1-based, or negative from the end of what was read so far.
@@ -55,6 +54,9 @@ Corner parseCorner(const MeshTextCursor& cursor, std::string_view token, std::si
   }
   if (parts[0].empty()) cursor.fail("a face corner without a vertex index: " + quotedToken(token));
   corner.position = resolveIndex(cursor, parts[0], positions, "vertex");
+  // "v/" and "v/vt/" leave out what their slash announces; "v//vn" is the one empty form.
+  if ((count == 2 && parts[1].empty()) || (count == 3 && parts[2].empty()))
+    cursor.fail("expected v, v/vt, v//vn or v/vt/vn for a face corner, got " + quotedToken(token));
   if (count > 1 && !parts[1].empty())
     corner.texture = resolveIndex(cursor, parts[1], textures, "texture coordinate");
   if (count > 2 && !parts[2].empty())
@@ -98,7 +100,6 @@ bool readObjFile(const std::string& path, const ObjReadOptions& options, MeshDat
       } else if (key == "f" || key == "l") {
         Face face;
         face.is_line = key == "l";
-        face.line = cursor.line();
         for (std::size_t i = 1; i < tokens.size() && tokens[i][0] != '#'; ++i)
           face.corners.push_back(
               parseCorner(cursor, tokens[i], positions.size(), textures, normals));

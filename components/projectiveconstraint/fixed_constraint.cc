@@ -15,7 +15,7 @@ template <class DataTypes>
 void FixedConstraint<DataTypes>::init() {
   auto* state = findState<DataTypes>(*this, mstate_);
   if (!state) return;
-  indicesInRange(*this, indices_, *indices_, *state);
+  if (!*fix_all_) indicesInRange(*this, indices_, *indices_, *state);
 }
 
 template <class DataTypes>

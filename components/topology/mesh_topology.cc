@@ -50,12 +50,17 @@ bool MeshTopology::readFile() {
     error(filename_, problem);
     return false;
   }
-  position_.setValue(mesh->positions);
-  edges_.setValue(mesh->edges);
-  triangles_.setValue(mesh->triangles);
-  quads_.setValue(mesh->quads);
-  tetrahedra_.setValue(mesh->tetrahedra);
-  hexahedra_.setValue(mesh->hexahedra);
+  // Shared with the cached mesh (aliasing pointers), as the loaders' outputs are.
+  auto share = [&mesh](const auto& member) {
+    using T = std::decay_t<decltype(member)>;
+    return std::shared_ptr<const T>(mesh, &member);
+  };
+  position_.setShared(share(mesh->positions));
+  edges_.setShared(share(mesh->edges));
+  triangles_.setShared(share(mesh->triangles));
+  quads_.setShared(share(mesh->quads));
+  tetrahedra_.setShared(share(mesh->tetrahedra));
+  hexahedra_.setShared(share(mesh->hexahedra));
   read_file_ = path;
   return true;
 }

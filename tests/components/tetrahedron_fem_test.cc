@@ -155,7 +155,10 @@ TEST_P(FemDerivativeTest, ExactTangentMatchesFiniteDifferences) {
     EXPECT_LT(r.product_vs_fd, 2e-6) << method << " " << state << " seed " << seed;
     EXPECT_LT(r.matrix_vs_product, 1e-12);
     // (At rest force and energy change are both ~0: nothing to compare.)
-    if (std::string(method) != "large" && std::string(state) != "rest") {
+    // Only small strain's force is the energy's gradient: SOFA's rotations (the edge frame of
+    // large, the edges' polar factors of polar and svd) are not F's polar factor, so the
+    // rotation's change does not drop out of ∂E/∂x.
+    if (std::string(method) == "small" && std::string(state) != "rest") {
       EXPECT_LT(r.force_vs_energy, 1e-6) << "f = −∂E/∂x: " << method << " " << state;
     }
     if (std::string(state) != "rest") {
@@ -190,6 +193,47 @@ TEST_F(TetrahedronFemTest, CorotatedTangentIsExactForRigidlyRotatedUndeformedEle
     const auto r = testing::checkDerivatives(fem(*scene), 5, 1e-7);
     EXPECT_LT(r.product_vs_fd, 1e-5) << method;
     EXPECT_LT(r.matrix_asymmetry, 1e-12) << method;
+  }
+}
+
+TEST_F(TetrahedronFemTest, PolarRotationIsSofasPolarOfTheEdges) {
+  // SOFA's polar (and svd, for an element that is not inverted) rotation: the polar factor of
+  // the current edges times that of the rest edges, R = P(Ds) P(Dm)ᵀ, which is not the polar
+  // factor of F = Ds Dm⁻¹ for a sheared rest element; both are the rotation itself for a rigid
+  // motion.
+  const std::vector<Vec3> rest = {{0, 0, 0}, {1, 0, 0}, {0.7, 1, 0}, {0.2, 0.3, 1}};
+  auto polar = [](const Mat3& m) {
+    Eigen::JacobiSVD<Mat3> svd(m, Eigen::ComputeFullU | Eigen::ComputeFullV);
+    return Mat3(svd.matrixU() * svd.matrixV().transpose());
+  };
+  auto edges = [](const std::vector<Vec3>& p) {
+    Mat3 d;
+    d << p[1] - p[0], p[2] - p[0], p[3] - p[0];
+    return d;
+  };
+  Mat3 stretch;
+  stretch << 1.1, 0.2, 0, 0, 0.9, 0.1, 0.05, 0, 1.05;
+  const Mat3 turn = Eigen::AngleAxisd(0.7, Vec3(1, -2, 0.5).normalized()).toRotationMatrix();
+  for (const char* method : {"polar", "svd"}) {
+    for (const bool rigid : {false, true}) {
+      std::ostringstream xml;
+      xml << "<Node name=\"root\" gravity=\"0 0 0\"><Node name=\"body\">"
+          << "<MeshTopology position=\"0 0 0  1 0 0  0.7 1 0  0.2 0.3 1\" tetrahedra=\"0 1 2 3\"/>"
+          << "<MechanicalObject name=\"dofs\"/><TetrahedronFEMForceField name=\"fem\" method=\""
+          << method << "\"/></Node></Node>";
+      auto scene = loadText(xml.str(), "one.scn");
+      std::vector<Vec3> now(4);
+      for (int i = 0; i < 4; ++i) now[i] = turn * ((rigid ? Mat3::Identity() : stretch) * rest[i]);
+      dofs(*scene).x() = now;
+      force(*scene);
+      const Mat3 sofa = polar(edges(now)) * polar(edges(rest)).transpose();
+      EXPECT_LT((fem(*scene).rotation(0) - sofa).norm(), 1e-12) << method;
+      const Mat3 of_f = polar(edges(now) * edges(rest).inverse());
+      if (rigid)
+        EXPECT_LT((fem(*scene).rotation(0) - turn).norm(), 1e-12) << method;
+      else
+        EXPECT_GT((sofa - of_f).norm(), 1e-3) << "the shear makes the two rotations differ";
+    }
   }
 }
 

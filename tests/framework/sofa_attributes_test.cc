@@ -211,7 +211,11 @@ TEST_F(SofaAttributesTest, AMappingOntoAVisualModelIsLeftOutWithIt) {
   <Node name="named"><OglModel name="Visual" color="red"/>
     <BarycentricMapping input="@.." output="@Visual"/></Node>
   <Node name="implicit"><OglModel color="red"/><IdentityMapping/></Node>
+  <Node name="kept"><MechanicalObject name="points" position="0.1 0.1 0.1"/><OglModel/>
+    <BarycentricMapping name="map" output="@points"/></Node>
 </Node>)");
+  EXPECT_NE(scene->root().findComponent("kept/map"), nullptr)
+      << "a mapping onto a mechanical object stays, whatever else its node holds";
   int left_out = 0;
   for (const auto& d : seen())
     if (d.message.find("it maps onto the visual model") != std::string::npos) ++left_out;

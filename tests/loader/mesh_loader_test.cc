@@ -479,6 +479,8 @@ INSTANTIATE_TEST_SUITE_P(
                       "start at 1, negative ones count back from the last)"},
         MalformedCase{"MeshOBJLoader", "obj_repeated_vertex.obj",
                       ":4: the face uses a vertex twice (a degenerate face)"},
+        MalformedCase{"MeshOBJLoader", "obj_empty_normal.obj",
+                      ":5: expected v, v/vt, v//vn or v/vt/vn for a face corner, got \"2//\""},
         MalformedCase{"MeshOBJLoader", "obj_bad_number.obj",
                       ":2: expected a number for a vertex coordinate, got \"x\""},
         MalformedCase{"MeshSTLLoader", "degenerate.stl",

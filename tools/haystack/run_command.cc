@@ -142,6 +142,12 @@ struct RunCommand : Command {
     }
 
     if (!state_file.empty() && !writeState(*scene)) return 1;
+    // The end of the run (an exporter's last file), while its errors can still be told.
+    scene->root().forEachComponent([](Component& c) { c.cleanup(); });
+    if (scene->diagnostics().errorCount() > 0) {
+      std::cerr << "haystack run: errors at the end of the run\n";
+      return 1;
+    }
     if (!quiet) printSummary(*scene, load_seconds, run_seconds, step_seconds);
     if (!quiet)
       for (auto* p : publishers) printPublisher(*p, static_cast<int>(step_seconds.size()));
@@ -221,7 +227,7 @@ struct RunCommand : Command {
       // Legacy .vtk files of every cell, the initial state first: <prefix>_<k>.vtk.
       ok &= exporter->findField("filename")->read(prefix + ".vtk", error);
       ok &= exporter->findField("XMLformat")->read("0", error);
-      for (const char* cells : {"edges", "triangles", "quads", "tetras"})
+      for (const char* cells : {"edges", "triangles", "quads", "tetras", "hexas"})
         ok &= exporter->findField(cells)->read("1", error);
       ok &= exporter->findField("exportAtBegin")->read("1", error);
       ok &= exporter->findField("exportEveryNumberOfSteps")->read(std::to_string(every), error);
