@@ -53,6 +53,13 @@ void registerSofaAudit(Factory& factory) {
                                drawing);
   factory.addDefaultOnlyAttributes("MeshSpringForceField", {{"noCompression", "0"}},
                                    "springs here push and pull");
+  factory.addDefaultOnlyAttributes("MeshSpringForceField",
+                                   {{"quadsStiffness", "0"},
+                                    {"quadsDamping", "0"},
+                                    {"cubesStiffness", "0"},
+                                    {"cubesDamping", "0"}},
+                                   "springs on quads and hexahedra are not made here (lines, "
+                                   "triangles and tetrahedra are)");
   factory.addInertAttributes("RestShapeSpringsForceField", {"springColor", "drawSpring"}, drawing);
   factory.addDefaultOnlyAttributes("RestShapeSpringsForceField", {{"recompute_indices", "1"}},
                                    "the indices are read at init");

@@ -1,5 +1,8 @@
 #include "components/engine/box_roi.h"
 
+#include <algorithm>
+#include <cmath>
+
 #include <string>
 
 namespace haystack::components {
@@ -27,10 +30,10 @@ bool BoxROI::checkRegion() {
   static const char* kAxis[] = {"x", "y", "z"};
   for (std::size_t b = 0; b < box_->size(); ++b) {
     const Vec6& box = (*box_)[b];
-    for (int k = 0; k < 3; ++k)
-      if (!(box[k] <= box[k + 3])) {
-        error(box_, "box " + std::to_string(b) + ": " + kAxis[k] + "min " + number(box[k]) +
-                        " is greater than " + kAxis[k] + "max " + number(box[k + 3]));
+    for (int k = 0; k < 6; ++k)
+      if (!std::isfinite(box[k])) {
+        error(box_, "box " + std::to_string(b) + ": " + kAxis[k % 3] + " " + number(box[k]) +
+                        " is not a finite number");
         return false;
       }
   }
@@ -38,10 +41,13 @@ bool BoxROI::checkRegion() {
 }
 
 bool BoxROI::contains(const Vec3& p) const {
-  for (const Vec6& box : *box_)
-    if (p.x() >= box[0] && p.y() >= box[1] && p.z() >= box[2] && p.x() <= box[3] &&
-        p.y() <= box[4] && p.z() <= box[5])
-      return true;
+  // The two corners in either order, as SOFA reads them (it swaps a min above its max).
+  for (const Vec6& box : *box_) {
+    bool inside = true;
+    for (int k = 0; k < 3 && inside; ++k)
+      inside = p[k] >= std::min(box[k], box[k + 3]) && p[k] <= std::max(box[k], box[k + 3]);
+    if (inside) return true;
+  }
   return false;
 }
 

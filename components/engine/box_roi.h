@@ -7,8 +7,9 @@
 namespace haystack::components {
 
 /// Selects the points inside one or more axis-aligned boxes (SOFA's BoxROI). `box` holds 6
-/// numbers per box, `xmin ymin zmin xmax ymax zmax`, metres, world frame (n_box x 6); a point is
-/// selected when it is in any box, boundary included.
+/// numbers per box, `xmin ymin zmin xmax ymax zmax`, metres, world frame (n_box x 6): two
+/// opposite corners, in either order per axis as SOFA takes them; a point is selected when it is
+/// in any box, boundary included.
 class BoxROI : public RegionOfInterest {
  public:
   BoxROI();

@@ -19,8 +19,10 @@ ComplementaryROI::ComplementaryROI()
   for (int i = 1; i <= kMaxSets; ++i)
     sets_.push_back(std::make_unique<Data<std::vector<Index>>>(
         this, "setS" + std::to_string(i), std::vector<Index>{}, "",
-        "index set " + std::to_string(i) +
-            " (points to leave out), used when nbSet >= " + std::to_string(i)));
+        "index set " + std::to_string(i) + " (points to leave out), used when nbSet >= " +
+            std::to_string(i) + "; alias setIndices" + std::to_string(i) + " (SOFA's newer name)"));
+  for (int i = 1; i <= kMaxSets; ++i)
+    addFieldAlias(sets_[i - 1].get(), "setIndices" + std::to_string(i));
 }
 
 void ComplementaryROI::init() {

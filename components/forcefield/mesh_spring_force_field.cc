@@ -22,12 +22,18 @@ MeshSpringForceField::MeshSpringForceField()
                          "damping of springs on triangle edges, per unit length",
                          check::nonNegativeNumber),
       tetrahedra_stiffness_(this, "tetrahedraStiffness", 0.0, "N",
-                            "stiffness of springs on tetrahedron edges, per unit length",
+                            "stiffness of springs on tetrahedron edges, per unit length; alias "
+                            "tetrasStiffness",
                             check::nonNegativeNumber),
       tetrahedra_damping_(this, "tetrahedraDamping", 0.0, "N.s",
-                          "damping of springs on tetrahedron edges, per unit length",
+                          "damping of springs on tetrahedron edges, per unit length; alias "
+                          "tetrasDamping",
                           check::nonNegativeNumber),
-      topology_(this, "topology", "topology container", "the mesh (default: the node's)") {}
+      topology_(this, "topology", "topology container", "the mesh (default: the node's)") {
+  // SOFA's older names.
+  addFieldAlias(&tetrahedra_stiffness_, "tetrasStiffness");
+  addFieldAlias(&tetrahedra_damping_, "tetrasDamping");
+}
 
 bool MeshSpringForceField::makeSprings(std::vector<Spring>& springs) {
   if (hasExplicitSprings()) {

@@ -51,6 +51,16 @@ TEST_F(RoiTest, BoxSelectsPointsInsideWithItsBoundary) {
   EXPECT_EQ(roi->findField("pointsInROI")->print(), "0 0 0 1 1 1 0.5 0.5 0.5 0.5 0 0.5");
 }
 
+TEST_F(RoiTest, BoxCornersInEitherOrderAsSofaReadsThem) {
+  // SOFA swaps a min above its max: "1 1 1 0 0 0" and "0 1 0 1 0 1" are the unit cube too.
+  for (const char* box : {"0 0 0 1 1 1", "1 1 1 0 0 0", "0 1 0 1 0 1"}) {
+    auto scene =
+        loadText(std::string(R"(<Node name="root"><BoxROI name="roi" box=")") + box +
+                 R"(" position="0 0 0  1 1 1  0.5 0.5 0.5  2 0 0  0.5 -0.1 0.5"/></Node>)");
+    EXPECT_EQ(find<BoxROI>(*scene, "roi")->indices(), (std::vector<Index>{0, 1, 2})) << box;
+  }
+}
+
 TEST_F(RoiTest, SeveralBoxesGiveEachPointOnceSorted) {
   // Point 1 is in both boxes; point 3 only in the second; point 0 in the first.
   auto scene = loadText(R"(<Node name="root">
@@ -155,9 +165,10 @@ TEST_F(RoiTest, EditingTheBoxThenReinitMovesTheFixedRegion) {
 TEST_F(RoiTest, BadRegionsAreErrors) {
   EXPECT_EQ(
       errors(R"(<Node name="root">
-  <BoxROI name="roi" box="0 0 0 1 1 1  0 2 0 1 1 1" position="0 0 0"/>
+  <BoxROI name="roi" box="0 0 0 1 1 1  0 nan 0 1 1 1" position="0 0 0"/>
 </Node>)"),
-      "bad.scn:2: error: BoxROI 'roi': attribute 'box': box 1: ymin 2 is greater than ymax 1");
+      "bad.scn:2: error: BoxROI 'roi': attribute 'box': expected a number, got \"nan\" (entry "
+      "8)");
   EXPECT_EQ(errors(R"(<Node name="root">
   <BoxROI name="roi" box="0 0 0 1 1" position="0 0 0"/>
 </Node>)"),

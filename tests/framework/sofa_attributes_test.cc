@@ -198,6 +198,20 @@ TEST_F(SofaAttributesTest, ZeroVectorsAsSofasSavedScenesWriteThem) {
       << "a velocity that is not zero still needs one per position";
 }
 
+TEST_F(SofaAttributesTest, SofasOtherNamesOfFields) {
+  // MeshSpringForceField's tetrasStiffness/tetrasDamping (older), ComplementaryROI's
+  // setIndices1.. (newer than setS1..).
+  auto scene = loadText(R"(<Node name="root">
+  <MeshTopology position="0 0 0  1 0 0  0 1 0  0 0 1" tetrahedra="0 1 2 3"/>
+  <MechanicalObject name="m"/>
+  <MeshSpringForceField name="springs" tetrasStiffness="20" tetrasDamping="1"/>
+  <ComplementaryROI name="rest" nbSet="1" setIndices1="0 2"/>
+</Node>)");
+  EXPECT_EQ(scene->root().findComponent("springs")->findField("tetrahedraStiffness")->print(),
+            "20");
+  EXPECT_EQ(scene->root().findComponent("rest")->findField("indices")->print(), "1 3");
+}
+
 TEST_F(SofaAttributesTest, AMappingOntoAVisualModelIsLeftOutWithIt) {
   // SOFA's usual visual child: an OglModel carried by a mapping (named, or the node's only
   // model). Headless, both go; the simulation is the same.
