@@ -170,6 +170,46 @@ void registerSofaAudit(Factory& factory) {
       "MechanicalObject",
       {"force", "derivX", "free_position", "free_velocity", "constraint", "mappingJacobian"},
       "SOFA's working vectors, computed before they are read");
+
+  // SOFA's features not implemented here: their attributes load at SOFA's default only.
+  const std::string missing = "not implemented here";
+  factory.addDefaultOnlyAttributes("MechanicalObject",
+                                   {{"reset_position", ""}, {"reset_velocity", ""}},
+                                   "a reset returns to the initial state here");
+  factory.addDefaultOnlyAttributes(
+      "UniformMass", {{"indices", ""}, {"localRange", "-1 -1"}, {"compute_mapping_inertia", "0"}},
+      "the mass is on every node of the state here");
+  factory.addInertAttributes("UniformMass", {"preserveTotalMass"},
+                             "for topological changes, which do not happen here");
+  factory.addDefaultOnlyAttributes("MechanicalObject", {{"filename", ""}},
+                                   "SOFA's XSP files are not read here (give position)");
+  for (const char* mass : {"UniformMass", "DiagonalMass"})
+    factory.addDefaultOnlyAttributes(mass, {{"filename", ""}, {"fileMass", ""}},
+                                     "SOFA's XSP and rigid mass files are not read here");
+  for (const char* springs : {"SpringForceField", "StiffSpringForceField", "MeshSpringForceField"})
+    factory.addDefaultOnlyAttributes(springs, {{"elongationOnly", "0"}, {"enabled", "1"}},
+                                     "every spring pushes and pulls here");
+  for (const char* springs : {"SpringForceField", "StiffSpringForceField"})
+    factory.addDefaultOnlyAttributes(springs, {{"fileSprings", ""}, {"filename", ""}},
+                                     "SOFA's XSP spring files are not read here");
+  factory.addDefaultOnlyAttributes("MeshSpringForceField",
+                                   {{"localRange", "4294967295 4294967295"}}, missing);
+  factory.addDefaultOnlyAttributes("RestShapeSpringsForceField",
+                                   {{"external_points", ""},
+                                    {"pivot_points", ""},
+                                    {"angularStiffness", ""},
+                                    {"activeDirections", "1 1 1"}},
+                                   "the springs pull each point to its own rest position here");
+  factory.addDefaultOnlyAttributes("TetrahedronFEMForceField",
+                                   {{"localStiffnessFactor", ""}, {"initialPoints", ""}},
+                                   "give youngModulus per element; the rest shape is the state's");
+  factory.addDefaultOnlyAttributes("GenericConstraintSolver",
+                                   {{"resolutionMethod", "ProjectedGaussSeidel"}},
+                                   "the forces are found by projected Gauss-Seidel here");
+  factory.addDefaultOnlyAttributes(
+      "WriteState", {{"DOFsX", ""}, {"DOFsV", ""}, {"stopAt", "0"}, {"keperiod", "0"}}, missing);
+  factory.addDefaultOnlyAttributes("RigidMapping", {{"initialPoints", ""}, {"filename", ""}},
+                                   "the offsets are taken from the output's positions here");
 }
 
 }  // namespace

@@ -20,7 +20,12 @@ SpringForceField::SpringForceField(const Meaning& meaning)
       lengths_(this, "lengths", {}, "m", "rest lengths: one or one per spring (empty: at rest)",
                check::nonNegativeNumbers),
       object1_(this, "object1", "MechanicalObject<Vec3d>", "state of the first nodes"),
-      object2_(this, "object2", "MechanicalObject<Vec3d>", "state of the second nodes") {}
+      object2_(this, "object2", "MechanicalObject<Vec3d>", "state of the second nodes") {
+  // SOFA's names of these fields.
+  addFieldAlias(&indices1_, "springsIndices1");
+  addFieldAlias(&indices2_, "springsIndices2");
+  addFieldAlias(&lengths_, "length");
+}
 
 void SpringForceField::init() {
   springs_.clear();

@@ -179,6 +179,14 @@ TEST_F(SofaAttributesTest, AttributesOnlyAtSofasDefaultAreAcceptedThereAndRefuse
             "bad.scn:3: error: UniformMass 'uniformMass': attribute 'rayleighMass': SOFA's "
             "rayleighMass=\"0.1\" is not implemented here, only its default \"0\" (give Rayleigh "
             "damping on the EulerImplicitSolver)\n");
+  // A feature of SOFA's not implemented here says so, rather than "unknown attribute".
+  EXPECT_NE(loadError(R"(<Node name="root">
+  <MechanicalObject position="0 0 0  1 0 0"/>
+  <UniformMass indices="1"/>
+</Node>)")
+                .find("attribute 'indices': SOFA's indices=\"1\" is not implemented here, only its "
+                      "default \"\" (the mass is on every node of the state here)"),
+            std::string::npos);
 }
 
 TEST_F(SofaAttributesTest, ZeroVectorsAsSofasSavedScenesWriteThem) {
