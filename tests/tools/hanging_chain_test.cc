@@ -53,8 +53,7 @@ TEST(HangingChainTest, ExportsVtkFilesEveryKSteps) {
       testing::haystackBinary() + " run " HAYSTACK_SCENES_DIR "/examples/hanging_chain.scn" +
       " --steps 20 --export-vtk " + dir + " --every 5 --quiet");
   ASSERT_EQ(result.exit_code, 0) << result.output;
-  for (const char* name :
-       {"Chain_dofs_0.vtk", "Chain_dofs_1.vtk", "Chain_dofs_4.vtk"}) {
+  for (const char* name : {"Chain_dofs_0.vtk", "Chain_dofs_1.vtk", "Chain_dofs_4.vtk"}) {
     const std::string text = testing::readFile(dir + "/" + name);
     EXPECT_NE(text.find("DATASET UNSTRUCTURED_GRID"), std::string::npos) << name;
     EXPECT_NE(text.find("POINTS 11 double"), std::string::npos) << name;
