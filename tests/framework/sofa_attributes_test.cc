@@ -8,6 +8,7 @@
 #include <filesystem>
 #include <fstream>
 
+#include "components/odesolver/euler_implicit_solver.h"
 #include "framework/base_force_field.h"
 #include "framework/base_mass.h"
 #include "framework/base_mechanical_state.h"
@@ -218,6 +219,11 @@ TEST_F(SofaAttributesTest, SofasOtherNamesOfFields) {
   EXPECT_EQ(scene->root().findComponent("springs")->findField("tetrahedraStiffness")->print(),
             "20");
   EXPECT_EQ(scene->root().findComponent("rest")->findField("indices")->print(), "1 3");
+  // SOFA's newest name of EulerImplicitSolver.
+  auto newer = loadText(R"(<Node name="root"><EulerImplicitIntegrationScheme name="ode"/>
+  <CGLinearSolver/><MechanicalObject position="0 0 0"/><UniformMass/></Node>)");
+  EXPECT_NE(dynamic_cast<components::EulerImplicitSolver*>(newer->root().findComponent("ode")),
+            nullptr);
 }
 
 TEST_F(SofaAttributesTest, AMappingOntoAVisualModelIsLeftOutWithIt) {
