@@ -71,8 +71,9 @@ std::vector<std::pair<BaseConstraintCorrection*, ConstraintJacobian>>
 FreeMotionAnimationLoop::respondingObjects(Node& root) {
   std::vector<BaseConstraintCorrection*> corrections;
   collectActive(root, corrections);
+  // The mappings are looked at only for rows on a state without a correction (mapped points).
   std::vector<BaseMapping*> mappings;
-  collectActive(root, mappings);
+  bool mappings_collected = false;
   auto correctionOf = [&](const BaseMechanicalState* state) -> BaseConstraintCorrection* {
     BaseConstraintCorrection* found = nullptr;
     for (auto* c : corrections)
@@ -80,6 +81,10 @@ FreeMotionAnimationLoop::respondingObjects(Node& root) {
     return found;
   };
   auto mappingTo = [&](const BaseMechanicalState* state) -> BaseMapping* {
+    if (!mappings_collected) {
+      collectActive(root, mappings);
+      mappings_collected = true;
+    }
     for (auto* m : mappings)
       if (m->output() == state && m->input()) return m;
     return nullptr;
@@ -95,7 +100,7 @@ FreeMotionAnimationLoop::respondingObjects(Node& root) {
   for (std::size_t next = 0; next < pending.size(); ++next) {
     BaseMechanicalState* state = pending[next].first;
     ConstraintJacobian h = std::move(pending[next].second);
-    if (hops[next] > mappings.size()) {
+    if (mappings_collected && hops[next] > mappings.size()) {
       error("the mappings above " + state->path() + " form a cycle");
       continue;
     }
@@ -130,30 +135,6 @@ FreeMotionAnimationLoop::respondingObjects(Node& root) {
           "UncoupledConstraintCorrection beside it, or beside the input of its mapping)");
   }
   return responders;
-}
-
-void FreeMotionAnimationLoop::followCorrections(
-    Node& root,
-    const std::vector<std::pair<BaseConstraintCorrection*, ConstraintJacobian>>& responders) {
-  // The states below a corrected one through mappings take its new positions and velocities
-  // (a correction that moves its state directly does not map them; mapping again what one did
-  // map gives the same values).
-  std::vector<BaseMapping*> mappings;
-  collectActive(root, mappings);
-  std::set<const BaseMechanicalState*> moved;
-  for (const auto& responder : responders) moved.insert(responder.first->state());
-  bool progress = true;
-  std::set<const BaseMapping*> applied;
-  while (progress) {
-    progress = false;
-    for (auto* m : mappings) {
-      if (applied.count(m) || !moved.count(m->input()) || !m->output()) continue;
-      m->apply();
-      applied.insert(m);
-      moved.insert(m->output());
-      progress = true;
-    }
-  }
 }
 
 void FreeMotionAnimationLoop::step(Node& root, double dt) {
@@ -266,7 +247,6 @@ void FreeMotionAnimationLoop::step(Node& root, double dt) {
         lambda_ = next;
       }
       set_.replaceViolations(free_violations);
-      followCorrections(root, responders);
     } else {
       lambda_.setZero(rows);
     }

@@ -59,10 +59,6 @@ class FreeMotionAnimationLoop : public BaseAnimationLoop {
   /// where it is (a fixed anchor); rows on an integrated object without one are an error.
   std::vector<std::pair<BaseConstraintCorrection*, ConstraintJacobian>> respondingObjects(
       Node& root);
-  /// Maps the corrected states' new positions and velocities down to the states below them.
-  void followCorrections(
-      Node& root,
-      const std::vector<std::pair<BaseConstraintCorrection*, ConstraintJacobian>>& responders);
 
   Data<int> refinements_;
   Data<double> refinement_tolerance_;

@@ -1,5 +1,7 @@
 #include "components/constraintcorrection/uncoupled_constraint_correction.h"
 
+#include <algorithm>
+
 #include "framework/node.h"
 
 namespace haystack::components {
@@ -29,6 +31,23 @@ void UncoupledConstraintCorrection::init() {
     return;
   }
   compliance_matrix_ = complianceMatrix();
+}
+
+void UncoupledConstraintCorrection::bwdInit() {
+  carried_.clear();
+  if (!state_) return;
+  std::vector<BaseMapping*> mappings = node()->getAll<BaseMapping>(Search::kDown);
+  std::vector<const BaseMechanicalState*> moved = {state_.get()};
+  for (bool progress = true; progress;) {
+    progress = false;
+    for (auto*& m : mappings)
+      if (m && std::find(moved.begin(), moved.end(), m->input()) != moved.end()) {
+        carried_.push_back(m);
+        moved.push_back(m->output());
+        m = nullptr;
+        progress = true;
+      }
+  }
 }
 
 Eigen::MatrixXd UncoupledConstraintCorrection::nodeCompliance(Index n) const {
@@ -83,6 +102,7 @@ void UncoupledConstraintCorrection::applyCorrection(const ConstraintJacobian& h,
   state_->addToPosition(dx, 1.0);
   if (dt > 0) state_->deriv(DerivVec::kVelocity) += dx / dt;
   row_motion += h * dx;
+  for (auto* m : carried_) m->apply();
 }
 
 }  // namespace haystack::components

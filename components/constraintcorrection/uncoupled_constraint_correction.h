@@ -5,6 +5,7 @@
 #include <Eigen/Core>
 
 #include "framework/base_constraint_correction.h"
+#include "framework/base_mapping.h"
 #include "framework/data.h"
 #include "framework/link.h"
 
@@ -19,6 +20,9 @@ class UncoupledConstraintCorrection : public BaseConstraintCorrection {
  public:
   UncoupledConstraintCorrection();
   void init() override;
+  /// Finds the mappings that carry states from this one (in its node's subtree), which a
+  /// correction must move along: it moves its state directly, not through an ODE system.
+  void bwdInit() override;
   BaseMechanicalState* state() const override { return state_.get(); }
   void addCompliance(const ConstraintJacobian& h, Eigen::MatrixXd& w) override;
   void applyCorrection(const ConstraintJacobian& h, const Eigen::VectorXd& lambda,
@@ -34,6 +38,7 @@ class UncoupledConstraintCorrection : public BaseConstraintCorrection {
   Data<double> default_compliance_;
   Link<BaseMechanicalState> state_;
   Eigen::SparseMatrix<double> compliance_matrix_;  // C, built at init (m/N, rad/(N m))
+  std::vector<BaseMapping*> carried_;  // mappings from the state down, inputs before outputs
 };
 
 }  // namespace haystack::components

@@ -23,6 +23,12 @@ std::shared_ptr<const MeshData> readMeshShared(Node* node, const std::string& pa
                                                const std::string& variant, const MeshReader& reader,
                                                std::string& error);
 
+/// A member of a shared mesh, shared without a copy (an aliasing pointer that keeps the mesh).
+template <class T>
+std::shared_ptr<const T> shareMember(const std::shared_ptr<const MeshData>& mesh, const T& member) {
+  return std::shared_ptr<const T>(mesh, &member);
+}
+
 /// The reader of a mesh file by its extension (.obj, .msh, .vtk/.vtu/.vtp, .stl), as the
 /// loaders read them; null for another extension, with `supported` listing the known ones.
 MeshReader meshReaderFor(const std::string& path, std::string& supported);

@@ -11,16 +11,6 @@
 
 namespace haystack::components {
 
-namespace {
-
-/// Shares a member of the cached mesh without copying it (aliasing shared_ptr).
-template <class T>
-std::shared_ptr<const T> share(const std::shared_ptr<const MeshData>& mesh, const T& member) {
-  return std::shared_ptr<const T>(mesh, &member);
-}
-
-}  // namespace
-
 MeshLoader::MeshLoader() {
   addFieldAlias(&tetrahedra_, "tetras");
   addFieldAlias(&hexahedra_, "hexas");
@@ -70,11 +60,11 @@ void MeshLoader::init() {
   MeshData edited;
   std::vector<Index> kept;
   if (!editElements(*mesh, edited, kept)) {
-    edges_.setShared(share(mesh, mesh->edges));
-    triangles_.setShared(share(mesh, mesh->triangles));
-    quads_.setShared(share(mesh, mesh->quads));
-    tetrahedra_.setShared(share(mesh, mesh->tetrahedra));
-    hexahedra_.setShared(share(mesh, mesh->hexahedra));
+    edges_.setShared(shareMember(mesh, mesh->edges));
+    triangles_.setShared(shareMember(mesh, mesh->triangles));
+    quads_.setShared(shareMember(mesh, mesh->quads));
+    tetrahedra_.setShared(shareMember(mesh, mesh->tetrahedra));
+    hexahedra_.setShared(shareMember(mesh, mesh->hexahedra));
   } else {
     edges_.setValue(std::move(edited.edges));
     triangles_.setValue(std::move(edited.triangles));
@@ -91,7 +81,7 @@ void MeshLoader::init() {
   } else if (transformed) {
     position_.setValue(std::move(moved));
   } else {
-    position_.setShared(share(mesh, mesh->positions));
+    position_.setShared(shareMember(mesh, mesh->positions));
   }
 }
 

@@ -50,17 +50,13 @@ bool MeshTopology::readFile() {
     error(filename_, problem);
     return false;
   }
-  // Shared with the cached mesh (aliasing pointers), as the loaders' outputs are.
-  auto share = [&mesh](const auto& member) {
-    using T = std::decay_t<decltype(member)>;
-    return std::shared_ptr<const T>(mesh, &member);
-  };
-  position_.setShared(share(mesh->positions));
-  edges_.setShared(share(mesh->edges));
-  triangles_.setShared(share(mesh->triangles));
-  quads_.setShared(share(mesh->quads));
-  tetrahedra_.setShared(share(mesh->tetrahedra));
-  hexahedra_.setShared(share(mesh->hexahedra));
+  // Shared with the cached mesh, as the loaders' outputs are.
+  position_.setShared(shareMember(mesh, mesh->positions));
+  edges_.setShared(shareMember(mesh, mesh->edges));
+  triangles_.setShared(shareMember(mesh, mesh->triangles));
+  quads_.setShared(shareMember(mesh, mesh->quads));
+  tetrahedra_.setShared(shareMember(mesh, mesh->tetrahedra));
+  hexahedra_.setShared(shareMember(mesh, mesh->hexahedra));
   read_file_ = path;
   return true;
 }

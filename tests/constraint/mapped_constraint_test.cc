@@ -35,12 +35,6 @@ class MappedConstraintTest : public testing::DiagnosticsTest {
   BoxMesh mesh_{8, 2, 2, 0.16, 0.04, 0.04};
 
   Index tip() const { return mesh_.node(8, 2, 2); }
-  std::string clamped() const {
-    std::ostringstream s;
-    for (int j = 0; j <= 2; ++j)
-      for (int k = 0; k <= 2; ++k) s << mesh_.node(0, j, k) << ' ';
-    return s.str();
-  }
 
   /// The clamped beam sagging under gravity, one point held at `held` by a constraint to a
   /// point of node "anchor" (`anchor` elements: a bare MechanicalObject, or one with a
@@ -57,7 +51,7 @@ class MappedConstraintTest : public testing::DiagnosticsTest {
         << "<MeshTopology position=\"" << mesh_.positionsText() << "\" tetrahedra=\""
         << mesh_.tetrahedraText() << "\"/><MechanicalObject name=\"dofs\"/>"
         << "<MeshMatrixMass massDensity=\"1000\" lumping=\"1\"/><FixedConstraint indices=\""
-        << clamped() << "\"/>"
+        << mesh_.faceText(0) << "\"/>"
         << "<TetrahedronFEMForceField youngModulus=\"30000\" poissonRatio=\"0.45\"/>"
         << "<LinearSolverConstraintCorrection/>" << carried << "</Node>"
         << "<Node name=\"anchor\"><MechanicalObject name=\"point\" position=\"" << text(held)
