@@ -2,6 +2,7 @@
 
 #include <cctype>
 #include <cstdlib>
+#include <filesystem>
 #include <fstream>
 #include <set>
 #include <sstream>
@@ -328,6 +329,13 @@ SceneDescription parseSceneText(const std::string& xml, const std::string& file_
     throw InputError(file_label + ":" + std::to_string(root->GetLineNum()) +
                      ": error: the root element is <" + root->Name() + ">, expected <Node>");
   }
+  // XML allows one root; tinyxml2 takes the first and would drop the rest unseen.
+  if (const tinyxml2::XMLElement* second = root->NextSiblingElement()) {
+    throw InputError(file_label + ":" + std::to_string(second->GetLineNum()) +
+                     ": error: a second root element <" + second->Name() +
+                     ">: a scene has one root <Node> (the first is at line " +
+                     std::to_string(root->GetLineNum()) + ")");
+  }
   SceneDescription description;
   description.file = file_label;
   description.root = convert(*root, splitLines(xml));
@@ -337,6 +345,13 @@ SceneDescription parseSceneText(const std::string& xml, const std::string& file_
 SceneDescription parseSceneFile(const std::string& path) {
   std::ifstream in(path, std::ios::binary);
   if (!in) throw InputError(path + ": error: cannot open the scene file");
+  // Bounded before reading: the text, tinyxml2's copy and the element tree each hold the file.
+  std::error_code size_error;
+  const auto bytes = std::filesystem::file_size(path, size_error);
+  if (!size_error && bytes > kMaxSceneFileBytes)
+    throw InputError(path + ": error: the scene file has " + std::to_string(bytes) +
+                     " bytes, more than the " + std::to_string(kMaxSceneFileBytes >> 20) +
+                     " MiB a scene may have (put large data in mesh files)");
   std::ostringstream content;
   content << in.rdbuf();
   if (in.bad()) throw InputError(path + ": error: cannot read the scene file");

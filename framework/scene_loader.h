@@ -1,5 +1,6 @@
 #pragma once
 
+#include <cstdint>
 #include <memory>
 #include <string>
 #include <utility>
@@ -30,8 +31,13 @@ struct SceneDescription {
   SceneElement root;
 };
 
+/// Largest scene file read, bytes (256 MiB: SOFA's saved scenes with inline states of 10^6
+/// nodes stay well below; large data belongs in mesh files).
+inline constexpr std::uintmax_t kMaxSceneFileBytes = std::uintmax_t{256} << 20;
+
 /// Reads a scene file (.xml or .scn, SOFA's syntax). Throws InputError when the file is missing,
-/// unreadable or not well-formed XML, naming the file and line.
+/// unreadable, larger than kMaxSceneFileBytes, not well-formed XML or has more than one root
+/// element, naming the file and line.
 SceneDescription parseSceneFile(const std::string& path);
 /// The same from text; `file_label` names it in messages.
 SceneDescription parseSceneText(const std::string& xml, const std::string& file_label);

@@ -13,9 +13,11 @@ void DefaultAnimationLoop::integrateActive(Node& node, double dt) {
 
 void DefaultAnimationLoop::step(Node& root, double dt) {
   const double t = root.time();
+  check_.begin(root);
   root.forEachComponent([&](Component& c) { c.onBeginStep(t, dt); });
   integrateActive(root, dt);
   root.setTime(t + dt);
+  if (!check_.end(root)) return;  // a broken state: no end-step event acts on it
   root.forEachComponent([&](Component& c) { c.onEndStep(t + dt, dt); });
   root.forEachComponent([&](Component& c) { c.onStepCompleted(t + dt, dt); });
 }

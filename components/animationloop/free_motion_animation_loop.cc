@@ -140,6 +140,7 @@ FreeMotionAnimationLoop::respondingObjects(Node& root) {
 void FreeMotionAnimationLoop::step(Node& root, double dt) {
   const double t = root.time();
   TimingStats& timing = root.timing();
+  check_.begin(root);
   root.forEachComponent([&](Component& c) { c.onBeginStep(t, dt); });
   const bool parallel = *parallel_ode_solving_;
   last_parallel_tasks_ = 0;
@@ -257,6 +258,7 @@ void FreeMotionAnimationLoop::step(Node& root, double dt) {
     constraints[i]->storeLambda(first, lambda_.segment(first, end - first));
   }
   root.setTime(t + dt);
+  if (!check_.end(root)) return;  // a broken state: no end-step event acts on it
   root.forEachComponent([&](Component& c) { c.onEndStep(t + dt, dt); });
   root.forEachComponent([&](Component& c) { c.onStepCompleted(t + dt, dt); });
 }

@@ -6,6 +6,7 @@
 
 #include <Eigen/Core>
 
+#include "components/animationloop/step_check.h"
 #include "framework/base_animation_loop.h"
 #include "framework/base_constraint.h"
 #include "framework/base_constraint_correction.h"
@@ -23,6 +24,7 @@ namespace haystack::components {
 ///     W = Σ H C Hᵀ;
 /// (3) the constraint solver finds the forces λ;
 /// (4) each constrained object moves by its response to Hᵀ λ, and the constraints are told λ.
+/// (5) the states are checked (StepCheck), then the end-step events.
 /// When W is approximate (from a preconditioner), the rows do not move exactly by W λ; then up to
 /// `refinements` passes solve again for the remaining violation, with W as improved by the
 /// corrections that can (BaseConstraintCorrection::improveCompliance), and move the objects by
@@ -75,6 +77,7 @@ class FreeMotionAnimationLoop : public BaseAnimationLoop {
   std::vector<Eigen::VectorXd> moved_parts_;
   // Anchors already reported (diagnostics only).
   std::set<const BaseMechanicalState*> anchors_reported_;
+  StepCheck check_;
 };
 
 }  // namespace haystack::components

@@ -1,6 +1,7 @@
 #include "components/constraintsolver/generic_constraint_solver.h"
 
 #include <algorithm>
+#include <cmath>
 
 #include "components/constraintsolver/active_set_refinement.h"
 
@@ -69,7 +70,25 @@ bool GenericConstraintSolver::solveConstraints(const Eigen::MatrixXd& w, const C
     last_.residual = rest.residual;
     last_.converged = rest.converged;
   }
+  if (!lambda.allFinite() || std::isnan(last_.residual)) {
+    error("the constraint forces are not finite numbers after " + std::to_string(last_.iterations) +
+          " sweeps (the compliance W or the violations hold a NaN or an infinity, or the solve "
+          "diverged)");
+    return false;
+  }
   if (!last_.converged) {
+    // Sweeps that leave the laws no closer to holding than no force at all: rows that contradict
+    // each other (a point held at two places), which Gauss-Seidel only trades off, its forces
+    // growing with every sweep.
+    const double now = complementarityResidual(problem, lambda);
+    const double without = complementarityResidual(problem, Eigen::VectorXd::Zero(lambda.size()));
+    if (now > tolerance && now >= without) {
+      error("the constraints cannot hold together: after " + std::to_string(last_.iterations) +
+            " sweeps they are " + std::to_string(now) +
+            " m from holding, no closer than with no constraint force (" + std::to_string(without) +
+            " m): constraints that contradict each other, such as one point held at two places");
+      return false;
+    }
     if (!*allow_unconverged_) {
       error("Gauss-Seidel did not converge in " + std::to_string(*max_iterations_) +
             " sweeps (error " + std::to_string(last_.residual) + " m for a tolerance of " +

@@ -1,6 +1,7 @@
 #include "components/forcefield/tetrahedron_fem_force_field.h"
 
 #include <cmath>
+#include <cstdio>
 
 #include <Eigen/LU>
 #include <Eigen/SVD>
@@ -79,6 +80,7 @@ TetrahedronFEMForceField::TetrahedronFEMForceField()
                 "the mesh (default: the node's)") {}
 
 void TetrahedronFEMForceField::init() {
+  inversion_warned_ = false;
   elements_.clear();
   auto* state = findState<Vec3Types>(*this, mstate_);
   if (!state) return;
@@ -297,6 +299,42 @@ void TetrahedronFEMForceField::nodeRotations(std::vector<Mat3>& out) const {
     }
     r = x;
   }
+}
+
+void TetrahedronFEMForceField::onEndStep(double /*time*/, double /*dt*/) {
+  if (!mstate_) return;
+  std::size_t inverted = 0, first = 0;
+  double first_volume = 0;
+  for (std::size_t t = 0; t < elements_.size(); ++t) {
+    const Element& e = elements_[t];
+    const auto x = elementPositions(e);
+    Mat3 ds;
+    ds << x[1] - x[0], x[2] - x[0], x[3] - x[0];
+    // e.volume is |det Dm| / 6; the rest orientation's sign is that of det Dm⁻¹.
+    const double volume = ds.determinant() / 6.0;
+    if (!(volume * e.rest_inverse.determinant() > 0) && inverted++ == 0) {
+      first = t;
+      first_volume = volume;
+    }
+  }
+  if (inverted == 0) return;
+  const auto x = elementPositions(elements_[first]);
+  const Vec3 centre = (x[0] + x[1] + x[2] + x[3]) / 4;
+  char where[160];
+  std::snprintf(where, sizeof where,
+                "first tetrahedron %zu at (%.4g, %.4g, %.4g) m, volume %.3g m^3", first, centre.x(),
+                centre.y(), centre.z(), first_volume);
+  const std::string what =
+      std::to_string(inverted) + (inverted == 1 ? " tetrahedron is" : " tetrahedra are") +
+      " inverted after the step (turned inside out against the rest shape; " + where + ")";
+  if (*method_ == FemMethod::kSvd) {
+    if (!inversion_warned_) warning(what + "; method svd goes on (further ones are not reported)");
+    inversion_warned_ = true;
+    return;
+  }
+  error(what +
+        ": the loads or the time step are too large for the mesh (method=\"svd\" "
+        "recovers from inverted elements)");
 }
 
 void TetrahedronFEMForceField::addForce() {

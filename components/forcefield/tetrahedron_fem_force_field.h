@@ -74,6 +74,10 @@ class TetrahedronFEMForceField : public BaseForceField, public BaseRotationFinde
   void saveState(StateArchive& out) const override;
   void restoreState(const StateArchive& in) override;
 
+  /// After each step: elements turned inside out (their volume's sign against the rest shape's)
+  /// are an error naming the first (method svd, made to recover from them: a warning, once).
+  void onEndStep(double time, double dt) override;
+
   void addForce() override;
   void addDForce(double kFactor, double bFactor) override;
   void addToMatrix(MatrixAccumulator& matrix, double kFactor, double bFactor) override;
@@ -136,6 +140,7 @@ class TetrahedronFEMForceField : public BaseForceField, public BaseRotationFinde
 
   std::vector<Element> elements_;
   std::vector<Mat3> rotations_;  // per element, updated by addForce()
+  bool inversion_warned_ = false;
 };
 
 }  // namespace haystack::components

@@ -3,6 +3,9 @@
 
 #include <gtest/gtest.h>
 
+#include <filesystem>
+#include <fstream>
+
 #include "components/state/mechanical_object.h"
 #include "framework/base_linear_solver.h"
 #include "framework/base_ode_solver.h"
@@ -195,6 +198,26 @@ TEST_F(SceneLoaderTest, RejectsMalformedXmlAndAWrongRoot) {
   } catch (const InputError& e) {
     EXPECT_STREQ(e.what(), "/nonexistent/scene.scn: error: cannot open the scene file");
   }
+}
+
+// A 1 GiB scene (sparse on disk: made at once) is refused before it is read.
+TEST_F(SceneLoaderTest, RefusesAFileLargerThanTheLimitBeforeReadingIt) {
+  const std::string path = ::testing::TempDir() + "/one_gibibyte.scn";
+  {
+    std::ofstream out(path, std::ios::binary);
+    out << "<Node name=\"root\" gravity=\"";
+  }
+  std::filesystem::resize_file(path, std::uintmax_t{1} << 30);
+  try {
+    parseSceneFile(path);
+    FAIL() << "a 1 GiB scene must be refused";
+  } catch (const InputError& e) {
+    EXPECT_EQ(std::string(e.what()),
+              path +
+                  ": error: the scene file has 1073741824 bytes, more than the 256 MiB a "
+                  "scene may have (put large data in mesh files)");
+  }
+  std::filesystem::remove(path);
 }
 
 TEST_F(SceneLoaderTest, SceneEditableFromCode) {

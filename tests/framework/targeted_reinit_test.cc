@@ -38,7 +38,7 @@ std::string blockScene(const Placement& p) {
     <TetrahedronSetTopologyContainer name="topology" src="@loader"/>
     <MechanicalObject name="dofs" template="Vec3d" src="@loader"/>
     <MeshMatrixMass name="mass" massDensity="1000" lumping="true"/>
-    <TetrahedronFEMForceField name="FEM" method="large" youngModulus="5000" poissonRatio="0.45"/>
+    <TetrahedronFEMForceField name="FEM" method="svd" youngModulus="5000" poissonRatio="0.45"/>
     <SphereROI name="nearEntry" centers=")" +
          n(p.centre_x) + R"( 0.02 0.04" radii="0.035"/>
     <ComplementaryROI name="farFromEntry" nbSet="1" setS1="@nearEntry.indices"/>
@@ -75,6 +75,8 @@ class TargetedReinitTest : public testing::DiagnosticsTest {};
 TEST_F(TargetedReinitTest, AnEditedAndReinitialisedInstanceRunsAsAFreshOneBitForBit) {
   // The block leaves Gauss-Seidel a few unconverged sweeps (reported once per scene).
   expectDiagnostic("Gauss-Seidel stopped unconverged");
+  // The needle's tip turns one small element inside out: svd goes on, reporting it once.
+  expectDiagnostic("1 tetrahedron is inverted after the step .*; method svd goes on");
   Placement moved;
   moved.x = 0.017;
   moved.azimuth = 0.6;

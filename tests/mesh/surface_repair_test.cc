@@ -177,18 +177,77 @@ TEST(SurfaceRepair, SpeckIsDroppedAndLargePiecesKept) {
   EXPECT_DOUBLE_EQ(both.enclosed_volume, enclosedVolume(two));
 }
 
-TEST(SurfaceRepair, NonManifoldFinIsRejectedWithItsLocation) {
-  SurfaceMesh sphere = icosphere(3, 0.05);
+TEST(SurfaceRepair, AFinIsDropped) {
+  const SurfaceMesh sphere = icosphere(3, 0.05);
+  SurfaceMesh finned = sphere;
   const Tri t = sphere.triangles[10];
-  sphere.points.push_back({0.2, 0.2, 0.2});
-  sphere.triangles.push_back({t[0], t[1], sphere.points.size() - 1});
-  const std::string message = defectOf(sphere, SurfaceKind::kClosed);
-  EXPECT_EQ(
-      message.rfind("1 edge is shared by more than two triangles (non-manifold), first at", 0), 0u)
-      << message;
-  Point mid;
-  for (int k = 0; k < 3; ++k) mid[k] = (sphere.points[t[0]][k] + sphere.points[t[1]][k]) / 2;
-  EXPECT_LT(distance(pointIn(message, "first at"), mid), 1e-5);
+  finned.points.push_back({0.2, 0.2, 0.2});
+  finned.triangles.push_back({t[0], t[1], finned.points.size() - 1});
+  const RepairedSurface r = repairSurface(finned, SurfaceKind::kClosed);
+  EXPECT_EQ(r.repairs, (std::vector<std::string>{"dropped 1 fin triangle (on an edge of more than "
+                                                 "two triangles, free on their other edges)"}));
+  EXPECT_EQ(r.surface.points, sphere.points);
+  EXPECT_EQ(r.surface.triangles, sphere.triangles);
+}
+
+// Two voxel blocks of a segmentation touching along an edge: each edge of the contact has four
+// triangles. They come apart into two closed blocks, each with its own copy of the contact.
+TEST(SurfaceRepair, BlocksTouchingAlongAnEdgeAreSplitApart) {
+  const double side = 0.02;
+  const SurfaceMesh a = tessellatedBox(4, side);
+  SurfaceMesh b = a;
+  for (Point& p : b.points) {
+    p[0] += side;
+    p[1] += side;
+  }
+  const SurfaceMesh touching = merged(a, b);
+  for (SurfaceKind kind : {SurfaceKind::kClosed, SurfaceKind::kOpenSkin}) {
+    const RepairedSurface r = repairSurface(touching, kind);
+    ASSERT_EQ(r.repairs.size(), 2u);
+    EXPECT_EQ(r.repairs[0], "welded 5 duplicate vertices");
+    EXPECT_EQ(r.repairs[1],
+              "split 4 non-manifold edges (16 triangles on them) into sheets, and 5 vertices "
+              "where separate fans met into 10 (each moved a tenth of an edge into its fan)");
+    const EdgeCounts edges = edgeCounts(r.surface);
+    EXPECT_EQ(edges.boundary, 0u);
+    EXPECT_EQ(edges.other, 0u);
+    EXPECT_EQ(r.surface.points.size(), a.points.size() + b.points.size());
+    // The blocks less the slivers the moved contact vertices cut off: within 1 %.
+    const double volume = enclosedVolume(r.surface);
+    EXPECT_NEAR(volume, 2 * side * side * side, 0.01 * 2 * side * side * side);
+    EXPECT_LT(volume, 2 * side * side * side);
+    // The sheets no longer touch: every vertex of the contact line moved off it, into its block.
+    for (const Point& p : r.surface.points)
+      EXPECT_GT(std::hypot(p[0] - side, p[1] - side), 1e-4) << p[0] << " " << p[1] << " " << p[2];
+  }
+}
+
+// Two spheres touching at one vertex, welded into one: the vertex joins two closed fans (a
+// bow-tie); each sphere gets its own copy of it.
+TEST(SurfaceRepair, ABowTieVertexIsSplit) {
+  const SurfaceMesh a = icosphere(2, 0.05);
+  const Point tip = a.points[0];
+  SurfaceMesh b = a;
+  for (Point& p : b.points)
+    for (int k = 0; k < 3; ++k) p[k] = 2 * tip[k] - p[k];  // point reflection through the tip
+  for (Tri& t : b.triangles) std::swap(t[1], t[2]);
+  const RepairedSurface r = repairSurface(merged(a, b), SurfaceKind::kClosed);
+  EXPECT_EQ(r.repairs,
+            (std::vector<std::string>{"welded 1 duplicate vertex",
+                                      "split 1 vertex where separate fans met into 2 (each moved "
+                                      "a tenth of an edge into its fan)"}));
+  expectClosedOutward(r);
+  EXPECT_NEAR(r.enclosed_volume, 2 * enclosedVolume(a), 0.01 * enclosedVolume(a));
+  // The two copies: a tenth of an edge (1.5 mm) from the tip, on either side of it.
+  std::size_t near_tip = 0;
+  for (const Point& p : r.surface.points) {
+    const double d = distance(p, tip);
+    if (d < 0.01) {
+      ++near_tip;
+      EXPECT_GT(d, 1e-4);
+    }
+  }
+  EXPECT_EQ(near_tip, 2u);
 }
 
 TEST(SurfaceRepair, OverlappingSpheresAreRejectedAsSelfIntersecting) {
@@ -305,21 +364,6 @@ TEST(SurfaceRepair, DegenerateAndDuplicateTrianglesAreRemoved) {
   EXPECT_EQ(r.surface.triangles.size(), 1280u + 2);
   expectClosedOutward(r);
   EXPECT_NEAR(r.enclosed_volume, volume, 1e-12 * volume);
-}
-
-TEST(SurfaceRepair, BowTieIsRejected) {
-  // Two spheres touching at one vertex, welded into one: the vertex joins two closed fans.
-  const SurfaceMesh a = icosphere(2, 0.05);
-  const Point tip = a.points[0];
-  SurfaceMesh b = a;
-  for (Point& p : b.points)
-    for (int k = 0; k < 3; ++k) p[k] = 2 * tip[k] - p[k];  // point reflection through the tip
-  for (Tri& t : b.triangles) std::swap(t[1], t[2]);
-  const std::string message = defectOf(merged(a, b), SurfaceKind::kClosed);
-  EXPECT_EQ(message.rfind("1 vertex joins separate fans of triangles (non-manifold, bow-tie)", 0),
-            0u)
-      << message;
-  EXPECT_LT(distance(pointIn(message, "first at"), tip), 1e-5);
 }
 
 TEST(SurfaceRepair, GeometryOnlySurfacesMayOverlapTouchAndBeOpen) {

@@ -114,18 +114,100 @@ TEST_F(WallShellTest, OpenTubesWallMeshesToTheAnnulus) {
   EXPECT_NEAR(q.volume, expected, 0.02 * expected);
 }
 
-TEST_F(WallShellTest, OffsetThatFoldsIsAnErrorSayingWhere) {
-  // 2 cm of wall inside a tube of 1.5 cm radius: the copy passes through the axis.
+double distance(const mesh::Point& a, const mesh::Point& b) {
+  return std::hypot(a[0] - b[0], a[1] - b[1], a[2] - b[2]);
+}
+
+/// A skin-like sheet in z = 0 over [-L, L]² (m), n x n squares split in two, normals up (out of
+/// the body below), with a bump of `height` and width `sigma` at the origin:
+/// z = height exp(-(x² + y²) / sigma²), whose radius of curvature at the top is sigma² / (2
+/// height).
+mesh::SurfaceMesh bumpedSheet(double half, std::size_t n, double height, double sigma) {
+  mesh::SurfaceMesh s;
+  for (std::size_t j = 0; j <= n; ++j)
+    for (std::size_t i = 0; i <= n; ++i) {
+      const double x = -half + 2 * half * double(i) / double(n);
+      const double y = -half + 2 * half * double(j) / double(n);
+      s.points.push_back({x, y, height * std::exp(-(x * x + y * y) / (sigma * sigma))});
+    }
+  auto at = [&](std::size_t i, std::size_t j) { return j * (n + 1) + i; };
+  for (std::size_t j = 0; j < n; ++j)
+    for (std::size_t i = 0; i < n; ++i) {
+      s.triangles.push_back({at(i, j), at(i + 1, j), at(i + 1, j + 1)});
+      s.triangles.push_back({at(i, j), at(i + 1, j + 1), at(i, j + 1)});
+    }
+  return s;
+}
+
+TEST_F(WallShellTest, TheWallThinsWhereTheSkinCurvesMoreTightlyThanItsThickness) {
+  // A bump 1 cm high, of radius 5 mm at its top, under a wall of 25 mm: a full-depth copy turns
+  // over there (the normals are averaged over about the thickness, so less tight bumps pass).
+  const double thickness = 0.025;
+  const mesh::SurfaceMesh skin = bumpedSheet(0.1, 60, 0.01, 0.01);
+  mesh::WallShellReport report;
+  const mesh::SurfaceMesh shell = mesh::wallShell(skin, thickness, {0, 0, -0.1}, &report);
+  EXPECT_TRUE(closedAndConsistent(shell.triangles));
+  EXPECT_GT(mesh::enclosedVolume(shell), 0);
+  // Thinned around the bump only, not below a fifth of the thickness.
+  EXPECT_GT(report.thinned_vertices, 0u);
+  EXPECT_LT(report.thinned_vertices, skin.points.size() / 2);
+  EXPECT_LT(report.min_thickness, 0.7 * thickness + 1e-12);
+  EXPECT_GE(report.min_thickness, 0.2 * thickness);
+  EXPECT_LT(std::hypot(report.thinnest_at[0], report.thinnest_at[1]), 0.02);
+  const std::size_t n = skin.points.size();
+  double deepest = 0;
+  for (std::size_t i = 0; i < n; ++i) {
+    const double depth = distance(skin.points[i], shell.points[n + i]);
+    deepest = std::max(deepest, depth);
+    // Full depth away from the bump (the taper of 1 in 5 back to it within 7 cm).
+    if (std::hypot(skin.points[i][0], skin.points[i][1]) > 0.1) {
+      EXPECT_NEAR(depth, thickness, 1e-12) << i;
+    }
+    EXPECT_GE(depth, report.min_thickness - 1e-12) << i;
+  }
+  EXPECT_NEAR(deepest, thickness, 1e-12);
+  // No copied triangle turned over: each keeps its original's orientation.
+  for (std::size_t f = 0; f < skin.triangles.size(); ++f) {
+    const mesh::Tri& t = skin.triangles[f];
+    auto normal = [&](std::size_t offset) {
+      const Eigen::Vector3d a(shell.points[t[0] + offset].data()),
+          b(shell.points[t[1] + offset].data()), c(shell.points[t[2] + offset].data());
+      return Eigen::Vector3d((b - a).cross(c - a));
+    };
+    ASSERT_GT(normal(0).dot(normal(n)), 0) << "triangle " << f;
+  }
+  // It meshes.
+  const mesh::GeneratedMesh m = mesh::meshEnclosedVolume(shell, 3000);
+  EXPECT_EQ(mesh::computeQuality(m.mesh).inverted, 0u);
+
+  // The same skin without the bump: nothing to thin, the report says so.
+  const mesh::SurfaceMesh flat =
+      mesh::wallShell(bumpedSheet(0.1, 60, 0, 0.01), thickness, {0, 0, -0.1}, &report);
+  EXPECT_EQ(report.thinned_vertices, 0u);
+  EXPECT_EQ(report.min_thickness, thickness);
+}
+
+TEST_F(WallShellTest, ACurveTooTightForAFifthOfTheWallIsAnErrorSayingWhere) {
+  // 2 cm of wall inside a tube of 3 mm radius: even 4 mm of wall passes through the axis.
   try {
-    mesh::wallShell(tubeSurface(0.015, 0.1, 32, 10), 0.02, {0, 0, 0});
+    mesh::wallShell(tubeSurface(0.003, 0.1, 32, 10), 0.02, {0, 0, 0});
     FAIL() << "no error";
   } catch (const mesh::WallShellError& e) {
     EXPECT_TRUE(std::regex_search(
-        e.what(), std::regex("the wall's inner surface folds: moving the skin 0.02 m inwards "
-                             "turns over [0-9]+ of its triangles, the worst at \\(.+\\) m: the "
-                             "skin's radius of curvature there is smaller than the thickness")))
+        e.what(),
+        std::regex(
+            "the wall's inner surface folds: moving the skin inwards turns "
+            "[0-9]+ of its triangles by more than 60°, the worst at \\(.+\\) m, even with the "
+            "wall thinned there to 0.004 m \\(a fifth of the thickness\\)")))
         << e.what();
   }
+  // A tube of 15 mm under 20 mm of wall: thinned all round to 14 mm (0.7 of it), no error.
+  mesh::WallShellReport report;
+  const mesh::SurfaceMesh shell =
+      mesh::wallShell(tubeSurface(0.015, 0.1, 32, 10), 0.02, {0, 0, 0}, &report);
+  EXPECT_TRUE(closedAndConsistent(shell.triangles));
+  EXPECT_NEAR(report.min_thickness, 0.014, 1e-12);
+  EXPECT_EQ(report.thinned_vertices, tubeSurface(0.015, 0.1, 32, 10).points.size());
   EXPECT_THROW(mesh::wallShell(tubeSurface(0.1, 0.1, 32, 10), 0, {0, 0, 0}), mesh::WallShellError);
 }
 
@@ -151,10 +233,6 @@ TEST_F(WallShellTest, InconsistentOrBrokenSkinIsAnError) {
               "the skin: a triangle refers to vertex 352 of a surface of 352");
   }
   EXPECT_THROW(mesh::meshEnclosedVolume(skin, 100), mesh::MeshGenerationError);
-}
-
-double distance(const mesh::Point& a, const mesh::Point& b) {
-  return std::hypot(a[0] - b[0], a[1] - b[1], a[2] - b[2]);
 }
 
 TEST_F(WallShellTest, SkinPatchKeepsTheNearComponentCutSmoothlyByTheSphere) {

@@ -217,22 +217,101 @@ TEST_F(SceneBuildTest, ALiverInTheWrongUnitIsRejected) {
   EXPECT_NE(r.output.find("are the files in another unit?"), std::string::npos) << r.output;
 }
 
-TEST_F(SceneBuildTest, ANonManifoldLiverIsRejectedWithItsFileNamed) {
+TEST_F(SceneBuildTest, ALiverWithALargeHoleIsRejectedWithItsFileNamed) {
   mesh::SurfaceMesh s = mesh::readSurfaceFile(kPatient + "liver_surface.msh", 1.0);
-  // A fin: a third triangle on the first triangle's first edge.
-  const mesh::Tri& t = s.triangles[0];
-  mesh::Point tip = s.points[t[0]];
-  tip[2] += 0.02;
-  s.points.push_back(tip);
-  s.triangles.push_back({t[0], t[1], s.points.size() - 1});
-  const std::string liver = dir_ + "/finned_liver.stl";
+  // A hole 6 cm across: the triangles within 3 cm of the first one's first vertex taken away.
+  const mesh::Point c = s.points[s.triangles[0][0]];
+  std::vector<mesh::Tri> kept;
+  for (const mesh::Tri& t : s.triangles)
+    if (std::hypot(s.points[t[0]][0] - c[0], s.points[t[0]][1] - c[1], s.points[t[0]][2] - c[2]) >
+        0.03)
+      kept.push_back(t);
+  ASSERT_LT(kept.size(), s.triangles.size());
+  s.triangles = kept;
+  const std::string liver = dir_ + "/holed_liver.stl";
   mesh::writeSurfaceFile(liver, s, 1e-3);
   const auto r =
       build("--skin " + exported(kPatient + "skin.msh", "skin.stl") + " --liver " + liver +
-            " --tumor-center 0,0,-60 --tumor-radii 5,5,5 --out " + dir_ + "/fin");
+            " --tumor-center 0,0,-60 --tumor-radii 5,5,5 --out " + dir_ + "/hole");
   EXPECT_EQ(r.exit_code, 1) << r.output;
   EXPECT_NE(r.output.find(liver + " (liver): "), std::string::npos) << r.output;
-  EXPECT_NE(r.output.find("non-manifold"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("is too large to fill"), std::string::npos) << r.output;
+}
+
+// A CT skin as segmentations give it, with the three defects that stopped a real patient's
+// build: an edge of four triangles (a speck touching the skin along an edge, far from the
+// needle), a bump near the entry more tightly curved than the wall is thick, and the CT's field
+// of view cropping the skin 8 cm from the entry, inside the wall's 15 cm.
+TEST_F(SceneBuildTest, ASkinWithANonManifoldEdgeATightBumpAndACropBuilds) {
+  mesh::SurfaceMesh skin = ctSkin(256, 120);
+  const json ds1 = json::parse(testing::readFile(kDatasets + "/DS1/dataset.json"));
+  const Vec3 entry = jvec(ds1["needle"]["entry"]);
+  auto at = [&](std::size_t v) {
+    return Vec3(skin.points[v][0], skin.points[v][1], skin.points[v][2]);
+  };
+  // Outward: away from the cylinder's axis (y at x = 0, z = -0.15), scaled as the ellipse.
+  auto outward = [&](const Vec3& p) {
+    return Vec3(p.x() / 0.04, 0, (p.z() + 0.15) / 0.0225).normalized();
+  };
+  // The bump: 1 cm high, 1 cm wide (radius 5 mm at its top), 4 cm from the entry along x.
+  std::size_t top = 0;
+  const Vec3 wanted = entry + Vec3(0.04, 0, 0);
+  for (std::size_t v = 0; v < skin.points.size(); ++v)
+    if ((at(v) - wanted).norm() < (at(top) - wanted).norm()) top = v;
+  const Vec3 bump = at(top);
+  for (mesh::Point& p : skin.points) {
+    const Vec3 q(p[0], p[1], p[2]);
+    const Vec3 moved = q + 0.01 * std::exp(-(q - bump).squaredNorm() / 1e-4) * outward(q);
+    p = {moved.x(), moved.y(), moved.z()};
+  }
+  // The crop: the skin beyond y = entry + 8 cm was outside the CT.
+  std::vector<mesh::Tri> kept;
+  for (const mesh::Tri& t : skin.triangles)
+    if (std::min({skin.points[t[0]][1], skin.points[t[1]][1], skin.points[t[2]][1]}) <
+        entry.y() + 0.08)
+      kept.push_back(t);
+  skin.triangles = kept;
+  // The speck: a tetrahedron standing 5 mm off the back on one of its edges.
+  std::size_t back = 0;
+  for (std::size_t f = 0; f < skin.triangles.size(); ++f)
+    if (at(skin.triangles[f][0]).z() < at(skin.triangles[back][0]).z()) back = f;
+  const std::size_t a = skin.triangles[back][0], b = skin.triangles[back][1];
+  const Vec3 mid = 0.5 * (at(a) + at(b)), up = outward(mid);
+  const Vec3 across = up.cross(at(b) - at(a)).normalized();
+  for (const Vec3& p :
+       {Vec3(mid + 0.005 * up + 0.003 * across), Vec3(mid + 0.005 * up - 0.003 * across)})
+    skin.points.push_back({p.x(), p.y(), p.z()});
+  const std::size_t c = skin.points.size() - 2, d = skin.points.size() - 1;
+  std::vector<mesh::Tri> speck = {{a, c, b}, {a, b, d}, {a, d, c}, {b, c, d}};
+  if ((at(b) - at(a)).cross(at(c) - at(a)).dot(at(d) - at(a)) < 0)
+    for (mesh::Tri& t : speck) std::swap(t[1], t[2]);
+  skin.triangles.insert(skin.triangles.end(), speck.begin(), speck.end());
+  const std::string skin_file = dir_ + "/defects_skin.obj";
+  mesh::writeSurfaceFile(skin_file, skin, 1e-3);
+
+  const auto r = build(
+      "--skin " + skin_file + " --liver " + exported(kPatient + "liver_surface.msh", "liver.obj") +
+      " --vessels " + exported(kPatient + "portal_vein.msh", "portal_vein.ply") + " --tumor " +
+      exported(kDatasets + "/DS1/tumour.msh", "tumour.vtk") +
+      " --wall-elements 5000 --liver-elements 3000 --units mm --out " + dir_ + "/defects");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_NE(r.output.find("split 1 non-manifold edge (4 triangles on them) into sheets"),
+            std::string::npos)
+      << r.output;
+  EXPECT_NE(r.output.find("dropped 1 disconnected fragment of 4 triangles"), std::string::npos)
+      << r.output;
+  EXPECT_NE(r.output.find("the wall thins under "), std::string::npos) << r.output;
+  const json built = json::parse(testing::readFile(dir_ + "/defects/build.json"));
+  EXPECT_GT(built["wall"]["thinned_vertices"].get<double>(), 0);
+  EXPECT_LT(built["wall"]["min_thickness"].get<double>(), 0.025);
+  EXPECT_GE(built["wall"]["min_thickness"].get<double>(), 0.005);
+  EXPECT_GE(built["meshes"]["abdominal_wall"]["min_radius_ratio"].get<double>(), 0.05);
+  // The wall ends at the crop: no node beyond its last row of triangles (2.5 mm tall).
+  auto wall = loadText(testing::volumeScene("abdominal_wall.msh"), dir_ + "/defects/scene.scn");
+  for (const Vec3& p : testing::topologyOf(*wall).positions())
+    ASSERT_LT(p.y(), entry.y() + 0.08 + 0.0026);
+  auto scene = loadScene(dir_ + "/defects/scene.scn", testing::testFactory());
+  for (int step = 0; step < 2; ++step) scene->step();
 }
 
 TEST_F(SceneBuildTest, BadArgumentsAreUsageErrors) {

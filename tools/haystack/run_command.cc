@@ -117,9 +117,14 @@ struct RunCommand : Command {
     const auto run_start = Clock::now();
     for (int i = 0; i < steps; ++i) {
       const auto t0 = Clock::now();
-      scene->step();
+      bool failed = false;
+      try {
+        scene->step();
+      } catch (const SimulationError&) {
+        failed = true;  // its errors were printed as they were reported
+      }
       step_seconds.push_back(secondsSince(t0));
-      if (scene->diagnostics().errorCount() > 0) {
+      if (failed || scene->diagnostics().errorCount() > 0) {
         bar.interrupt();
         std::cerr << "haystack run: stopped at step " << (i + 1) << " (t = " << scene->time()
                   << " s) after errors\n";

@@ -6,6 +6,7 @@
 #include <cstdint>
 #include <cstdio>
 #include <limits>
+#include <numbers>
 #include <numeric>
 #include <stdexcept>
 #include <string>
@@ -373,52 +374,188 @@ Point midpoint(const Work& w, std::size_t a, std::size_t b) {
   return lerp(w.points[a], w.points[b], 0.5);
 }
 
-void rejectNonManifoldEdges(const Work& w, const std::vector<EdgeUse>& uses) {
-  std::size_t bad = 0;
-  Point first{};
+/// Drops fins: triangles on an edge of more than two triangles whose other two edges belong to
+/// no other triangle (a flap a segmentation left on a surface). Returns how many.
+std::size_t dropFins(Work& w) {
+  const std::vector<EdgeUse> uses = edgeUses(w.triangles);
+  std::vector<int> free_edges(w.triangles.size(), 0);
+  std::vector<bool> on_crowded(w.triangles.size(), false);
   forEachEdge(uses, [&](std::size_t i, std::size_t j) {
-    if (j - i <= 2) return;
-    if (bad++ == 0) first = midpoint(w, uses[i].lo, uses[i].hi);
+    for (std::size_t u = i; u < j; ++u) {
+      if (j - i == 1) ++free_edges[uses[u].triangle];
+      if (j - i > 2) on_crowded[uses[u].triangle] = true;
+    }
   });
-  if (bad > 0)
-    throw SurfaceDefect(counted(bad, "edge is", "edges are") +
-                        " shared by more than two triangles (non-manifold), first at " + at(first));
+  std::vector<bool> keep(w.triangles.size(), true);
+  std::size_t dropped = 0;
+  for (std::size_t t = 0; t < w.triangles.size(); ++t)
+    if (on_crowded[t] && free_edges[t] == 2) {
+      keep[t] = false;
+      ++dropped;
+    }
+  if (dropped > 0) w.keepTriangles(keep);
+  return dropped;
 }
 
-/// Rejects vertices around which the triangles make more than one fan (two cones touching at
-/// their tips, two holes meeting at a vertex).
-void rejectBowTies(const Work& w) {
-  std::vector<std::size_t> start(w.points.size() + 1, 0);
-  for (const Tri& t : w.triangles)
-    for (std::size_t v : t) ++start[v + 1];
-  std::partial_sum(start.begin(), start.end(), start.begin());
-  std::vector<std::size_t> around(start.back()), fill(start.begin(), start.end() - 1);
-  for (std::size_t t = 0; t < w.triangles.size(); ++t)
-    for (std::size_t v : w.triangles[t]) around[fill[v]++] = t;
-  std::size_t bad = 0;
-  Point first{};
-  std::vector<std::pair<std::size_t, std::size_t>> spokes;  // (other vertex, local triangle)
-  for (std::size_t v = 0; v < w.points.size(); ++v) {
-    const std::size_t n = start[v + 1] - start[v];
-    if (n < 2) continue;
-    spokes.clear();
-    for (std::size_t i = 0; i < n; ++i)
-      for (std::size_t u : w.triangles[around[start[v] + i]])
-        if (u != v) spokes.push_back({u, i});
-    std::sort(spokes.begin(), spokes.end());
-    UnionFind fans(n);
-    for (std::size_t i = 1; i < spokes.size(); ++i)
-      if (spokes[i].first == spokes[i - 1].first) fans.join(spokes[i].second, spokes[i - 1].second);
-    for (std::size_t i = 1; i < n; ++i)
-      if (fans.find(i) != 0) {
-        if (bad++ == 0) first = w.points[v];
-        break;
+/// What splitNonManifold() did.
+struct Split {
+  std::size_t edges = 0;      // edges of more than two triangles, paired into sheets
+  std::size_t triangles = 0;  // the triangles on them
+  std::size_t vertices = 0;   // vertices given copies (at those edges, or bow-ties)
+  std::size_t copies = 0;     // copies made
+};
+
+/// Makes the surface manifold as segmentations leave it where two parts of a body touch along
+/// an edge or at a vertex (voxels touching diagonally):
+/// 1. Around each edge of more than two triangles, the triangles are sorted by angle about the
+///    edge and paired with an angular neighbour; of the ways to pair them, the one whose pairs
+///    run through the edge in opposite directions and enclose the material between them (each
+///    normal pointing away from its partner: the touching parts come apart rather than fused)
+///    is taken. Of an odd number, one triangle is left unpaired (its edge becomes a boundary).
+/// 2. At each vertex, the triangles around it that are joined through edges at the vertex make
+///    its fans; each fan but the first gets a copy of the vertex, and each copy moves a tenth of
+///    the fan's mean edge towards the fan's centre so that the sheets no longer touch (a mesher
+///    needs them apart).
+Split splitNonManifold(Work& w) {
+  Split split;
+  const std::size_t n = w.triangles.size();
+  const std::vector<EdgeUse> uses = edgeUses(w.triangles);
+  // across[t][k]: the triangle across edge k (vertices k, k + 1) of t, kNone on the boundary.
+  std::vector<std::array<std::size_t, 3>> across(n, {kNone, kNone, kNone});
+  auto link = [&](std::size_t s, std::size_t t, std::size_t lo, std::size_t hi) {
+    for (std::size_t x : {s, t}) {
+      const std::size_t y = x == s ? t : s;
+      for (int k = 0; k < 3; ++k) {
+        const std::size_t a = w.triangles[x][k], b = w.triangles[x][(k + 1) % 3];
+        if (std::min(a, b) == lo && std::max(a, b) == hi) across[x][k] = y;
       }
+    }
+  };
+  auto normal = [&](std::size_t t) {
+    const Tri& v = w.triangles[t];
+    return cross(sub(w.points[v[1]], w.points[v[0]]), sub(w.points[v[2]], w.points[v[0]]));
+  };
+  forEachEdge(uses, [&](std::size_t i, std::size_t j) {
+    if (j - i == 2) link(uses[i].triangle, uses[i + 1].triangle, uses[i].lo, uses[i].hi);
+    if (j - i <= 2) return;
+    ++split.edges;
+    split.triangles += j - i;
+    const std::size_t lo = uses[i].lo, hi = uses[i].hi;
+    const Point axis = sub(w.points[hi], w.points[lo]);
+    // Each triangle's direction away from the edge, perpendicular to it, and its angle.
+    struct Wing {
+      std::size_t use;
+      Point out;
+      double angle;
+    };
+    std::vector<Wing> wings;
+    const double axis2 = dot(axis, axis);
+    for (std::size_t u = i; u < j; ++u) {
+      const Tri& v = w.triangles[uses[u].triangle];
+      std::size_t c = v[0];
+      for (std::size_t x : v)
+        if (x != lo && x != hi) c = x;
+      Point r = sub(w.points[c], w.points[lo]);
+      const double along = axis2 > 0 ? dot(r, axis) / axis2 : 0;
+      for (int k = 0; k < 3; ++k) r[k] -= along * axis[k];
+      wings.push_back({u, r, 0});
+    }
+    const Point& ref = wings[0].out;
+    const Point side = cross(axis, ref);
+    for (Wing& wing : wings) wing.angle = std::atan2(dot(side, wing.out), dot(ref, wing.out));
+    std::sort(wings.begin(), wings.end(),
+              [](const Wing& a, const Wing& b) { return a.angle < b.angle; });
+    const std::size_t k = wings.size();
+    // A pair (a, b) of angular neighbours: 2 when opposite in direction and enclosing material,
+    // 1 when only opposite, 0 otherwise.
+    auto score = [&](std::size_t a, std::size_t b) {
+      const EdgeUse& ua = uses[wings[a].use];
+      const EdgeUse& ub = uses[wings[b].use];
+      if (ua.forward == ub.forward) return 0;
+      Point mid;
+      for (int c = 0; c < 3; ++c) {
+        const double la = norm(wings[a].out), lb = norm(wings[b].out);
+        mid[c] = (la > 0 ? wings[a].out[c] / la : 0) + (lb > 0 ? wings[b].out[c] / lb : 0);
+      }
+      // b follows a by less than half a turn unless they are the last and the first.
+      double span = wings[b].angle - wings[a].angle;
+      if (span < 0) span += 2 * std::numbers::pi;
+      if (span > std::numbers::pi)
+        for (double& c : mid) c = -c;
+      const bool away = dot(normal(ua.triangle), mid) < 0 && dot(normal(ub.triangle), mid) < 0;
+      return away ? 2 : 1;
+    };
+    // Candidate pairings: consecutive pairs starting at `first`, the one left out of an odd
+    // count being the one before `first`.
+    std::size_t best_first = 0;
+    int best = -1;
+    for (std::size_t first = 0; first < (k % 2 == 0 ? 2 : k); ++first) {
+      int total = 0;
+      for (std::size_t p = 0; p + 1 < k; p += 2)
+        total += score((first + p) % k, (first + p + 1) % k);
+      if (total > best) best = total, best_first = first;
+    }
+    for (std::size_t p = 0; p + 1 < k; p += 2) {
+      const std::size_t a = wings[(best_first + p) % k].use,
+                        b = wings[(best_first + p + 1) % k].use;
+      link(uses[a].triangle, uses[b].triangle, lo, hi);
+    }
+  });
+
+  // Fans around each vertex: triangles joined through the edges at the vertex.
+  std::vector<std::vector<std::pair<std::size_t, int>>> around(w.points.size());
+  for (std::size_t t = 0; t < n; ++t)
+    for (int k = 0; k < 3; ++k) around[w.triangles[t][k]].push_back({t, k});
+  const std::size_t original_points = w.points.size();
+  for (std::size_t v = 0; v < original_points; ++v) {
+    const auto& corners = around[v];
+    if (corners.size() < 2) continue;
+    UnionFind fans(corners.size());
+    for (std::size_t a = 0; a < corners.size(); ++a) {
+      const auto [t, k] = corners[a];
+      // The two edges of t at v: k (v → next) and k + 2 (previous → v).
+      for (std::size_t other : {across[t][k], across[t][(k + 2) % 3]})
+        for (std::size_t b = 0; b < corners.size(); ++b)
+          if (corners[b].first == other) fans.join(a, b);
+    }
+    std::vector<std::size_t> roots;
+    for (std::size_t a = 0; a < corners.size(); ++a)
+      if (fans.find(a) == a) roots.push_back(a);
+    if (roots.size() < 2) continue;
+    ++split.vertices;
+    const Point at_v = w.points[v];
+    for (std::size_t r = 0; r < roots.size(); ++r) {
+      // The fan's centre (its corners' other vertices, averaged) and its mean edge at v.
+      Point centre{0, 0, 0};
+      double edge = 0;
+      std::size_t count = 0;
+      for (std::size_t a = 0; a < corners.size(); ++a)
+        if (fans.find(a) == roots[r])
+          for (std::size_t x : w.triangles[corners[a].first])
+            if (x != v) {
+              for (int c = 0; c < 3; ++c) centre[c] += w.points[x][c];
+              edge += norm(sub(w.points[x], at_v));
+              ++count;
+            }
+      for (double& c : centre) c /= static_cast<double>(count);
+      edge /= static_cast<double>(count);
+      const Point towards = sub(centre, at_v);
+      const double length = norm(towards);
+      const Point moved =
+          length > 0 ? lerp(at_v, centre, std::min(1.0, 0.1 * edge / length)) : at_v;
+      std::size_t copy = v;
+      if (r > 0) {
+        copy = w.points.size();
+        w.points.push_back(moved);
+        ++split.copies;
+      } else {
+        w.points[v] = moved;
+      }
+      for (std::size_t a = 0; a < corners.size(); ++a)
+        if (fans.find(a) == roots[r]) w.triangles[corners[a].first][corners[a].second] = copy;
+    }
   }
-  if (bad > 0)
-    throw SurfaceDefect(counted(bad, "vertex joins", "vertices join") +
-                        " separate fans of triangles (non-manifold, bow-tie), first at " +
-                        at(first));
+  return split;
 }
 
 /// Flips triangles so that neighbours run through their shared edge in opposite directions;
@@ -790,6 +927,18 @@ RepairedSurface repairSurface(const SurfaceMesh& in, SurfaceKind kind,
     takeResult();
     return result;
   }
+  if (std::size_t n = dropFins(w); n > 0)
+    repairs.push_back("dropped " + counted(n, "fin triangle", "fin triangles") +
+                      " (on an edge of more than two triangles, free on their other edges)");
+  if (const Split split = splitNonManifold(w); split.vertices > 0) {
+    std::string text = "split ";
+    if (split.edges > 0)
+      text += counted(split.edges, "non-manifold edge", "non-manifold edges") + " (" +
+              counted(split.triangles, "triangle", "triangles") + " on them) into sheets, and ";
+    text += counted(split.vertices, "vertex", "vertices") + " where separate fans met into " +
+            count(split.vertices + split.copies) + " (each moved a tenth of an edge into its fan)";
+    repairs.push_back(text);
+  }
   if (auto [pieces_dropped, triangles] = dropFragments(w, options.max_fragment_fraction);
       pieces_dropped > 0)
     repairs.push_back("dropped " +
@@ -797,8 +946,6 @@ RepairedSurface repairSurface(const SurfaceMesh& in, SurfaceKind kind,
                       " of " + counted(triangles, "triangle", "triangles"));
 
   std::vector<EdgeUse> uses = edgeUses(w.triangles);
-  rejectNonManifoldEdges(w, uses);
-  rejectBowTies(w);
   if (std::size_t n = orientConsistently(w, uses); n > 0) {
     repairs.push_back("flipped " + counted(n, "triangle", "triangles") +
                       " to make the orientation consistent");

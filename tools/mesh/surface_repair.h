@@ -60,17 +60,22 @@ struct RepairedSurface {
 /// Checks `in` and makes the standard repairs, each reported, in this order: drops unused
 /// vertices; joins vertices within weld_tolerance; drops triangles with a repeated vertex; removes
 /// zero-area triangles, splitting the neighbour across the long edge at the middle vertex so that
-/// no crack is left; drops duplicate triangles (the same three vertices in any order); drops
-/// pieces under max_fragment_fraction (every piece above it is kept, for vessel trees and bones);
-/// makes the orientation consistent, flipping the fewest triangles; fills small holes with a fan
-/// around the loop's centroid (one triangle for a loop of 3 edges); turns inside-out pieces
-/// outward. kGeometryOnly stops after the duplicate triangles.
+/// no crack is left; drops duplicate triangles (the same three vertices in any order). Then, but
+/// for kGeometryOnly: drops fins (a triangle on an edge of more than two, free on its other
+/// edges); splits what is not manifold, as segmentations leave it where two parts of the body
+/// touch (an edge of more than two triangles: its triangles paired into sheets by angle about
+/// the edge, each pair enclosing material; a vertex where separate fans of triangles meet,
+/// bow-tie: a copy of it per fan, each copy moved a tenth of an edge towards its fan's centre so
+/// that the sheets come apart); drops pieces under max_fragment_fraction (every piece above it
+/// is kept, for vessel trees and bones); makes the orientation consistent, flipping the fewest
+/// triangles; fills small holes with a fan around the loop's centroid (one triangle for a loop
+/// of 3 edges); turns inside-out pieces outward.
 /// Throws SurfaceDefect for what it does not repair: an index out of range or a non-finite
-/// coordinate (any kind); for kClosed and kOpenSkin also edges of more than two triangles
-/// (non-manifold); vertices where separate fans of triangles meet (bow-tie); a non-orientable piece
-/// (Möbius-like); a hole too large to fill (kClosed); triangles that cross (self-intersection:
-/// neighbours sharing an edge are not tested, those sharing a vertex only away from it, and
-/// coplanar overlaps are not detected); no triangle left.
+/// coordinate (any kind); for kClosed and kOpenSkin also a non-orientable piece (Möbius-like); a
+/// hole too large to fill (kClosed); triangles that cross (self-intersection: neighbours sharing
+/// an edge are not tested, those sharing a vertex only away from it, and coplanar overlaps are
+/// not detected); no triangle left. Slivers of non-zero area and handles (small tunnels) are
+/// kept as they are.
 RepairedSurface repairSurface(const SurfaceMesh& in, SurfaceKind kind,
                               const RepairOptions& options = {});
 

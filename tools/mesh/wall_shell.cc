@@ -234,7 +234,8 @@ SurfaceMesh skinPatch(const SurfaceMesh& skin, const Point& centre, double radiu
   return patch;
 }
 
-SurfaceMesh wallShell(const SurfaceMesh& input, double thickness, const Point& inside) {
+SurfaceMesh wallShell(const SurfaceMesh& input, double thickness, const Point& inside,
+                      WallShellReport* report) {
   if (!(thickness > 0) || !std::isfinite(thickness))
     throw WallShellError("the wall's thickness must be > 0 m, not " + number(thickness));
   requireValidIndices(input);
@@ -261,30 +262,80 @@ SurfaceMesh wallShell(const SurfaceMesh& input, double thickness, const Point& i
   if (!normals_into_body)
     for (Vec& d : direction) d = -d;
 
+  // Each vertex's depth: the thickness, thinned where the copy folds (the skin curves more
+  // tightly than the thickness there: a navel, a crease between a fold of fat and the body).
+  // The vertices of a copied triangle turned by more than 60° against its original lose 30 % at
+  // a time, and the depth may grow by at most a fifth of the distance along the skin (a taper
+  // of 1 in 5: steeper, the inner surface creases and Gmsh cannot remesh it), until no triangle
+  // turns so far or the wall would be thinner than kMinDepthFraction of the thickness.
+  constexpr double kMinDepthFraction = 0.2;
+  constexpr double kTaper = 0.2;
+  constexpr double kMinCosine = 0.5;
+  std::vector<double> depth(n, thickness);
+  std::vector<std::pair<std::size_t, std::size_t>> edges;
+  for (const Tri& t : skin.triangles)
+    for (int j = 0; j < 3; ++j) edges.emplace_back(t[j], t[(j + 1) % 3]);
   std::vector<Vec> copy(n);
-  for (std::size_t i = 0; i < n; ++i) copy[i] = skin.points[i] + thickness * direction[i];
-  // A copied triangle whose normal turns against its original's has folded over.
   std::size_t folded = 0;
   double worst = 1;
   Vec worst_at = Vec::Zero();
-  for (const Tri& t : skin.triangles) {
-    const Vec before =
-        (skin.points[t[1]] - skin.points[t[0]]).cross(skin.points[t[2]] - skin.points[t[0]]);
-    const Vec after = (copy[t[1]] - copy[t[0]]).cross(copy[t[2]] - copy[t[0]]);
-    const double length = before.norm() * after.norm();
-    const double cosine = length > 0 ? before.dot(after) / length : -1;
-    if (cosine > 0) continue;
-    ++folded;
-    if (cosine < worst) {
-      worst = cosine;
-      worst_at = (skin.points[t[0]] + skin.points[t[1]] + skin.points[t[2]]) / 3;
+  for (;;) {
+    for (std::size_t i = 0; i < n; ++i) copy[i] = skin.points[i] + depth[i] * direction[i];
+    // A copied triangle whose normal turns against its original's has folded over.
+    folded = 0;
+    worst = 1;
+    std::vector<bool> thin(n, false);
+    for (const Tri& t : skin.triangles) {
+      const Vec before =
+          (skin.points[t[1]] - skin.points[t[0]]).cross(skin.points[t[2]] - skin.points[t[0]]);
+      const Vec after = (copy[t[1]] - copy[t[0]]).cross(copy[t[2]] - copy[t[0]]);
+      const double length = before.norm() * after.norm();
+      const double cosine = length > 0 ? before.dot(after) / length : -1;
+      if (cosine > kMinCosine) continue;
+      ++folded;
+      for (std::size_t v : t) thin[v] = true;
+      if (cosine < worst) {
+        worst = cosine;
+        worst_at = (skin.points[t[0]] + skin.points[t[1]] + skin.points[t[2]]) / 3;
+      }
+    }
+    if (folded == 0) break;
+    bool too_thin = false;
+    for (std::size_t i = 0; i < n; ++i)
+      if (thin[i]) {
+        depth[i] *= 0.7;
+        too_thin |= depth[i] < kMinDepthFraction * thickness;
+      }
+    if (too_thin)
+      throw WallShellError(
+          "the wall's inner surface folds: moving the skin inwards turns " +
+          std::to_string(folded) + " of its triangles by more than 60°, the worst at " +
+          where(worst_at) + ", even with the wall thinned there to " +
+          number(kMinDepthFraction * thickness) +
+          " m (a fifth of the thickness): the skin's radius of curvature is smaller still (a "
+          "spike or a crease in the surface)");
+    // The taper: relax d_i = min(d_i, d_j + kTaper |p_i - p_j|) over the edges to a fixed point.
+    for (bool changed = true; changed;) {
+      changed = false;
+      for (const auto& [a, b] : edges) {
+        const double length = kTaper * (skin.points[a] - skin.points[b]).norm();
+        if (depth[a] > depth[b] + length) depth[a] = depth[b] + length, changed = true;
+        if (depth[b] > depth[a] + length) depth[b] = depth[a] + length, changed = true;
+      }
     }
   }
-  if (folded > 0)
-    throw WallShellError("the wall's inner surface folds: moving the skin " + number(thickness) +
-                         " m inwards turns over " + std::to_string(folded) +
-                         " of its triangles, the worst at " + where(worst_at) +
-                         ": the skin's radius of curvature there is smaller than the thickness");
+  if (report) {
+    *report = {};
+    report->min_thickness = thickness;
+    for (std::size_t i = 0; i < n; ++i)
+      if (depth[i] < thickness) {
+        ++report->thinned_vertices;
+        if (depth[i] < report->min_thickness) {
+          report->min_thickness = depth[i];
+          report->thinnest_at = {skin.points[i].x(), skin.points[i].y(), skin.points[i].z()};
+        }
+      }
+  }
 
   SurfaceMesh shell;
   for (const Vec& p : skin.points) shell.points.push_back({p.x(), p.y(), p.z()});
@@ -307,7 +358,7 @@ SurfaceMesh wallShell(const SurfaceMesh& input, double thickness, const Point& i
     if (layer == layers) return i + n;
     auto [it, inserted] = layer_vertex.try_emplace({i, layer}, shell.points.size());
     if (inserted) {
-      const Vec p = skin.points[i] + (thickness * layer / layers) * direction[i];
+      const Vec p = skin.points[i] + (depth[i] * layer / layers) * direction[i];
       shell.points.push_back({p.x(), p.y(), p.z()});
     }
     return it->second;

@@ -304,11 +304,21 @@ void buildScene(const SceneBuildOptions& o, std::ostream& log) {
   log << "meshing:\n";
   json meshes;
   mesh::SurfaceMesh patch, shell;
+  mesh::WallShellReport thinned;
   try {
     patch = mesh::skinPatch(skin.surface, point(entry), o.wall_radius);
-    shell = mesh::wallShell(patch, o.wall_thickness, point(centre));
+    shell = mesh::wallShell(patch, o.wall_thickness, point(centre), &thinned);
   } catch (const std::exception& e) {
     throw SceneBuildError(o.skin + ": the abdominal wall: " + e.what());
+  }
+  if (thinned.thinned_vertices > 0) {
+    char at[96];
+    std::snprintf(at, sizeof at, "(%.1f, %.1f, %.1f) mm", thinned.thinnest_at[0] * 1e3,
+                  thinned.thinnest_at[1] * 1e3, thinned.thinnest_at[2] * 1e3);
+    log << "  the wall thins under " << thinned.thinned_vertices << " skin vertices, to "
+        << millimetres(thinned.min_thickness) << " at " << at
+        << ", where the skin curves more tightly than its " << millimetres(o.wall_thickness)
+        << "\n";
   }
   const mesh::TetMesh wall =
       meshVolume("abdominal wall", shell, o.wall_elements, log, meshes["abdominal_wall"]);
@@ -427,7 +437,11 @@ void buildScene(const SceneBuildOptions& o, std::ostream& log) {
 
   const json report = {{"units", {{"metres_per_unit", unit}, {"written", "m"}}},
                        {"inputs", inputs},
-                       {"wall", {{"thickness", o.wall_thickness}, {"radius", o.wall_radius}}},
+                       {"wall",
+                        {{"thickness", o.wall_thickness},
+                         {"radius", o.wall_radius},
+                         {"thinned_vertices", thinned.thinned_vertices},
+                         {"min_thickness", thinned.min_thickness}}},
                        {"meshes", meshes},
                        {"fixed_regions", fixed},
                        {"tumour",
