@@ -439,6 +439,15 @@ INSTANTIATE_TEST_SUITE_P(
         MalformedCase{"MeshGmshLoader", "not_gmsh.msh",
                       ":1: not a Gmsh mesh file: expected $MeshFormat or $NOD on the first line, "
                       "got \"solid\""},
+        // Counts that would exhaust memory if believed: nothing is allocated for them.
+        MalformedCase{"MeshGmshLoader", "claims_1e12_nodes.msh",
+                      ":5: expected an integer in [0, 4294967295] for the number of nodes, got "
+                      "\"1000000000000\""},
+        MalformedCase{"MeshGmshLoader", "claims_4e9_nodes.msh",
+                      ":7: $Nodes declares 4000000000 nodes, but \"$EndNodes\" comes after 1"},
+        MalformedCase{"MeshVTKLoader", "claims_1e12_points.vtk",
+                      ":5: expected an integer in [0, 4294967295] for the number of points, got "
+                      "\"1000000000000\""},
         MalformedCase{"MeshVTKLoader", "bad_index.vtk",
                       ":13: cell 1 refers to point 9, but there are 5 points"},
         MalformedCase{"MeshVTKLoader", "wedge.vtk",
