@@ -124,6 +124,30 @@ TEST_F(MovingTargetPlanTest, ACandidateThatCannotBeSetUpIsAFailureAndTheOthersRu
   EXPECT_GT(results[1].steps, 50);
 }
 
+class BrokenSimulationTest : public testing::DiagnosticsTest {};
+
+TEST_F(BrokenSimulationTest, ACandidateWhoseSimulationBreaksIsAFailureWithTheMessage) {
+  // Tissue a thousand times softer: the needle crushes it within the insertion.
+  std::string text = testing::readFile(kScene);
+  for (const std::string from : {"youngModulus=\"5000\"", "youngModulus=\"1000\""})
+    text.replace(text.find(from), from.size(), "youngModulus=\"1\"");
+  // Labelled as a file beside the scene, so that its meshes are found.
+  const std::string label = kScene.substr(0, kScene.rfind('/')) + "/soft.scn";
+  InsertionSimulator simulator(parseSceneText(text, label), testing::testFactory(),
+                               std::make_shared<ThreadPool>(1));
+  const StaticEnvironment environment(simulator.staticGeometry(), simulator.parameters());
+  simulator.setEvaluation(
+      [&environment](const SimulatedInsertion& s) { return evaluateDeformed(s, environment); });
+  expectDiagnostic(
+      "soft.scn:[0-9]+: error: .*(tetrahedr(on is|a are) inverted|the state explodes)");
+  const std::vector<Evaluation> results = simulator.evaluate({simulator.sceneSettings()});
+  ASSERT_EQ(results.size(), 1u);
+  EXPECT_EQ(results[0].outcome, Outcome::kFailed);
+  EXPECT_NE(results[0].reason.find("the simulation failed at step "), std::string::npos)
+      << results[0].reason;
+  EXPECT_NE(results[0].reason.find("soft.scn:"), std::string::npos) << results[0].reason;
+}
+
 TEST_F(MovingTargetPlanTest, TheReportsNumbersAreARerunsAndDoNotDependOnTheThreads) {
   const std::string dir = testing::scratchDir("moving_target_report");
   auto run = [&](int threads) {
