@@ -76,6 +76,7 @@ target_link_libraries(haystack_render PUBLIC haystack_components haystack_framew
 add_executable(haystack
   haystack/main.cc
   haystack/data_path_option.cc
+  haystack/option_checks.cc
   haystack/run_command.cc
   haystack/list_command.cc
   haystack/mesh_command.cc

@@ -322,7 +322,7 @@ std::unique_ptr<Command> addBenchCommand(CLI::App& app) {
   sub->require_subcommand(1);
   fem->add_option("--steps", command->steps, "steps timed per case")
       ->capture_default_str()
-      ->check(CLI::PositiveNumber);
+      ->check(kPositiveNumber);
   fem->add_option("--mesh-dir", command->mesh_dir, "folder with liver.msh and abdominal_wall.msh")
       ->capture_default_str();
   fem->add_option("--sizes", command->sizes, "tetrahedron counts of the scaling table")
@@ -335,7 +335,7 @@ std::unique_ptr<Command> addBenchCommand(CLI::App& app) {
       ->capture_default_str();
   insertion->add_option("--max-steps", command->insertion.max_steps, "stop after this many steps")
       ->capture_default_str()
-      ->check(CLI::PositiveNumber);
+      ->check(kPositiveNumber);
   insertion->add_option("--trace", command->insertion.trace_every,
                         "print the tip and the constraints every N steps");
   insertion->add_flag("!--no-half-step", command->insertion.convergence, "skip the rerun at dt/2");
@@ -401,10 +401,10 @@ std::unique_ptr<Command> addBenchCommand(CLI::App& app) {
       ->add_option("--rate", command->publish.rate,
                    "messages a second on each channel (default: LCMPublisher's, 30; 0: every "
                    "step)")
-      ->check(CLI::NonNegativeNumber);
+      ->check(kNonNegativeNumber);
   publish->add_option("--max-steps", command->publish.max_steps, "stop after this many steps")
       ->capture_default_str()
-      ->check(CLI::PositiveNumber);
+      ->check(kPositiveNumber);
   publish
       ->add_option("--threads", command->publish.threads,
                    "threads for the work inside a step; 0: one per core")

@@ -18,6 +18,11 @@ struct Command {
   const Factory* factory = nullptr;
 };
 
+/// Option checks saying what is wanted (CLI11's NonNegativeNumber and PositiveNumber print their
+/// range up to 1.8e308): "expected a number >= 0, got \"abc\"".
+extern const CLI::Validator kNonNegativeNumber;
+extern const CLI::Validator kPositiveNumber;
+
 /// `--data-path DIR` (repeatable) on a command that loads scenes: SOFA's data repository, where a
 /// scene's relative file names ("mesh/dragon.obj") are looked for after the scene's folder and the
 /// working directory, before $SOFA_DATA_PATH's folders.

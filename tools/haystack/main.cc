@@ -1,6 +1,8 @@
 // `haystack`: the command line of the Haystack simulation framework and needle planner.
 
+#include <iostream>
 #include <memory>
+#include <string>
 #include <vector>
 
 #include "components/register_components.h"
@@ -33,6 +35,20 @@ int main(int argc, char** argv) {
   haystack::planning::registerPlanningComponents(factory);
   haystack::lcmio::registerLcmComponents(factory);
   for (auto& command : commands) command->factory = &factory;
+  // CLI11 says "A subcommand is required" for a misspelt one: name it and the commands there are.
+  if (argc > 1 && argv[1][0] != '-') {
+    std::string names;
+    bool known = false;
+    for (const CLI::App* sub : app.get_subcommands([](CLI::App*) { return true; })) {
+      known |= sub->get_name() == argv[1];
+      names += (names.empty() ? "" : ", ") + sub->get_name();
+    }
+    if (!known) {
+      std::cerr << "haystack: unknown command \"" << argv[1] << "\"; the commands are " << names
+                << " (haystack --help)\n";
+      return 2;
+    }
+  }
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

@@ -113,7 +113,7 @@ std::unique_ptr<Command> addMonitorCommand(CLI::App& app) {
   sub->add_option("--duration", command->duration,
                   "stop after this many seconds and print the report (0: at Ctrl-C)")
       ->capture_default_str()
-      ->check(CLI::NonNegativeNumber);
+      ->check(kNonNegativeNumber);
   sub->add_option("--refresh", command->refresh, "redraws a second")
       ->capture_default_str()
       ->check(CLI::Range(0.1, 60.0));

@@ -172,7 +172,7 @@ std::unique_ptr<Command> addReplayCommand(CLI::App& app) {
                   "with --publish: times the log's pace (2: twice as fast; 0: as fast as "
                   "possible)")
       ->capture_default_str()
-      ->check(CLI::NonNegativeNumber);
+      ->check(kNonNegativeNumber);
   sub->add_option("--prefix", command->prefix,
                   "our channels' prefix: messages on it that are not ours count as undecodable")
       ->capture_default_str();

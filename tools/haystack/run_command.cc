@@ -302,15 +302,15 @@ std::unique_ptr<Command> addRunCommand(CLI::App& app) {
       ->check(CLI::ExistingFile);
   sub->add_option("--steps,-n", command->steps, "number of time steps to simulate")
       ->capture_default_str()
-      ->check(CLI::NonNegativeNumber);
+      ->check(kNonNegativeNumber);
   sub->add_option("--dt", command->dt, "time step in s, replacing the scene's root dt")
-      ->check(CLI::PositiveNumber);
+      ->check(kPositiveNumber);
   auto* vtk =
       sub->add_option("--export-vtk", command->vtk_dir,
                       "write every mechanical object (with its mesh) as VTK files into DIR");
   sub->add_option("--every", command->every, "with --export-vtk: steps between two files")
       ->capture_default_str()
-      ->check(CLI::PositiveNumber)
+      ->check(kPositiveNumber)
       ->needs(vtk);
   sub->add_option("--print-state", command->state_file,
                   "write the final positions and velocities of every mechanical object to FILE "
@@ -327,7 +327,7 @@ std::unique_ptr<Command> addRunCommand(CLI::App& app) {
           ->expected(0, 1);
   sub->add_option("--lcm-rate", command->lcm_rate,
                   "with --lcm: messages a second on each channel (default 30; 0: every step)")
-      ->check(CLI::NonNegativeNumber);
+      ->check(kNonNegativeNumber);
   addDataPathOption(sub);
   sub->add_flag("--quiet,-q", command->quiet, "no progress bar and no timing summary");
   sub->add_flag("--verbose,-v", command->verbose, "also print information messages");
