@@ -6,15 +6,18 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <numbers>
 #include <string>
 #include <utility>
 
 #include "tests/mesh/mesh_checks.h"
 #include "tests/mesh/surface_fixtures.h"
 #include "tests/test_support.h"
+#include "tools/mesh/surface_repair.h"
 
 namespace haystack {
 namespace {
@@ -173,6 +176,69 @@ TEST(PeelBoundarySliversTest, RemovesAFlatTetrahedronOnTwoBoundaryFacesOnly) {
             mesh::kSliverRadiusRatio);
   EXPECT_EQ(mesh::peelBoundarySlivers(tall), 0u);
   EXPECT_EQ(tall.tets.size(), 3u);
+}
+
+// What surface repair leaves as it is on purpose: slivers of non-zero area and handles (a
+// small tunnel through the body). Both surfaces are remeshed by Gmsh, so neither reaches the
+// tetrahedra.
+TEST_F(SurfaceVolumeMesherTest, SliversAndAHandleAreRepairedAsTheyAreAndMesh) {
+  // Slivers: on each of 20 edges of a sphere, a vertex 1 % of the way along, splitting the two
+  // triangles beside it into two each (four triangles, two of them needles).
+  mesh::SurfaceMesh sphere = mesh::icosphere(3);
+  for (mesh::Point& p : sphere.points)
+    for (double& c : p) c *= 0.05;
+  for (std::size_t e = 0; e < 20; ++e) {
+    const mesh::Tri t = sphere.triangles[7 * e];
+    const std::size_t a = t[0], b = t[1], c = t[2];
+    std::size_t u = 0;  // the triangle across a-b, its third vertex d
+    while (!(std::count(sphere.triangles[u].begin(), sphere.triangles[u].end(), a) &&
+             std::count(sphere.triangles[u].begin(), sphere.triangles[u].end(), b) && u != 7 * e))
+      ++u;
+    std::size_t d = 0;
+    for (std::size_t v : sphere.triangles[u])
+      if (v != a && v != b) d = v;
+    mesh::Point p;
+    for (int k = 0; k < 3; ++k)
+      p[k] = sphere.points[a][k] + 0.01 * (sphere.points[b][k] - sphere.points[a][k]);
+    const std::size_t q = sphere.points.size();
+    sphere.points.push_back(p);
+    sphere.triangles[7 * e] = {a, q, c};
+    sphere.triangles.push_back({q, b, c});
+    sphere.triangles[u] = {b, q, d};
+    sphere.triangles.push_back({q, a, d});
+  }
+  const mesh::RepairedSurface slivers = mesh::repairSurface(sphere, mesh::SurfaceKind::kClosed);
+  EXPECT_TRUE(slivers.repairs.empty()) << slivers.repairs.front();
+  const mesh::GeneratedMesh m = mesh::meshEnclosedVolume(slivers.surface, 2000);
+  EXPECT_EQ(mesh::computeQuality(m.mesh).inverted, 0u);
+  EXPECT_NEAR(mesh::computeQuality(m.mesh).volume, mesh::enclosedVolume(sphere),
+              0.02 * mesh::enclosedVolume(sphere));
+
+  // A handle: a torus (R = 4 cm, r = 1.5 cm) of 64 x 24 quads split in two, normals outward.
+  mesh::SurfaceMesh torus;
+  const int n = 64, m_around = 24;
+  const double big = 0.04, small = 0.015;
+  for (int i = 0; i < n; ++i)
+    for (int j = 0; j < m_around; ++j) {
+      const double u = 2 * std::numbers::pi * i / n, v = 2 * std::numbers::pi * j / m_around;
+      torus.points.push_back({(big + small * std::cos(v)) * std::cos(u),
+                              (big + small * std::cos(v)) * std::sin(u), small * std::sin(v)});
+    }
+  auto at = [&](int i, int j) { return std::size_t((i % n) * m_around + j % m_around); };
+  for (int i = 0; i < n; ++i)
+    for (int j = 0; j < m_around; ++j) {
+      torus.triangles.push_back({at(i, j), at(i + 1, j), at(i + 1, j + 1)});
+      torus.triangles.push_back({at(i, j), at(i + 1, j + 1), at(i, j + 1)});
+    }
+  const mesh::RepairedSurface handle = mesh::repairSurface(torus, mesh::SurfaceKind::kClosed);
+  EXPECT_TRUE(handle.repairs.empty()) << handle.repairs.front();
+  const double exact = 2 * std::numbers::pi * std::numbers::pi * big * small * small;
+  EXPECT_NEAR(handle.enclosed_volume, exact, 0.02 * exact);
+  const mesh::GeneratedMesh t = mesh::meshEnclosedVolume(handle.surface, 3000);
+  EXPECT_EQ(mesh::computeQuality(t.mesh).inverted, 0u);
+  // Gmsh's remeshed surface is coarser than the torus's polyhedron (its chords sag further).
+  EXPECT_NEAR(mesh::computeQuality(t.mesh).volume, handle.enclosed_volume,
+              0.03 * handle.enclosed_volume);
 }
 
 }  // namespace
