@@ -91,7 +91,7 @@ bool StepCheck::end(Node& root) {
     if (largest > size) {
       state->error("the state explodes: in one step node " + std::to_string(worst) + " moved " +
                    metres(largest) +
-                   " relative to the state's mean motion, more than the state's " + "size of " +
+                   " relative to the state's mean motion, more than the state's size of " +
                    metres(size) + " (from " + at(was[worst]) + " to " + at(now[worst]) +
                    "): the loads or the time step are too large for the model");
       healthy = false;
