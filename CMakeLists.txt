@@ -8,6 +8,9 @@ set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
 
 option(HAYSTACK_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(HAYSTACK_BUILD_TESTS "Build the test suites" ON)
+# libFuzzer targets (tools/fuzz, clang only): the framework and the components instrumented, the
+# program, the planner and the tests left out (CMake preset `fuzz`, tools/fuzz/run.sh).
+option(HAYSTACK_FUZZ "Build the libFuzzer targets of tools/fuzz (clang)" OFF)
 
 find_program(CCACHE_PROGRAM ccache)
 if(CCACHE_PROGRAM)
@@ -61,8 +64,12 @@ endfunction()
 
 add_subdirectory(framework)
 add_subdirectory(components)
-add_subdirectory(plugins)
-add_subdirectory(tools)
+if(HAYSTACK_FUZZ)
+  add_subdirectory(tools/fuzz)
+else()
+  add_subdirectory(plugins)
+  add_subdirectory(tools)
+endif()
 
 if(HAYSTACK_BUILD_TESTS)
   enable_testing()

@@ -5,14 +5,13 @@
 #include <vector>
 
 #include "components/constraint/tissue_patch.h"
+#include "components/topology/topology_container.h"
 #include "framework/base_constraint.h"
 #include "framework/base_mechanical_state.h"
 #include "framework/data.h"
 #include "framework/link.h"
 
 namespace haystack::components {
-
-class TopologyContainer;
 
 /// A flexible needle inserted into one tissue (paper §4.4; Duriez et al. 2009): puncture of the
 /// tissue surface, cutting at the tip, friction along the shaft, all as Lagrangian constraint

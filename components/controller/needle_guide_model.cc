@@ -11,6 +11,7 @@
 #include <limits>
 #include <map>
 #include <mutex>
+#include <set>
 #include <sstream>
 
 #include "framework/string_distance.h"
@@ -63,6 +64,51 @@ ElementLines findLines(const tinyxml2::XMLElement& robot) {
     }
   }
   return lines;
+}
+
+/// A joint that closes a loop of links (parent to child) and the link that is its own ancestor.
+struct LoopJoint {
+  const tinyxml2::XMLElement* joint = nullptr;
+  std::string link;
+};
+
+/// The first loop of links the joints make, over every <joint>. urdfdom takes such a file, or
+/// gives up on it half-way, with links that own each other: a walk up the chain that never ends,
+/// a model never freed.
+LoopJoint findLoop(const tinyxml2::XMLElement& robot) {
+  std::map<std::string, std::vector<std::pair<std::string, const tinyxml2::XMLElement*>>> children;
+  for (const auto* e = robot.FirstChildElement("joint"); e; e = e->NextSiblingElement("joint")) {
+    const auto* parent = e->FirstChildElement("parent");
+    const auto* child = e->FirstChildElement("child");
+    const char* parent_link = parent ? parent->Attribute("link") : nullptr;
+    const char* child_link = child ? child->Attribute("link") : nullptr;
+    if (parent_link && child_link) children[parent_link].emplace_back(child_link, e);
+  }
+  enum class State { kNew, kOpen, kDone };
+  std::map<std::string, State> state;
+  for (const auto& root : children) {
+    if (state[root.first] != State::kNew) continue;
+    // Depth first, with a stack of (link, its next child) rather than recursion.
+    std::vector<std::pair<std::string, std::size_t>> stack{{root.first, 0}};
+    state[root.first] = State::kOpen;
+    while (!stack.empty()) {
+      const std::string link = stack.back().first;
+      const auto edges = children.find(link);
+      if (edges == children.end() || stack.back().second == edges->second.size()) {
+        state[link] = State::kDone;
+        stack.pop_back();
+        continue;
+      }
+      const auto& [child, joint] = edges->second[stack.back().second++];
+      State& child_state = state[child];
+      if (child_state == State::kOpen) return {joint, child};
+      if (child_state == State::kNew) {
+        child_state = State::kOpen;
+        stack.emplace_back(child, 0);
+      }
+    }
+  }
+  return {};
 }
 
 /// The line of the first joint or link a urdfdom message names (`... for joint [depth]`).
@@ -188,8 +234,26 @@ GuideReadStatus readNeedleGuideModel(const std::string& path, const std::string&
     return GuideReadStatus::kBadFile;
   }
   const ElementLines lines = findLines(*robot);
+  if (const LoopJoint loop = findLoop(*robot); loop.joint) {
+    const char* name = loop.joint->Attribute("name");
+    error = out.where(loop.joint->GetLineNum()) + ": not a valid URDF: joint '" +
+            (name ? name : "") + "' closes a loop: link '" + loop.link +
+            "' is its own ancestor (the links must form a tree)";
+    return GuideReadStatus::kBadFile;
+  }
 
   urdf::ModelInterfaceSharedPtr model;
+  // urdfdom's links own their children: a loop that findLoop did not see (urdfdom's TinyXML reads
+  // "a&b" as "ab", tinyxml2 keeps it) would keep the model alive; the links let go of each other
+  // once it is read.
+  struct ReleaseLinks {
+    urdf::ModelInterfaceSharedPtr& model;
+    ~ReleaseLinks() {
+      if (!model) return;
+      for (auto& entry : model->links_)
+        if (entry.second) entry.second->child_links.clear();
+    }
+  } release_links{model};
   CapturedConsole console;
   {
     std::lock_guard<std::mutex> lock(parseMutex());
@@ -253,9 +317,17 @@ GuideReadStatus readNeedleGuideModel(const std::string& path, const std::string&
     return GuideReadStatus::kBadNeedleLink;
   }
 
-  // The chain, from the needle's link up to the root, then turned round.
-  for (urdf::LinkConstSharedPtr l = link; l->parent_joint; l = l->getParent()) {
+  // The chain, from the needle's link up to the root, then turned round; each link met once
+  // (findLoop refused the loops tinyxml2 sees, ReleaseLinks is for the others).
+  std::set<std::string> met;
+  for (urdf::LinkConstSharedPtr l = link; l && l->parent_joint; l = l->getParent()) {
     const urdf::Joint& j = *l->parent_joint;
+    if (!met.insert(l->name).second) {
+      error = out.where(lines.joints.count(j.name) ? lines.joints.at(j.name) : 0) +
+              ": not a valid URDF: joint '" + j.name + "' closes a loop: link '" + l->name +
+              "' is its own ancestor (the links must form a tree)";
+      return GuideReadStatus::kBadFile;
+    }
     GuideJoint joint;
     joint.name = j.name;
     joint.line = lines.joints.count(j.name) ? lines.joints.at(j.name) : 0;

@@ -1,9 +1,15 @@
 #include "components/loader/assimp_reader.h"
 
+#include <algorithm>
 #include <array>
+#include <cctype>
 #include <cmath>
 #include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <map>
 #include <unordered_map>
+#include <vector>
 
 #include <assimp/scene.h>
 #include <assimp/Importer.hpp>
@@ -44,13 +50,111 @@ std::string faceName(const aiScene& scene, unsigned int mesh_index, unsigned int
   return text;
 }
 
+/// Whether every face of every mesh names vertices its mesh has. Checked before assimp's
+/// post-processing, which trusts the importers' indices (a PLY face naming vertex 10^9 made
+/// JoinIdenticalVertices read far out of bounds).
+bool checkFaceIndices(const aiScene& scene, const std::string& path, std::string& error) {
+  for (unsigned int m = 0; m < scene.mNumMeshes; ++m) {
+    const aiMesh& mesh = *scene.mMeshes[m];
+    for (unsigned int f = 0; f < mesh.mNumFaces; ++f) {
+      const aiFace& face = mesh.mFaces[f];
+      for (unsigned int k = 0; k < face.mNumIndices; ++k)
+        if (face.mIndices[k] >= mesh.mNumVertices) {
+          error = path + ": " + faceName(scene, m, f) + " refers to vertex " +
+                  std::to_string(face.mIndices[k]) + ", but its mesh has " +
+                  std::to_string(mesh.mNumVertices);
+          return false;
+        }
+    }
+  }
+  return true;
+}
+
+std::string lowercase(std::string text) {
+  std::transform(text.begin(), text.end(), text.begin(),
+                 [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
+  return text;
+}
+
+/// Whether a file that assimp would read as PLY has a header assimp 5.2 reads safely: one with
+/// an "end_header" line ended by a line break (without one, its PLY importer never returns, its
+/// line reader giving the last line again and again, or reads past its buffer looking for the
+/// line's end in the binary data), each element once, and not both faces and
+/// triangle strips (it sizes its vertex and face arrays from the first such element and fills
+/// them from all: a heap overflow). It reads as PLY a .ply file, and a file of an extension it
+/// does not know (not .stl or .obj here) with "ply" in its first 200 bytes.
+bool checkPlyHeader(const std::string& path, std::string& error) {
+  const std::string extension = lowercase(std::filesystem::path(path).extension().string());
+  if (extension == ".stl" || extension == ".obj") return true;
+  std::ifstream in(path, std::ios::binary);
+  if (!in) return true;  // assimp says why
+  std::string start(200, '\0');
+  in.read(start.data(), static_cast<std::streamsize>(start.size()));
+  start.resize(static_cast<std::size_t>(in.gcount()));
+  if (extension != ".ply" && lowercase(start).find("ply") == std::string::npos) return true;
+  in.clear();
+  in.seekg(0);
+  // Lines end at '\n' or '\r', tokens at spaces and tabs, as assimp reads them.
+  auto tokens = [](const std::string& part) {
+    std::vector<std::string> out;
+    std::size_t begin = part.find_first_not_of(" \t");
+    while (begin != std::string::npos) {
+      const std::size_t end = part.find_first_of(" \t", begin);
+      out.push_back(part.substr(begin, end - begin));
+      begin = part.find_first_not_of(" \t", end);
+    }
+    return out;
+  };
+  std::map<std::string, int> elements;  // lowercase name → line
+  int number = 0;
+  std::string line;
+  while (std::getline(in, line)) {
+    const bool ended = !in.eof();  // by a '\n'
+    for (std::size_t begin = 0;;) {
+      const std::size_t cr = line.find('\r', begin);
+      const std::size_t end = cr == std::string::npos ? line.size() : cr;
+      const std::vector<std::string> words = tokens(line.substr(begin, end - begin));
+      ++number;
+      // The binary data starts after the line break that ends "end_header".
+      if (words.size() == 1 && words[0] == "end_header" && (cr != std::string::npos || ended))
+        return true;
+      if (words.size() >= 2 && words[0] == "element") {
+        const std::string name = lowercase(words[1]);
+        const auto [previous, inserted] = elements.emplace(name, number);
+        if (!inserted) {
+          error = path + ":" + std::to_string(number) + ": PLY element '" + name +
+                  "' declared a second time (first at line " + std::to_string(previous->second) +
+                  ")";
+          return false;
+        }
+        if (elements.count("face") && elements.count("tristrips")) {
+          error = path + ":" + std::to_string(number) +
+                  ": PLY elements 'face' and 'tristrips' in one file are not supported";
+          return false;
+        }
+      }
+      if (cr == std::string::npos || cr + 1 == line.size()) break;  // "\r\n": one line break
+      begin = cr + 1;
+    }
+  }
+  error = path + ": not a PLY file: no line \"end_header\" ends its header";
+  return false;
+}
+
 }  // namespace
 
 bool readWithAssimp(const std::string& path, unsigned int post_processing, MeshData& out,
                     std::string& error, DegenerateFaces degenerate) {
   const bool strict = degenerate == DegenerateFaces::kReject;
+  if (!checkPlyHeader(path, error)) return false;
   Assimp::Importer importer;
-  const aiScene* scene = importer.ReadFile(path, post_processing);
+  const aiScene* scene = importer.ReadFile(path, 0);
+  if (!scene) {
+    error = path + ": " + importer.GetErrorString();
+    return false;
+  }
+  if (!checkFaceIndices(*scene, path, error)) return false;
+  if (post_processing != 0) scene = importer.ApplyPostProcessing(post_processing);
   if (!scene) {
     error = path + ": " + importer.GetErrorString();
     return false;
