@@ -76,14 +76,15 @@ std::string lowercase(std::string text) {
   return text;
 }
 
-/// Whether a file that assimp would read as PLY has a header assimp 5.2 reads safely: one with
-/// an "end_header" line ended by a line break (without one, its PLY importer never returns, its
-/// line reader giving the last line again and again, or reads past its buffer looking for the
-/// line's end in the binary data), each element once, and not both faces and
-/// triangle strips (it sizes its vertex and face arrays from the first such element and fills
-/// them from all: a heap overflow). It reads as PLY a .ply file, and a file of an extension it
-/// does not know (not .stl or .obj here) with "ply" in its first 200 bytes.
-bool checkPlyHeader(const std::string& path, std::string& error) {
+/// Whether a file that assimp would read as PLY is one assimp 5.2 reads safely. Its line reader,
+/// at a line end ('\r', '\f' or a NUL byte), skips to the next '\n' without looking where its
+/// buffer ends, and its PLY importer never returns from a header without "end_header"; it sizes
+/// its vertex and face arrays from the first such element and fills them from all (a heap
+/// overflow). So: lines end with "\n" or "\r\n" (in the header, and in the data of an ASCII
+/// file), "end_header" ends the header, each element is declared once, and faces and triangle
+/// strips are not both there. Assimp reads as PLY a .ply file, and a file of an extension it does
+/// not know (not .stl or .obj here) with "ply" in its first 200 bytes.
+bool checkPlyFile(const std::string& path, std::string& error) {
   const std::string extension = lowercase(std::filesystem::path(path).extension().string());
   if (extension == ".stl" || extension == ".obj") return true;
   std::ifstream in(path, std::ios::binary);
@@ -94,49 +95,48 @@ bool checkPlyHeader(const std::string& path, std::string& error) {
   if (extension != ".ply" && lowercase(start).find("ply") == std::string::npos) return true;
   in.clear();
   in.seekg(0);
-  // Lines end at '\n' or '\r', tokens at spaces and tabs, as assimp reads them.
-  auto tokens = [](const std::string& part) {
-    std::vector<std::string> out;
-    std::size_t begin = part.find_first_not_of(" \t");
-    while (begin != std::string::npos) {
-      const std::size_t end = part.find_first_of(" \t", begin);
-      out.push_back(part.substr(begin, end - begin));
-      begin = part.find_first_not_of(" \t", end);
-    }
-    return out;
-  };
   std::map<std::string, int> elements;  // lowercase name → line
-  int number = 0;
+  bool ascii = false, header = true;
   std::string line;
-  while (std::getline(in, line)) {
+  for (int number = 1; std::getline(in, line); ++number) {
     const bool ended = !in.eof();  // by a '\n'
-    for (std::size_t begin = 0;;) {
-      const std::size_t cr = line.find('\r', begin);
-      const std::size_t end = cr == std::string::npos ? line.size() : cr;
-      const std::vector<std::string> words = tokens(line.substr(begin, end - begin));
-      ++number;
-      // The binary data starts after the line break that ends "end_header".
-      if (words.size() == 1 && words[0] == "end_header" && (cr != std::string::npos || ended))
-        return true;
-      if (words.size() >= 2 && words[0] == "element") {
-        const std::string name = lowercase(words[1]);
-        const auto [previous, inserted] = elements.emplace(name, number);
-        if (!inserted) {
-          error = path + ":" + std::to_string(number) + ": PLY element '" + name +
-                  "' declared a second time (first at line " + std::to_string(previous->second) +
-                  ")";
-          return false;
-        }
-        if (elements.count("face") && elements.count("tristrips")) {
-          error = path + ":" + std::to_string(number) +
-                  ": PLY elements 'face' and 'tristrips' in one file are not supported";
-          return false;
-        }
-      }
-      if (cr == std::string::npos || cr + 1 == line.size()) break;  // "\r\n": one line break
-      begin = cr + 1;
+    if (!line.empty() && line.back() == '\r' && ended) line.pop_back();
+    if (line.find_first_of(std::string("\r\f\0", 3)) != std::string::npos) {
+      error = path + ":" + std::to_string(number) +
+              ": a line break of the PLY file that is not \"\\n\" or \"\\r\\n\" (a lone "
+              "carriage return, a form feed or a NUL byte)";
+      return false;
+    }
+    if (!header) continue;  // the data of an ASCII file
+    // Tokens as assimp splits them: at spaces and tabs.
+    std::vector<std::string> words;
+    for (std::size_t begin = line.find_first_not_of(" \t"); begin != std::string::npos;) {
+      const std::size_t end = line.find_first_of(" \t", begin);
+      words.push_back(line.substr(begin, end - begin));
+      begin = line.find_first_not_of(" \t", end);
+    }
+    if (words.size() == 1 && words[0] == "end_header" && ended) {
+      if (!ascii) return true;  // binary data follows
+      header = false;
+      continue;
+    }
+    if (words.size() < 2) continue;
+    if (words[0] == "format") ascii = words[1] == "ascii";
+    if (words[0] != "element") continue;
+    const std::string name = lowercase(words[1]);
+    const auto [previous, inserted] = elements.emplace(name, number);
+    if (!inserted) {
+      error = path + ":" + std::to_string(number) + ": PLY element '" + name +
+              "' declared a second time (first at line " + std::to_string(previous->second) + ")";
+      return false;
+    }
+    if (elements.count("face") && elements.count("tristrips")) {
+      error = path + ":" + std::to_string(number) +
+              ": PLY elements 'face' and 'tristrips' in one file are not supported";
+      return false;
     }
   }
+  if (!header) return true;
   error = path + ": not a PLY file: no line \"end_header\" ends its header";
   return false;
 }
@@ -146,7 +146,7 @@ bool checkPlyHeader(const std::string& path, std::string& error) {
 bool readWithAssimp(const std::string& path, unsigned int post_processing, MeshData& out,
                     std::string& error, DegenerateFaces degenerate) {
   const bool strict = degenerate == DegenerateFaces::kReject;
-  if (!checkPlyHeader(path, error)) return false;
+  if (!checkPlyFile(path, error)) return false;
   Assimp::Importer importer;
   const aiScene* scene = importer.ReadFile(path, 0);
   if (!scene) {
