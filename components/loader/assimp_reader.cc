@@ -1,18 +1,14 @@
 #include "components/loader/assimp_reader.h"
 
-#include <algorithm>
 #include <array>
-#include <cctype>
 #include <cmath>
 #include <cstring>
-#include <filesystem>
-#include <fstream>
-#include <map>
 #include <unordered_map>
-#include <vector>
 
 #include <assimp/scene.h>
 #include <assimp/Importer.hpp>
+
+#include "components/loader/ply_check.h"
 
 namespace haystack::components {
 
@@ -70,83 +66,12 @@ bool checkFaceIndices(const aiScene& scene, const std::string& path, std::string
   return true;
 }
 
-std::string lowercase(std::string text) {
-  std::transform(text.begin(), text.end(), text.begin(),
-                 [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
-  return text;
-}
-
-/// Whether a file that assimp would read as PLY is one assimp 5.2 reads safely. Its line reader,
-/// at a line end ('\r', '\f' or a NUL byte), skips to the next '\n' without looking where its
-/// buffer ends, and its PLY importer never returns from a header without "end_header"; it sizes
-/// its vertex and face arrays from the first such element and fills them from all (a heap
-/// overflow). So: lines end with "\n" or "\r\n" (in the header, and in the data of an ASCII
-/// file), "end_header" ends the header, each element is declared once, and faces and triangle
-/// strips are not both there. Assimp reads as PLY a .ply file, and a file of an extension it does
-/// not know (not .stl or .obj here) with "ply" in its first 200 bytes.
-bool checkPlyFile(const std::string& path, std::string& error) {
-  const std::string extension = lowercase(std::filesystem::path(path).extension().string());
-  if (extension == ".stl" || extension == ".obj") return true;
-  std::ifstream in(path, std::ios::binary);
-  if (!in) return true;  // assimp says why
-  std::string start(200, '\0');
-  in.read(start.data(), static_cast<std::streamsize>(start.size()));
-  start.resize(static_cast<std::size_t>(in.gcount()));
-  if (extension != ".ply" && lowercase(start).find("ply") == std::string::npos) return true;
-  in.clear();
-  in.seekg(0);
-  std::map<std::string, int> elements;  // lowercase name → line
-  bool ascii = false, header = true;
-  std::string line;
-  for (int number = 1; std::getline(in, line); ++number) {
-    const bool ended = !in.eof();  // by a '\n'
-    if (!line.empty() && line.back() == '\r' && ended) line.pop_back();
-    if (line.find_first_of(std::string("\r\f\0", 3)) != std::string::npos) {
-      error = path + ":" + std::to_string(number) +
-              ": a line break of the PLY file that is not \"\\n\" or \"\\r\\n\" (a lone "
-              "carriage return, a form feed or a NUL byte)";
-      return false;
-    }
-    if (!header) continue;  // the data of an ASCII file
-    // Tokens as assimp splits them: at spaces and tabs.
-    std::vector<std::string> words;
-    for (std::size_t begin = line.find_first_not_of(" \t"); begin != std::string::npos;) {
-      const std::size_t end = line.find_first_of(" \t", begin);
-      words.push_back(line.substr(begin, end - begin));
-      begin = line.find_first_not_of(" \t", end);
-    }
-    if (words.size() == 1 && words[0] == "end_header" && ended) {
-      if (!ascii) return true;  // binary data follows
-      header = false;
-      continue;
-    }
-    if (words.size() < 2) continue;
-    if (words[0] == "format") ascii = words[1] == "ascii";
-    if (words[0] != "element") continue;
-    const std::string name = lowercase(words[1]);
-    const auto [previous, inserted] = elements.emplace(name, number);
-    if (!inserted) {
-      error = path + ":" + std::to_string(number) + ": PLY element '" + name +
-              "' declared a second time (first at line " + std::to_string(previous->second) + ")";
-      return false;
-    }
-    if (elements.count("face") && elements.count("tristrips")) {
-      error = path + ":" + std::to_string(number) +
-              ": PLY elements 'face' and 'tristrips' in one file are not supported";
-      return false;
-    }
-  }
-  if (!header) return true;
-  error = path + ": not a PLY file: no line \"end_header\" ends its header";
-  return false;
-}
-
 }  // namespace
 
 bool readWithAssimp(const std::string& path, unsigned int post_processing, MeshData& out,
                     std::string& error, DegenerateFaces degenerate) {
   const bool strict = degenerate == DegenerateFaces::kReject;
-  if (!checkPlyFile(path, error)) return false;
+  if (!checkPlyForAssimp(path, error)) return false;
   Assimp::Importer importer;
   const aiScene* scene = importer.ReadFile(path, 0);
   if (!scene) {

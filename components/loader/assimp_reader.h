@@ -19,8 +19,7 @@ enum class DegenerateFaces {
 /// Faces of more than 4 vertices and files without any face or segment are errors, and so are
 /// degenerate faces unless `degenerate` is kKeep, and so are faces naming a vertex their mesh does
 /// not have (checked before assimp's post-processing) and PLY files that assimp 5.2 mishandles
-/// (lines not ended by "\n" or "\r\n", no "end_header" line, an element declared twice, both
-/// faces and triangle strips). On failure returns false with a phrase naming `path`.
+/// (checkPlyForAssimp). On failure returns false with a phrase naming `path`.
 bool readWithAssimp(const std::string& path, unsigned int post_processing, MeshData& out,
                     std::string& error, DegenerateFaces degenerate = DegenerateFaces::kReject);
 
