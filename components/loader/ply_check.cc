@@ -117,8 +117,28 @@ class PlyCheck {
     while (nextLine(line, ended)) {
       if (hasBadBreak(line)) return fail(line_, kBadBreak, error);
       const std::vector<std::string_view> w = words(line);
-      if (w.size() == 1 && w[0] == "end_header" && ended) return checkHeader(error);
-      if (w.size() < 2) continue;
+      if (w.empty()) continue;  // assimp skips blank lines
+      if (w[0] == "end_header") {
+        if (!ended) break;  // the data cannot start
+        if (w.size() > 1) return fail(line_, "a PLY 'end_header' line with more after it", error);
+        return checkHeader(error);
+      }
+      // Assimp takes the property lines right after an element's line (blank lines aside) as
+      // its properties and ignores any later one: the element would lose them.
+      const bool property_follows = in_properties_;
+      in_properties_ = w[0] == "property" || w[0] == "element";
+      if (w[0] == "property" && !property_follows)
+        return fail(line_,
+                    "a PLY property line that does not follow its element's line or another "
+                    "property (assimp would drop it)",
+                    error);
+      if (w[0] == "ply" || w[0] == "comment" || w[0] == "obj_info") continue;
+      if (w[0] != "format" && w[0] != "element" && w[0] != "property")
+        return fail(line_,
+                    "an unknown PLY header keyword '" + std::string(w[0].substr(0, 40)) + "'",
+                    error);
+      if (w.size() < 2)
+        return fail(line_, "a PLY '" + std::string(w[0]) + "' line without its values", error);
       if (w[0] == "format") {
         if (format_ != Format::kNone) return fail(line_, "a second PLY 'format' line", error);
         if (w[1] == "ascii")
@@ -231,10 +251,13 @@ class PlyCheck {
     bool ended = false;
     for (const Element& e : elements_) {
       for (unsigned long long i = 0; i < e.count; ++i) {
-        // One instance per line, as assimp reads them.
-        if (!nextLine(line, ended)) return truncated(e, i, error);
-        if (hasBadBreak(line)) return fail(line_, kBadBreak, error);
-        const std::vector<std::string_view> w = words(line);
+        // One instance per line, as assimp reads them; it skips blank lines.
+        std::vector<std::string_view> w;
+        while (w.empty()) {
+          if (!nextLine(line, ended)) return truncated(e, i, error);
+          if (hasBadBreak(line)) return fail(line_, kBadBreak, error);
+          w = words(line);
+        }
         std::size_t k = 0;
         for (const Property& p : e.properties) {
           if (k >= w.size())
@@ -267,6 +290,7 @@ class PlyCheck {
   std::size_t pos_ = 0;
   int line_ = 0;
   Format format_ = Format::kNone;
+  bool in_properties_ = false;  // the last non-blank header line was an element or a property
   std::vector<Element> elements_;
 };
 

@@ -56,6 +56,13 @@ TEST_F(PlyCheckTest, ValidFilesPass) {
     crlf += c == '\n' ? std::string("\r\n") : std::string(1, c);
   EXPECT_TRUE(checkPlyForAssimp(write("crlf.ply", crlf), error)) << error;
   EXPECT_TRUE(checkPlyForAssimp(write("b.ply", binaryTriangle(3)), error)) << error;
+  // Blank lines, which assimp skips, in the header and between instances; comments before and
+  // between elements; more values on a line than the element has (assimp reads the first ones).
+  const std::string spaced =
+      "ply\nformat ascii 1.0\ncomment made by hand\n\nelement vertex 3\nproperty float x\n\n"
+      "property float y\nproperty float z\ncomment faces next\nelement face 1\n"
+      "property list uchar int vertex_indices\nend_header\n0 0 0 7\n\n1 0 0\n0 1 0\n\n3 0 1 2\n";
+  EXPECT_TRUE(checkPlyForAssimp(write("spaced.ply", spaced), error)) << error;
 }
 
 TEST_F(PlyCheckTest, FilesAssimpDoesNotReadAsPlyAreNotLookedAt) {
@@ -112,6 +119,18 @@ INSTANTIATE_TEST_SUITE_P(
                "holds"},
         BadPly{"binary_truncated", binaryTriangle(3).substr(0, binaryTriangle(3).size() - 13),
                ":7: the PLY data ends after 0 of the 1 instances of element 'face'"},
+        BadPly{"comment_between_properties",
+               "ply\nformat ascii 1.0\nelement vertex 1\nproperty float x\ncomment y next\n"
+               "property float y\nend_header\n0 0\n",
+               ":6: a PLY property line that does not follow its element's line or another "
+               "property (assimp would drop it)"},
+        BadPly{"unknown_keyword",
+               "ply\nformat ascii 1.0\nelement vertex 1\nproperty float x\nproend_header y\n"
+               "end_header\n0\n",
+               ":5: an unknown PLY header keyword 'proend_header'"},
+        BadPly{"end_header_and_more",
+               "ply\nformat ascii 1.0\nelement vertex 1\nproperty float x\nend_header x\n0\n",
+               ":5: a PLY 'end_header' line with more after it"},
         BadPly{"unknown_type",
                "ply\nformat ascii 1.0\nelement vertex 1\nproperty quad x\nend_header\n0\n",
                ":4: unknown PLY type 'quad'"}),
