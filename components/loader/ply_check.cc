@@ -69,6 +69,7 @@ Type typeOf(std::string_view name) {
 }
 
 struct Property {
+  std::string name;
   bool list = false;
   Type count;  // a list's
   Type value;
@@ -153,6 +154,16 @@ class PlyCheck {
         Element e;
         e.name = lowercase(std::string(w[1]));
         e.line = line_;
+        // Assimp skips the data of an element it does not know without reading it, and then
+        // takes that element's data for the next one's (the vertices of a file with a 'camera'
+        // element before them would be the camera's values).
+        static const char* const kKnown[] = {"vertex", "face", "tristrips", "edge", "material"};
+        if (std::find(std::begin(kKnown), std::end(kKnown), e.name) == std::end(kKnown))
+          return fail(line_,
+                      "PLY element '" + std::string(w[1].substr(0, 40)) +
+                          "': assimp 5.2 reads only elements vertex, face, tristrips, edge and "
+                          "material (it would read this one's data as the next element's)",
+                      error);
         for (const Element& previous : elements_)
           if (previous.name == e.name)
             return fail(line_,
@@ -188,7 +199,14 @@ class PlyCheck {
         }
         if (p.value.size == 0)
           return fail(line_, "unknown PLY type '" + std::string(w[p.list ? 3 : 1]) + "'", error);
-        elements_.back().properties.push_back(p);
+        p.name = std::string(w[p.list ? 4 : 2]);
+        for (const Property& previous : elements_.back().properties)
+          if (previous.name == p.name)
+            return fail(line_,
+                        "PLY property '" + p.name.substr(0, 40) + "' of element '" +
+                            elements_.back().name + "' declared a second time",
+                        error);
+        elements_.back().properties.push_back(std::move(p));
       }
     }
     return fail(0, "not a PLY file: no line \"end_header\" ends its header", error);

@@ -131,6 +131,15 @@ INSTANTIATE_TEST_SUITE_P(
         BadPly{"end_header_and_more",
                "ply\nformat ascii 1.0\nelement vertex 1\nproperty float x\nend_header x\n0\n",
                ":5: a PLY 'end_header' line with more after it"},
+        BadPly{"camera_before_the_vertices",
+               "ply\nformat ascii 1.0\nelement camera 1\nproperty float a\nelement vertex 1\n"
+               "property float x\nend_header\n7\n0\n",
+               ":3: PLY element 'camera': assimp 5.2 reads only elements vertex, face, tristrips, "
+               "edge and material (it would read this one's data as the next element's)"},
+        BadPly{"property_twice",
+               "ply\nformat ascii 1.0\nelement vertex 1\nproperty float x\nproperty double x\n"
+               "end_header\n0 0\n",
+               ":5: PLY property 'x' of element 'vertex' declared a second time"},
         BadPly{"unknown_type",
                "ply\nformat ascii 1.0\nelement vertex 1\nproperty quad x\nend_header\n0\n",
                ":4: unknown PLY type 'quad'"}),
