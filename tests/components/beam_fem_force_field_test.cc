@@ -377,7 +377,7 @@ class BeamDerivativeTest : public BeamFemTest,
   }
 };
 
-TEST_P(BeamDerivativeTest, TangentMatchesFiniteDifferences) {
+TEST_P(BeamDerivativeTest, Derivatives_BeamFEMForceField_Rigid3d) {
   const auto [tangent, state] = GetParam();
   auto scene = deformed(tangent, state);
   for (unsigned seed = 1; seed <= 3; ++seed) {
@@ -389,6 +389,8 @@ TEST_P(BeamDerivativeTest, TangentMatchesFiniteDifferences) {
                 tangent, state, seed, r.product_vs_fd, r.matrix_vs_product, energy);
     EXPECT_LT(r.product_vs_fd, 1e-6) << tangent << " " << state << " seed " << seed;
     EXPECT_LT(r.matrix_vs_product, 1e-12);
+    EXPECT_EQ(r.damping_norm, 0) << "no damping of its own";
+    EXPECT_EQ(r.damping_vs_fd, 0);
     if (std::string(state) == "deformed" || std::string(state) == "rotated") {
       EXPECT_LT(r.force_vs_energy, 1e-6) << "f = −∂E/∂x: " << state;
       EXPECT_GT(r.force_norm, 1e-3);

@@ -5,6 +5,8 @@
 
 #include "components/mass/diagonal_mass.h"
 #include "components/mass/uniform_mass.h"
+#include "framework/base_mass.h"
+#include "tests/derivative_checks.h"
 #include "tests/test_support.h"
 
 namespace haystack {
@@ -76,6 +78,67 @@ TEST_F(MassTest, AFallingBodyAcceleratesAtG) {
   scene->step(10);
   auto* dofs = dynamic_cast<Vec3State*>(scene->root().findComponent("/body/dofs"));
   for (const auto& v : dofs->v()) EXPECT_NEAR(v.z(), -9.81 * 0.1, 1e-12);
+}
+
+// The derivative harness on each mass: M from its matrix, its product, its kinetic energy, its
+// weight and its total agree, and M is symmetric positive definite.
+void expectConsistent(const testing::MassReport& r, double total) {
+  EXPECT_LT(r.matrix_vs_product, 1e-14);
+  EXPECT_LT(r.matrix_asymmetry, 1e-15);
+  EXPECT_GT(r.smallest_eigenvalue, 0);
+  EXPECT_LT(r.kinetic_vs_matrix, 1e-14);
+  EXPECT_LT(r.gravity_vs_matrix, 1e-14);
+  EXPECT_LT(r.total_vs_matrix, 1e-14);
+  EXPECT_NEAR(r.total_mass, total, 1e-12 * total);
+}
+
+const char* kTwoTetrahedra =
+    "<MeshTopology position=\"0 0 0 2 0 0 0 2 0 0 0 2 2 2 2\" tetrahedra=\"0 1 2 3 1 2 3 4\"/>";
+
+TEST_F(MassTest, Derivatives_UniformMass_Vec3d) {
+  auto scene = body("<MeshTopology position=\"0 0 0 1 0 0 2 0 0 3 0 0\"/>",
+                    "<UniformMass name=\"mass\" totalMass=\"2\"/>");
+  auto* mass = dynamic_cast<BaseMass*>(scene->root().findComponent("/body/mass"));
+  ASSERT_NE(mass, nullptr);
+  expectConsistent(testing::checkMass(*mass, 1), 2.0);
+}
+
+TEST_F(MassTest, Derivatives_UniformMass_Rigid3d) {
+  // Two turned frames of 2 kg, inertia diag(0.05, 0.1, 0.15) kg·m² in their frames: the
+  // rotational block R I Rᵀ is full in the world frame.
+  auto scene = loadText(R"(<Node name="root">
+  <MechanicalObject name="frames" template="Rigid3d"
+                    position="0 0 0 0 0.3826834 0 0.9238795  1 0 0 0.5 0.5 0.5 0.5"/>
+  <UniformMass name="mass" vertexMass="2 1 0.05 0 0 0 0.1 0 0 0 0.15"/>
+</Node>)");
+  auto* mass = dynamic_cast<BaseMass*>(scene->root().findComponent("mass"));
+  ASSERT_NE(mass, nullptr);
+  expectConsistent(testing::checkMass(*mass, 2), 4.0);
+}
+
+TEST_F(MassTest, Derivatives_DiagonalMass_Vec3d) {
+  auto scene = body(kTwoTetrahedra, "<DiagonalMass name=\"mass\" massDensity=\"1000\"/>");
+  auto* mass = dynamic_cast<BaseMass*>(scene->root().findComponent("/body/mass"));
+  ASSERT_NE(mass, nullptr);
+  expectConsistent(testing::checkMass(*mass, 3), mass->totalMass());
+  EXPECT_GT(mass->totalMass(), 1000.0);
+}
+
+TEST_F(MassTest, Derivatives_MeshMatrixMass_Vec3d) {
+  // Consistent (a full matrix per element) and lumped: the same total.
+  double totals[2] = {0, 0};
+  for (int lumping : {0, 1}) {
+    SCOPED_TRACE(lumping);
+    auto scene = body(kTwoTetrahedra,
+                      "<MeshMatrixMass name=\"mass\" massDensity=\"1000\" "
+                      "lumping=\"" +
+                          std::to_string(lumping) + "\"/>");
+    auto* mass = dynamic_cast<BaseMass*>(scene->root().findComponent("/body/mass"));
+    ASSERT_NE(mass, nullptr);
+    totals[lumping] = mass->totalMass();
+    expectConsistent(testing::checkMass(*mass, 4), totals[lumping]);
+  }
+  EXPECT_NEAR(totals[0], totals[1], 1e-12 * totals[0]);
 }
 
 }  // namespace

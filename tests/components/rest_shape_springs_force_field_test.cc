@@ -12,7 +12,7 @@ namespace {
 
 class RestShapeSpringsForceFieldTest : public testing::DiagnosticsTest {};
 
-TEST_F(RestShapeSpringsForceFieldTest, DerivativesMatchFiniteDifferences) {
+TEST_F(RestShapeSpringsForceFieldTest, Derivatives_RestShapeSpringsForceField_Vec3d) {
   auto scene = loadText(R"(<Node name="root" gravity="0 0 0">
   <MechanicalObject name="dofs" position="0 0 0  0.1 0 0  0 0.1 0  0 0 0.1"/>
   <RestShapeSpringsForceField name="anchor" points="0 2 3" stiffness="50 200 800"/>
@@ -31,6 +31,7 @@ TEST_F(RestShapeSpringsForceFieldTest, DerivativesMatchFiniteDifferences) {
     EXPECT_LT(r.matrix_vs_product, 1e-12);
     EXPECT_LT(r.force_vs_energy, 1e-8);
     EXPECT_LT(r.matrix_asymmetry, 1e-14);
+    EXPECT_EQ(r.damping_norm, 0);
   }
   // The force of each point, and none on node 1 (not listed).
   dofs->clear(DerivVec::kForce);

@@ -14,7 +14,23 @@ namespace {
 
 class SpringForceFieldTest : public testing::DiagnosticsTest {};
 
-TEST_F(SpringForceFieldTest, DerivativesMatchFiniteDifferences) {
+/// The harness at seeds 1..3 on springs away from rest with damping: forces above `min_force`
+/// (N), K within `tolerance` of the finite differences, B exact (linear in the velocities).
+void expectExactSpringDerivatives(BaseForceField& springs, double min_force, double tolerance) {
+  for (unsigned seed = 1; seed <= 3; ++seed) {
+    const auto r = testing::checkDerivatives(springs, seed, 1e-6);
+    EXPECT_GT(r.force_norm, min_force);
+    EXPECT_LT(r.product_vs_fd, tolerance) << seed;
+    EXPECT_LT(r.matrix_vs_product, 1e-12);
+    EXPECT_LT(r.force_vs_energy, tolerance);
+    EXPECT_LT(r.matrix_asymmetry, 1e-14);
+    EXPECT_GT(r.damping_norm, 1e-3);
+    EXPECT_LT(r.damping_vs_fd, 1e-8);
+    EXPECT_LT(r.damping_matrix_vs_product, 1e-12);
+  }
+}
+
+TEST_F(SpringForceFieldTest, Derivatives_StiffSpringForceField_Vec3d) {
   // The jittered block is not at the springs' rest lengths only after it moves: step it so
   // springs are stretched, compressed and turned, then check at several states and directions.
   auto scene = loadText(testing::springBlockScene(4, testing::kDirectSolver, 0.05));
@@ -29,8 +45,45 @@ TEST_F(SpringForceFieldTest, DerivativesMatchFiniteDifferences) {
       EXPECT_LT(r.matrix_vs_product, 1e-12);
       EXPECT_LT(r.force_vs_energy, 1e-6);
       EXPECT_LT(r.matrix_asymmetry, 1e-14);
+      // Damping 0.05 N·s/m along each spring: linear in the velocities.
+      EXPECT_GT(r.damping_norm, 1e-3);
+      EXPECT_LT(r.damping_vs_fd, 1e-8);
+      EXPECT_LT(r.damping_matrix_vs_product, 1e-12);
     }
   }
+}
+
+TEST_F(SpringForceFieldTest, Derivatives_SpringForceField_Vec3d) {
+  // Between two objects, stretched and turned, with damping.
+  auto scene = loadText(R"(<Node name="root" gravity="0 0 0">
+  <MechanicalObject name="a" position="0 0 0  0 0.3 0  0.1 0 0.2"/>
+  <MechanicalObject name="b" position="0 0.5 0.1  0.2 0.1 0"/>
+  <SpringForceField name="across" object1="@a" object2="@b" indices1="0 1 2" indices2="0 1 0"
+                    stiffness="100 40 70" damping="0.5 0 2" lengths="0.4 0.1 0.3"/>
+</Node>)");
+  auto* across = dynamic_cast<BaseForceField*>(scene->root().findComponent("across"));
+  ASSERT_NE(across, nullptr);
+  expectExactSpringDerivatives(*across, 1.0, 1e-8);
+}
+
+TEST_F(SpringForceFieldTest, Derivatives_MeshSpringForceField_Vec3d) {
+  // Edges, triangle edges and tetrahedron edges, each kind with its own stiffness and damping
+  // per unit length, away from the rest shape.
+  auto scene = loadText(R"(<Node name="root" gravity="0 0 0">
+  <MeshTopology name="topology" position="0 0 0  0.1 0 0  0 0.1 0  0 0 0.1  0.2 0.1 0"
+                lines="1 4" triangles="1 2 4" tetrahedra="0 1 2 3"/>
+  <MechanicalObject name="dofs"/>
+  <MeshSpringForceField name="springs" linesStiffness="20" linesDamping="0.1"
+                        trianglesStiffness="30" trianglesDamping="0.2" tetrahedraStiffness="40"
+                        tetrahedraDamping="0.3"/>
+</Node>)");
+  auto* dofs = dynamic_cast<Vec3State*>(scene->root().findComponent("dofs"));
+  auto* springs = dynamic_cast<BaseForceField*>(scene->root().findComponent("springs"));
+  ASSERT_NE(springs, nullptr);
+  const Vec3 moved[5] = {
+      {0.01, -0.02, 0.005}, {0.03, 0.01, 0}, {-0.004, 0.012, 0.02}, {0, 0, -0.03}, {0.02, 0, 0}};
+  for (Index i = 0; i < 5; ++i) dofs->x()[i] += moved[i];
+  expectExactSpringDerivatives(*springs, 0.1, 1e-7);
 }
 
 TEST_F(SpringForceFieldTest, NoForceAtRestAndTheRightForceWhenStretched) {

@@ -138,7 +138,7 @@ struct DerivativeCase {
 class FemDerivativeTest : public TetrahedronFemTest,
                           public ::testing::WithParamInterface<DerivativeCase> {};
 
-TEST_P(FemDerivativeTest, ExactTangentMatchesFiniteDifferences) {
+TEST_P(FemDerivativeTest, Derivatives_TetrahedronFEMForceField_Vec3d) {
   const auto [method, state] = GetParam();
   BoxMesh mesh(2, 2, 3, 0.1, 0.1, 0.15);
   auto scene = body(mesh, method, 1000, 0.3, "tangent=\"exact\"");
@@ -150,10 +150,28 @@ TEST_P(FemDerivativeTest, ExactTangentMatchesFiniteDifferences) {
     if (std::string(state) != "rest") p += Vec3(noise(rng), noise(rng), noise(rng));
     if (std::string(state) == "deformed+rotated") p = rotation * p + Vec3(0.3, -0.2, 0.1);
   }
+  // K d as the solver would ask for it after addForce at this state, to compare with after the
+  // checks (which must leave the rotations cached for the state, not for x − ε d).
+  auto& dofs_state = dofs(*scene);
+  auto stiffnessProduct = [&](bool add_force_first) {
+    if (add_force_first) {
+      dofs_state.clear(DerivVec::kForce);
+      fem(*scene).addForce();
+    }
+    Eigen::VectorXd dx(dofs_state.numDofs());
+    for (Index i = 0; i < dx.size(); ++i) dx[i] = std::sin(1.0 + i);
+    dofs_state.deriv(DerivVec::kDx) = dx;
+    dofs_state.clear(DerivVec::kDf);
+    fem(*scene).addDForce(1.0, 0.0);
+    return Eigen::VectorXd(dofs_state.deriv(DerivVec::kDf));
+  };
+  const Eigen::VectorXd kd_before = stiffnessProduct(true);
   for (unsigned seed = 1; seed <= 3; ++seed) {
     const auto r = testing::checkDerivatives(fem(*scene), seed, 1e-7);
     EXPECT_LT(r.product_vs_fd, 2e-6) << method << " " << state << " seed " << seed;
     EXPECT_LT(r.matrix_vs_product, 1e-12);
+    EXPECT_EQ(r.damping_norm, 0) << "no damping of its own (Rayleigh damping is the solver's)";
+    EXPECT_EQ(r.damping_vs_fd, 0);
     // (At rest force and energy change are both ~0: nothing to compare.)
     // Only small strain's force is the energy's gradient: SOFA's rotations (the edge frame of
     // large, the edges' polar factors of polar and svd) are not F's polar factor, so the
@@ -165,6 +183,7 @@ TEST_P(FemDerivativeTest, ExactTangentMatchesFiniteDifferences) {
       EXPECT_GT(r.force_norm, 1e-3);
     }
   }
+  EXPECT_EQ(stiffnessProduct(false), kd_before) << "the caches are the state's again";
 }
 
 INSTANTIATE_TEST_SUITE_P(

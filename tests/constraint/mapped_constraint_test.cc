@@ -15,6 +15,7 @@
 #include "components/constraint/bilateral_lagrangian_constraint.h"
 #include "framework/base_mechanical_state.h"
 #include "framework/scene_loader.h"
+#include "tests/derivative_checks.h"
 #include "tests/fem_scenes.h"
 #include "tests/test_support.h"
 
@@ -74,6 +75,32 @@ class MappedConstraintTest : public testing::DiagnosticsTest {
     return {difference, motion};
   }
 };
+
+TEST_F(MappedConstraintTest, Derivatives_BilateralLagrangianConstraint_Vec3d) {
+  // Rows on the beam's tip and on a point mapped inside an element: H = ∂(x2 − x1)/∂x, exact
+  // (the violation is linear in the positions). Checked per DoF and along random directions.
+  auto s = beam(
+      "<Node name=\"carried\"><MechanicalObject name=\"points\" position=\"0.05 0.013 "
+      "0.021\"/><BarycentricMapping/></Node>",
+      "@body/carried/points", 0, Vec3(0.05, 0.01, 0.02));
+  s->step(3);  // away from the rest shape
+  dynamic_cast<Vec3State*>(s->root().findComponent("/anchor/point"))->x()[0] +=
+      Vec3(0.01, -0.02, 0.005);  // and the rows violated
+  auto* hold = dynamic_cast<BaseConstraint*>(s->root().findComponent("hold"));
+  ASSERT_NE(hold, nullptr);
+  for (bool each_dof : {true, false}) {
+    testing::ConstraintCheckOptions options;
+    options.each_touched_dof = each_dof;
+    options.epsilon = 1e-6;
+    const auto r = testing::checkConstraint(*hold, options);
+    EXPECT_EQ(r.rows, 3);
+    EXPECT_TRUE(r.same_rows);
+    EXPECT_EQ(r.directions, each_dof ? 6 : 1) << "3 DoFs of each point";
+    EXPECT_GT(r.jacobian_norm, 1.0);
+    EXPECT_GT(r.violations.norm(), 0.02);
+    EXPECT_LT(r.worst(), 1e-9);
+  }
+}
 
 TEST_F(MappedConstraintTest, APointMappedOntoANodeIsHeldAsTheNodeItself) {
   const Vec3 at = mesh_.points[tip()];

@@ -11,6 +11,7 @@
 #include "components/constraint/needle_insertion_constraint.h"
 #include "framework/base_mechanical_state.h"
 #include "framework/constraint_set.h"
+#include "tests/derivative_checks.h"
 #include "tests/fem_scenes.h"
 #include "tests/test_support.h"
 
@@ -292,67 +293,31 @@ TEST_F(NeedleInsertionTest, FrictionGrowsWithTheShaftPoints) {
     std::printf("  step %2zu: %zu points, axial %.4f N\n", i, samples[i].first, samples[i].second);
 }
 
-/// max |Δd/Δq − H| over the DoFs the rows touch, for rows of `kind`, by central differences;
-/// `largest_violation`: max |d| of those rows, m.
-double jacobianError(NeedleInsertionConstraint& c, Rigid3State& needle, Vec3State& tissue,
-                     RowKind kind, int& rows_checked, double& largest_violation) {
-  ConstraintSet set;
-  c.buildConstraints(set);
+/// max |Δd/Δq − H| over the rows of `kind`, by the derivative harness, one translational DoF at
+/// a time over those the rows touch; `largest_violation`: max |d| of those rows, m.
+double jacobianError(NeedleInsertionConstraint& c, RowKind kind, int& rows_checked,
+                     double& largest_violation) {
+  testing::ConstraintCheckOptions options;
+  options.each_touched_dof = true;
+  options.translations_only = true;  // rotations: no entries, see the header
+  options.epsilon = 1e-7;
+  const auto report = testing::checkConstraint(c, options);
+  EXPECT_TRUE(report.same_rows) << "a perturbation of 1e-7 m changes the rows built";
   std::vector<Index> rows;
-  Index r = 0;
-  const auto built = c.lastRows();
-  for (const auto& b : built) {
+  Index first = 0;
+  for (const auto& b : c.lastRows()) {
     if (b.kind == kind)
-      for (Index i = 0; i < b.rows; ++i) rows.push_back(r + i);
-    r += b.rows;
+      for (Index i = 0; i < b.rows; ++i) rows.push_back(first + i);
+    first += b.rows;
   }
   rows_checked = static_cast<int>(rows.size());
   largest_violation = 0;
   for (Index row : rows)
-    largest_violation = std::max(largest_violation, std::abs(set.violations()[row]));
-  const double delta = 1e-7;
-  double worst = 0;
-  for (BaseMechanicalState* state : set.states()) {
-    const ConstraintJacobian h = set.jacobian(state);
-    const int dim = state->derivDim();
-    for (Index dof = 0; dof < static_cast<Index>(h.cols()); ++dof) {
-      const Index node = dof / dim, c3 = dof % dim;
-      if (c3 >= 3) continue;  // rotations: no entries, see the header
-      bool touched = false;
-      for (Index row : rows) touched = touched || h.coeff(row, dof) != 0;
-      if (!touched) continue;
-      auto position = [&]() -> double& {
-        return state == &needle ? needle.x()[node].center[c3] : tissue.x()[node][c3];
-      };
-      Eigen::VectorXd d[2];
-      for (int side = 0; side < 2; ++side) {
-        const double saved = position();
-        position() = saved + (side ? delta : -delta);
-        ConstraintSet perturbed;
-        c.buildConstraints(perturbed);
-        d[side] = perturbed.violations();
-        const auto structure = c.lastRows();
-        bool same = structure.size() == built.size();
-        for (std::size_t i = 0; same && i < built.size(); ++i)
-          same = structure[i].kind == built[i].kind && structure[i].rows == built[i].rows;
-        if (!same) {
-          ADD_FAILURE() << "a perturbation of " << delta << " m changes the rows built";
-          return std::numeric_limits<double>::infinity();
-        }
-        position() = saved;
-      }
-      for (Index row : rows) {
-        const double e = std::abs((d[1][row] - d[0][row]) / (2 * delta) - h.coeff(row, dof));
-        worst = std::max(worst, e);
-      }
-    }
-  }
-  ConstraintSet restore;
-  c.buildConstraints(restore);
-  return worst;
+    largest_violation = std::max(largest_violation, std::abs(report.violations[row]));
+  return report.worst(rows);
 }
 
-TEST_F(NeedleInsertionTest, JacobiansMatchFiniteDifferences) {
+TEST_F(NeedleInsertionTest, Derivatives_NeedleInsertionConstraint) {
   // H holds the row directions fixed: it is exact where the needle point and the tissue point
   // coincide, and misses dir'·(X − P), at most 2 |X − P| / (element length) per unit of
   // displacement (|X − P| ≤ √3 max |d| over the point's rows), elsewhere.
@@ -373,16 +338,16 @@ TEST_F(NeedleInsertionTest, JacobiansMatchFiniteDifferences) {
     }
     ASSERT_FALSE(c.punctured());
     ASSERT_TRUE(c.inContact()) << "pressing: the tip holds a material point of the surface";
-    const double puncture = jacobianError(c, needle(*s), tissue(*s), RowKind::kPuncture, rows, d);
+    const double puncture = jacobianError(c, RowKind::kPuncture, rows, d);
     EXPECT_EQ(rows, 3);
     EXPECT_LT(puncture, bound(d)) << "the tip and its surface point, directions fixed";
     for (; k < 200 && c.shaftPoints().size() < 3; ++k) drive(*s, k);
     ASSERT_GE(c.shaftPoints().size(), 3u);
-    const double tip = jacobianError(c, needle(*s), tissue(*s), RowKind::kTip, rows, d);
+    const double tip = jacobianError(c, RowKind::kTip, rows, d);
     EXPECT_GE(rows, 1);
     EXPECT_LT(tip, bound(d));
     const double tip_d = d;
-    const double shaft = jacobianError(c, needle(*s), tissue(*s), RowKind::kShaft, rows, d);
+    const double shaft = jacobianError(c, RowKind::kShaft, rows, d);
     EXPECT_GE(rows, 9);
     EXPECT_LT(shaft, bound(d));
     std::printf(

@@ -1,6 +1,7 @@
-// BarycentricMapping and IdentityMapping on their own: J and Jᵀ are adjoint and getJ agrees with
-// applyJ, barycentric coordinates reproduce an affine motion exactly, points outside the mesh
-// are reported, the search agrees with a brute-force one, and malformed set-ups are errors.
+// BarycentricMapping and IdentityMapping on their own: the derivative harness (J against finite
+// differences, Jᵀ its adjoint, getJ and the mapped velocity agreeing), barycentric coordinates
+// reproduce an affine motion exactly, points outside the mesh are reported, the search agrees
+// with a brute-force one, and malformed set-ups are errors.
 
 #include <gtest/gtest.h>
 
@@ -10,6 +11,7 @@
 
 #include "components/mapping/barycentric_mapping.h"
 #include "components/mapping/identity_mapping.h"
+#include "tests/derivative_checks.h"
 #include "tests/mapping/tet_block.h"
 #include "tests/test_support.h"
 
@@ -61,36 +63,7 @@ T* find(Scene& scene, const std::string& path) {
   return c;
 }
 
-void randomize(Eigen::Map<Eigen::VectorXd> v, std::mt19937& rng) {
-  std::normal_distribution<double> g;
-  for (Eigen::Index i = 0; i < v.size(); ++i) v[i] = g(rng);
-}
-
-/// ⟨J dx, f⟩ = ⟨dx, Jᵀ f⟩ for random dx, f; and getJ gives the same J as applyJ.
-void checkAdjoint(BaseMapping& mapping, unsigned seed) {
-  std::mt19937 rng(seed);
-  BaseMechanicalState& in = *mapping.input();
-  BaseMechanicalState& out = *mapping.output();
-  randomize(in.deriv(DerivVec::kDx), rng);
-  randomize(out.deriv(DerivVec::kForce), rng);
-  in.clear(DerivVec::kForce);
-  mapping.applyJ();
-  mapping.applyJT(DerivVec::kForce);
-  const double lhs = out.deriv(DerivVec::kDx).dot(out.deriv(DerivVec::kForce));
-  const double rhs = in.deriv(DerivVec::kDx).dot(in.deriv(DerivVec::kForce));
-  EXPECT_NEAR(lhs, rhs, 1e-12 * std::abs(lhs)) << mapping.path();
-
-  Eigen::SparseMatrix<double> J;
-  mapping.getJ(J);
-  ASSERT_EQ(J.rows(), out.numDofs());
-  ASSERT_EQ(J.cols(), in.numDofs());
-  const Eigen::VectorXd jdx = J * Eigen::VectorXd(in.deriv(DerivVec::kDx));
-  EXPECT_LT((jdx - out.deriv(DerivVec::kDx)).norm(), 1e-14 * jdx.norm());
-  const Eigen::VectorXd jtf = J.transpose() * Eigen::VectorXd(out.deriv(DerivVec::kForce));
-  EXPECT_LT((jtf - in.deriv(DerivVec::kForce)).norm(), 1e-14 * jtf.norm());
-}
-
-TEST_F(MappingTest, BarycentricJacobianIsAdjointAndMatchesGetJ) {
+TEST_F(MappingTest, Derivatives_BarycentricMapping_Vec3d) {
   std::mt19937 rng(1);
   auto scene = loadText(
       mappedBlockScene(randomPoints(rng, 40, Vec3(0.01, 0.01, 0.01), Vec3(0.29, 0.19, 0.19)),
@@ -99,10 +72,11 @@ TEST_F(MappingTest, BarycentricJacobianIsAdjointAndMatchesGetJ) {
   EXPECT_EQ(map->input(), scene->root().findComponent("/Block/dofs")) << "default input: @../";
   EXPECT_EQ(map->output(), scene->root().findComponent("/Block/Points/points"));
   EXPECT_EQ(map->outsideCount(), 0u);
-  for (unsigned seed = 1; seed <= 3; ++seed) checkAdjoint(*map, seed);
+  // Linear in the input positions: the differences are exact up to rounding.
+  testing::expectMappingDerivatives(*map, 1e-9);
 }
 
-TEST_F(MappingTest, IdentityJacobianIsAdjointAndOutputFollows) {
+TEST_F(MappingTest, Derivatives_IdentityMapping_Vec3d) {
   const testing::TetBlock block(1, 1, 1, 0.1);
   auto scene = loadText(R"(<Node name="root" gravity="0 0 0">
   <MechanicalObject name="dofs" position=")" +
@@ -114,7 +88,7 @@ TEST_F(MappingTest, IdentityJacobianIsAdjointAndOutputFollows) {
   </Node>
 </Node>)");
   auto* map = find<BaseMapping>(*scene, "/Copy/map");
-  checkAdjoint(*map, 4);
+  testing::expectMappingDerivatives(*map, 1e-9);
   auto* dofs = find<Vec3State>(*scene, "/dofs");
   auto* copy = find<Vec3State>(*scene, "/Copy/copy");
   dofs->x()[3] += Vec3(0.5, 0, 0);

@@ -13,6 +13,7 @@
 
 #include "components/mapping/rigid_mapping.h"
 #include "framework/mechanical_system.h"
+#include "tests/derivative_checks.h"
 #include "tests/spring_scenes.h"
 #include "tests/test_support.h"
 
@@ -112,33 +113,25 @@ TEST_F(RigidMappingTest, GlobalToLocalCoordsKeepsTheWorldPositionsAndFollows) {
   EXPECT_LT((points->x()[1] - given[1]).norm(), 1e-15) << "frame 0 did not move";
 }
 
-TEST_F(RigidMappingTest, JacobianTransposeIsTheAdjointAndMatchesTheMatrix) {
+TEST_F(RigidMappingTest, Derivatives_RigidMapping_Rigid3d_Vec3d) {
+  // Perturbations applied as the solver applies them: x ← x ⊕ ε d (world rotation vectors).
+  for (const char* frames : {"rigidIndexPerPoint=\"0 1 0\"", "rigidIndexPerPoint=\"1 0 1\""}) {
+    SCOPED_TRACE(frames);
+    auto scene = loadText(twoFrames(kOffsetText, frames));
+    auto* map = find<RigidMapping>(*scene, "/body/points/map");
+    testing::expectMappingDerivatives(*map, 1e-9);
+  }
+}
+
+TEST_F(RigidMappingTest, JacobianTransposeGivesTheForceAndTorqueAboutEachFrame) {
   auto scene = loadText(twoFrames(kOffsetText, "rigidIndexPerPoint=\"0 1 0\""));
   auto* frames = find<Rigid3State>(*scene, "/body/frames");
   auto* points = find<Vec3State>(*scene, "/body/points/points");
   auto* map = find<RigidMapping>(*scene, "/body/points/map");
   std::mt19937 rng(3);
   std::normal_distribution<double> g;
-  Eigen::VectorXd dx(12), f(9);
-  for (auto& c : dx) c = g(rng);
+  Eigen::VectorXd f(9);
   for (auto& c : f) c = g(rng);
-  frames->deriv(DerivVec::kDx) = dx;
-  map->applyJ();
-  const Eigen::VectorXd jdx = points->deriv(DerivVec::kDx);
-  for (DerivVec id : {DerivVec::kForce, DerivVec::kDf}) {
-    frames->clear(id);
-    points->deriv(id) = f;
-    map->applyJT(id);
-    const Eigen::VectorXd jtf = frames->deriv(id);
-    EXPECT_NEAR(jdx.dot(f), dx.dot(jtf), 1e-13 * jdx.norm() * f.norm());
-    Eigen::SparseMatrix<double> j;
-    map->getJ(j);
-    ASSERT_EQ(j.rows(), 9);
-    ASSERT_EQ(j.cols(), 12);
-    EXPECT_LT((j * dx - jdx).norm(), 1e-14 * jdx.norm());
-    EXPECT_LT((Eigen::SparseMatrix<double>(j.transpose()) * f - jtf).norm(), 1e-14 * jtf.norm());
-  }
-  // Jᵀ f is the force and the torque of the point forces about each frame's origin.
   frames->clear(DerivVec::kForce);
   points->deriv(DerivVec::kForce) = f;
   map->applyJT(DerivVec::kForce);
@@ -147,37 +140,6 @@ TEST_F(RigidMappingTest, JacobianTransposeIsTheAdjointAndMatchesTheMatrix) {
   const Vec3 f0 = f.segment<3>(0), f2 = f.segment<3>(6);
   EXPECT_LT((frames->f()[0].head<3>() - (f0 + f2)).norm(), 1e-14);
   EXPECT_LT((frames->f()[0].tail<3>() - (r0.cross(f0) + r2.cross(f2))).norm(), 1e-14);
-}
-
-TEST_F(RigidMappingTest, JacobianMatchesFiniteDifferences) {
-  // Perturbations applied as the solver applies them: x ← x ⊕ ε d (world rotation vectors).
-  auto scene = loadText(twoFrames(kOffsetText, "rigidIndexPerPoint=\"1 0 1\""));
-  auto* frames = find<Rigid3State>(*scene, "/body/frames");
-  auto* points = find<Vec3State>(*scene, "/body/points/points");
-  auto* map = find<RigidMapping>(*scene, "/body/points/map");
-  std::mt19937 rng(17);
-  std::normal_distribution<double> g;
-  for (int trial = 0; trial < 3; ++trial) {
-    Eigen::VectorXd d(12);
-    for (auto& c : d) c = g(rng);
-    const std::vector<Rigid3> saved = frames->x();
-    Eigen::SparseMatrix<double> j;
-    map->getJ(j);
-    const double eps = 1e-6;
-    auto at = [&](double factor) {
-      frames->x() = saved;
-      frames->addToPosition(d, factor);
-      map->apply();
-      Eigen::VectorXd out(9);
-      for (int i = 0; i < 3; ++i) out.segment<3>(3 * i) = points->x()[i];
-      return out;
-    };
-    const Eigen::VectorXd fd = (at(eps) - at(-eps)) / (2 * eps);
-    const Eigen::VectorXd jd = j * d;
-    EXPECT_LT((fd - jd).norm(), 1e-9 * jd.norm()) << trial;
-    frames->x() = saved;
-    map->apply();
-  }
 }
 
 /// A free rigid body (mass 2 kg, inertia diag(0.1, 0.2, 0.3) kg m² in its frame, turned) with
