@@ -1,6 +1,6 @@
 #include "components/constraint/bilateral_lagrangian_constraint.h"
 
-#include "components/constraintsolver/constraint_resolution.h"
+#include "components/constraintsolver/constraint_laws.h"
 
 #include "framework/node.h"
 #include "framework/state_access.h"

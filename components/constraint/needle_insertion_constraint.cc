@@ -7,7 +7,7 @@
 
 #include <Eigen/Dense>
 
-#include "components/constraintsolver/constraint_resolution.h"
+#include "components/constraintsolver/constraint_laws.h"
 #include "components/topology/topology_container.h"
 #include "framework/node.h"
 

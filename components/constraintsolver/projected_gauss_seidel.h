@@ -5,12 +5,12 @@
 
 #include <Eigen/Core>
 
-#include "components/constraintsolver/constraint_resolution.h"
+#include "components/constraintsolver/constraint_laws.h"
 
 namespace haystack::components {
 
-/// The constraint problem of one step, in the conventions of constraint_resolution.h: find λ such
-/// that every block's law holds for the violations d = d_free + W λ.
+/// The constraint problem of one step, in the conventions of framework/constraint_resolution.h:
+/// find λ such that every block's law holds for the violations d = d_free + W λ.
 struct ConstraintProblem {
   /// Compliance in constraint space W = H A⁻¹ Hᵀ, (n x n), m/N, symmetric positive semi-definite.
   Eigen::MatrixXd W;

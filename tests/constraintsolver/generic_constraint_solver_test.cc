@@ -2,7 +2,7 @@
 
 #include <gtest/gtest.h>
 
-#include "components/constraintsolver/constraint_resolution.h"
+#include "components/constraintsolver/constraint_laws.h"
 #include "components/constraintsolver/generic_constraint_solver.h"
 #include "tests/test_support.h"
 

@@ -21,7 +21,7 @@
 #include <Eigen/Dense>
 
 #include "components/constraintsolver/active_set_refinement.h"
-#include "components/constraintsolver/constraint_resolution.h"
+#include "components/constraintsolver/constraint_laws.h"
 #include "components/constraintsolver/projected_gauss_seidel.h"
 
 namespace haystack::components {

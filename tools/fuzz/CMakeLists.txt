@@ -17,7 +17,7 @@ foreach(library haystack_framework haystack_components)
   target_compile_options(${library} PRIVATE ${HAYSTACK_FUZZ_INSTRUMENT})
 endforeach()
 # clang's -Wunused-const-variable (in -Wall, unlike GCC's) flags a constant that GCC builds keep
-# unused (components/constraintsolver/constraint_resolution.cc's kInfinity).
+# unused (components/constraintsolver/constraint_laws.cc's kInfinity).
 target_compile_options(haystack_components PRIVATE -Wno-unused-const-variable)
 
 # The LCM decoding (plugins/lcm is not built here: it needs the planner): the message types

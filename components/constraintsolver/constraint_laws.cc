@@ -1,4 +1,4 @@
-#include "components/constraintsolver/constraint_resolution.h"
+#include "components/constraintsolver/constraint_laws.h"
 
 #include <algorithm>
 #include <cmath>
