@@ -10,15 +10,20 @@
 namespace haystack {
 
 /// A constraint solved with Lagrange multipliers (SOFA's Lagrangian constraints): at each step it
-/// adds rows (Jacobian, free violation, law) at the free-motion positions, and is told the forces
-/// found for them.
+/// adds rows (Jacobian, free violation, law) at the free-motion positions, and finishes the step
+/// from the forces found for them.
 class BaseConstraint : public Component {
  public:
-  /// Appends this step's rows to `set`, at the current (free-motion) positions.
+  /// Appends this step's rows to `set`, at the current (free-motion) positions. Does not change
+  /// the constraint's state (a build may be repeated, e.g. by a derivative check).
   virtual void buildConstraints(ConstraintSet& set) = 0;
-  /// The forces (N) found for the rows this constraint added, its first row being `first_row`.
-  virtual void storeLambda(Index /*first_row*/,
-                           const Eigen::Ref<const Eigen::VectorXd>& /*lambda*/) {}
+  /// The end of the constraint's step, once the positions are corrected: `lambda` holds the
+  /// forces (N) found for the rows this constraint added (its first row being `first_row`). The
+  /// constraint keeps what it needs of them (warm starts) and moves its own state on from them
+  /// and the corrected positions (SOFA's storeLambda; the needle punctures, cuts and adds or
+  /// drops shaft points here).
+  virtual void finishStep(Index /*first_row*/,
+                          const Eigen::Ref<const Eigen::VectorXd>& /*lambda*/) {}
 };
 
 }  // namespace haystack

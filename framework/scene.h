@@ -81,7 +81,11 @@ class Scene {
   void restoreState(const SceneState& state);
 
   /// Applies edits of fields made from code: re-reads linked values and re-initialises every
-  /// component in scene order. Throws SceneError on errors (e.g. an edited value out of range).
+  /// component in scene order (Component::reinit(), by default init() again), then bwdInit().
+  /// This restarts the simulation: every state starts again from its fields (a MechanicalObject
+  /// from its `position` and `velocity`, a constraint without its points), the time goes back to
+  /// the start time, and the state after this call is what reset() returns to. Throws SceneError
+  /// on errors (e.g. an edited value out of range).
   void reinit();
   /// The same for edits of the fields of `edited` only: re-initialises them and every component
   /// that depends on them (that links to one of their fields, or to one of them, directly or

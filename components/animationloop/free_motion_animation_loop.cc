@@ -255,7 +255,7 @@ void FreeMotionAnimationLoop::step(Node& root, double dt) {
   for (std::size_t i = 0; i < constraints.size(); ++i) {
     const Index first = first_rows[i];
     const Index end = i + 1 < constraints.size() ? first_rows[i + 1] : rows;
-    constraints[i]->storeLambda(first, lambda_.segment(first, end - first));
+    constraints[i]->finishStep(first, lambda_.segment(first, end - first));
   }
   root.setTime(t + dt);
   if (!check_.end(root)) return;  // a broken state: no end-step event acts on it

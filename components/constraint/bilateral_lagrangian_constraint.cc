@@ -59,8 +59,8 @@ void BilateralLagrangianConstraint::buildConstraints(ConstraintSet& set) {
   }
 }
 
-void BilateralLagrangianConstraint::storeLambda(Index /*first_row*/,
-                                                const Eigen::Ref<const Eigen::VectorXd>& lambda) {
+void BilateralLagrangianConstraint::finishStep(Index /*first_row*/,
+                                               const Eigen::Ref<const Eigen::VectorXd>& lambda) {
   for (std::size_t i = 0; i < forces_.size() && 3 * i + 2 < static_cast<std::size_t>(lambda.size());
        ++i)
     forces_[i] = lambda.segment<3>(static_cast<long>(3 * i));

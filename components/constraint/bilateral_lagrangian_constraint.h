@@ -21,7 +21,7 @@ class BilateralLagrangianConstraint : public BaseConstraint {
   void saveState(StateArchive& out) const override;
   void restoreState(const StateArchive& in) override;
   void buildConstraints(ConstraintSet& set) override;
-  void storeLambda(Index first_row, const Eigen::Ref<const Eigen::VectorXd>& lambda) override;
+  void finishStep(Index first_row, const Eigen::Ref<const Eigen::VectorXd>& lambda) override;
 
   /// The last forces on each pair (N), the force on object2's point (object1 gets the opposite).
   const std::vector<Vec3>& forces() const { return forces_; }

@@ -1,10 +1,11 @@
 #pragma once
 
 #include <array>
-#include <optional>
 #include <vector>
 
-#include "components/constraint/tissue_patch.h"
+#include "components/constraint/needle_insertion_state.h"
+#include "components/constraint/needle_shaft.h"
+#include "components/constraint/tissue_point_locator.h"
 #include "components/topology/topology_container.h"
 #include "framework/base_constraint.h"
 #include "framework/base_mechanical_state.h"
@@ -74,26 +75,14 @@ namespace haystack::components {
 ///   far side (of an abdominal wall, say): it loses its rows and no shaft points are created
 ///   until it is back inside; the shaft points keep holding the needle.
 ///
-/// State (saveState): punctured, exit and contact flags, the contact point, tip and entry points,
-/// shaft points with their last forces (warm starts), the last net force and the last build's
-/// rows (read by storeLambda and lastRows()).
+/// State (saveState): NeedleInsertionState (needle_insertion_state.h), which also holds the
+/// puncture / cut / slide state machine that finishStep runs; the geometry of the needle and of
+/// the tissue is in needle_shaft.h and tissue_point_locator.h.
 class NeedleInsertionConstraint : public BaseConstraint {
  public:
-  /// A material point of the tissue: its tetrahedron and barycentric weights (sum 1), and, with
-  /// spreadRadius > 0, the patch of nodes its rows act on (empty: the tetrahedron's nodes).
-  struct TissuePoint {
-    Index tetrahedron = 0;
-    std::array<Index, 4> nodes{};
-    std::array<double, 4> weights{};
-    TissuePatch patch;
-  };
-  /// A tissue point along the cut path, tied to the needle at coordinate sigma (m).
-  struct ShaftPoint {
-    TissuePoint tissue;
-    double sigma = 0;
-    Vec3 lambda = Vec3::Zero();  // last forces: lateral 1, lateral 2, axial (N)
-  };
-  enum class RowKind { kPuncture, kTip, kShaft };
+  using TissuePoint = components::TissuePoint;
+  using ShaftPoint = components::ShaftPoint;
+  using RowKind = NeedleRowKind;
 
   NeedleInsertionConstraint();
   void init() override;
@@ -101,31 +90,31 @@ class NeedleInsertionConstraint : public BaseConstraint {
   void saveState(StateArchive& out) const override;
   void restoreState(const StateArchive& in) override;
   void buildConstraints(ConstraintSet& set) override;
-  void storeLambda(Index first_row, const Eigen::Ref<const Eigen::VectorXd>& lambda) override;
+  void finishStep(Index first_row, const Eigen::Ref<const Eigen::VectorXd>& lambda) override;
 
   /// The tissue's state (null before init).
   const MechanicalState<Vec3Types>* tissue() const { return tissue_; }
   /// Whether the tip has punctured the surface.
-  bool punctured() const { return punctured_; }
+  bool punctured() const { return state_.punctured; }
   /// Whether the tip, after puncturing, has come out through the tissue's far side (it is then
   /// free: no tip rows, no new shaft points, until it is pulled back in).
-  bool tipOutside() const { return tip_outside_; }
+  bool tipOutside() const { return state_.tip_outside; }
   /// The last axial force of the puncture contact (N, in [0, punctureForce]), 0 once punctured.
-  double contactForce() const { return contact_lambda_[0]; }
+  double contactForce() const { return state_.contact_lambda[0]; }
   /// Whether the tip, not yet through the surface, holds a material point of it (see above).
-  bool inContact() const { return anchored_; }
+  bool inContact() const { return state_.anchored; }
   /// The last axial force of the tip row (cutting resistance, N, in [0, cuttingForce]).
-  double cuttingResistance() const { return tip_lambda_[2]; }
+  double cuttingResistance() const { return state_.tip_lambda[2]; }
   /// The last net force of all rows on the needle, N, world frame.
-  const Vec3& needleForce() const { return needle_force_; }
+  const Vec3& needleForce() const { return state_.needle_force; }
   /// The last axial resistance: −a·needleForce(), N (positive when the tissue holds the needle
   /// back).
   double axialForce() const;
   /// The tip's current material point in the tissue (valid when punctured()).
-  const TissuePoint& tipPoint() const { return tip_point_; }
-  const std::vector<ShaftPoint>& shaftPoints() const { return shaft_; }
+  const TissuePoint& tipPoint() const { return state_.tip_point; }
+  const std::vector<ShaftPoint>& shaftPoints() const { return state_.shaft; }
   /// The position of a tissue point at the tissue's current positions, m, world frame.
-  Vec3 position(const TissuePoint& p) const;
+  Vec3 position(const TissuePoint& p) const { return locator_.position(p); }
   /// The rows of the last build, in order, one entry per point: its kind and number of rows
   /// (puncture: 3, axial then lateral; tip and shaft: 2 lateral rows then the axial one; the tip:
   /// only the axial one while the newest shaft point is less than pointSpacing/2 behind it).
@@ -136,53 +125,13 @@ class NeedleInsertionConstraint : public BaseConstraint {
   std::vector<BuiltRows> lastRows() const;
 
  private:
-  struct NeedlePoint {
-    Index element = 0;  // between nodes element and element + 1
-    double s = 0;       // in [0, 1]
-  };
-  /// A material point of the boundary: a boundary triangle and barycentric weights (sum 1), and,
-  /// with spreadRadius > 0, the patch of nodes its rows act on (empty: the triangle's nodes).
-  struct SurfacePoint {
-    Index triangle = 0;  // index in TopologyContainer::boundaryTriangles()
-    std::array<double, 3> weights{};
-    TissuePatch patch;
-  };
-  /// A block of rows added by the last build.
-  struct Built {
-    RowKind kind;
-    Index offset;             // first row, relative to this constraint's first row
-    Index point;              // shaft point index (kShaft)
-    int first;                // first direction used: 0, or 2 (the axial row only)
-    std::array<Vec3, 3> dir;  // row directions (kPuncture: axial, lateral, lateral)
-    SurfacePoint contact;     // kPuncture: the surface point the tip pushes
-  };
-
-  NeedlePoint needlePointAt(double sigma) const;
-  Vec3 needlePosition(const NeedlePoint& p) const;
-  Vec3 elementAxis(Index element) const;
-  /// A unit vector perpendicular to the unit vector `axis`, continuous in it (see bwdInit).
-  Vec3 lateralDirection(const Vec3& axis) const;
-  /// The tetrahedron containing p (current positions; weights ≥ −1e-9), `hint` tried first.
-  std::optional<TissuePoint> containing(const Vec3& p, Index hint) const;
-  /// The tetrahedron containing p or, when p is in none, the one it is least outside of, with
-  /// extrapolated weights.
-  TissuePoint nearest(const Vec3& p, Index hint) const;
-  /// The first tetrahedron found holding p, `hint` tried first, else the one p is least outside
-  /// of among those tried; `boxed`: try only those whose bounding box holds p.
-  TissuePoint locate(const Vec3& p, Index hint, bool boxed) const;
-  /// `point` with its patch over the ball of spreadRadius about its position (unchanged when
-  /// spreadRadius is 0 or the ball holds too few nodes).
-  TissuePoint spread(TissuePoint point) const;
-  /// Closest point of the shaft to p, as a needle coordinate (m).
-  double project(const Vec3& p) const;
+  /// The three rows of a tissue point held at needle point `np`: two lateral bilateral rows
+  /// (unless `lateral` is false) and an axial threshold row.
   void addPointRows(ConstraintSet& set, Index base, RowKind kind, Index point,
                     const NeedlePoint& np, const TissuePoint& tp, double axial_threshold,
                     bool one_sided, bool lateral, const Vec3& warm);
+  /// The puncture contact's three rows (when the tip axis meets the surface).
   void addPunctureRow(ConstraintSet& set, Index base);
-  /// End of step (positions corrected): cut path, shaft points.
-  void advance();
-  /// The state at init: not punctured, no points.
-  void clearState();
 
   // Parameters.
   Link<BaseMechanicalState> needle_link_;
@@ -196,21 +145,10 @@ class NeedleInsertionConstraint : public BaseConstraint {
   Data<double> spread_radius_;
   MechanicalState<Rigid3Types>* needle_ = nullptr;
   MechanicalState<Vec3Types>* tissue_ = nullptr;
-  std::vector<double> arc_;  // rest arc length at each needle node, m (n)
-  Vec3 lateral_reference_ = Vec3::UnitY();
+  NeedleShaft shaft_;           // the needle's geometry (bwdInit)
+  TissuePointLocator locator_;  // the tissue's (bwdInit)
 
-  // State.
-  bool punctured_ = false;
-  bool tip_outside_ = false;
-  bool anchored_ = false;               // the tip holds contact_point_
-  SurfacePoint contact_point_;          // valid when anchored_
-  Vec3 contact_lambda_ = Vec3::Zero();  // last puncture-contact forces, N (axial, lateral × 2)
-  TissuePoint tip_point_;
-  TissuePoint entry_;  // where the tip entered (the first point of the path)
-  Vec3 tip_lambda_ = Vec3::Zero();
-  std::vector<ShaftPoint> shaft_;
-  Vec3 needle_force_ = Vec3::Zero();
-  std::vector<Built> built_;
+  NeedleInsertionState state_;
 };
 
 }  // namespace haystack::components
