@@ -14,8 +14,9 @@ namespace haystack {
 /// from the forces found for them.
 class BaseConstraint : public Component {
  public:
-  /// Appends this step's rows to `set`, at the current (free-motion) positions. Does not change
-  /// the constraint's state (a build may be repeated, e.g. by a derivative check).
+  /// Appends this step's rows to `set`, at the current (free-motion) positions. Building again
+  /// at the same positions gives the same rows (a build may be repeated, e.g. by a derivative
+  /// check): the constraint's state moves on in finishStep() only.
   virtual void buildConstraints(ConstraintSet& set) = 0;
   /// The end of the constraint's step, once the positions are corrected: `lambda` holds the
   /// forces (N) found for the rows this constraint added (its first row being `first_row`). The
