@@ -20,6 +20,7 @@ add_library(haystack_scene_writer STATIC
   scene/insertion_scene.cc
 )
 haystack_target_defaults(haystack_scene_writer)
+target_link_libraries(haystack_scene_writer PUBLIC Eigen3::Eigen)
 # The needle guide's URDF, embedded byte for byte so that every scene written gets its own copy
 # (scenes must not depend on where the repository is); scenes/needle/needle_guide.urdf stays the
 # only source: editing it re-runs CMake, which regenerates the header.
@@ -40,7 +41,8 @@ add_library(haystack_surface STATIC
   mesh/surface_repair.cc
 )
 haystack_target_defaults(haystack_surface)
-target_link_libraries(haystack_surface PRIVATE haystack_components assimp::assimp)
+# Its headers hold Vec3 (framework/types.h): Eigen is public.
+target_link_libraries(haystack_surface PUBLIC Eigen3::Eigen PRIVATE haystack_components assimp::assimp)
 
 # Patient-like anatomies and the paper's datasets (`haystack phantom`).
 add_library(haystack_phantom STATIC

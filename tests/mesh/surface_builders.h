@@ -17,15 +17,14 @@
 namespace haystack::testing {
 
 using tools::mesh::enclosedVolume;
-using tools::mesh::Point;
 using tools::mesh::SurfaceMesh;
 using tools::mesh::Tri;
 
 /// The icosphere of tools/mesh with `levels` subdivisions (20 · 4^levels triangles), scaled to
 /// `radius` (m) around `centre`.
-inline SurfaceMesh icosphere(int levels, double radius, const Point& centre = {0, 0, 0}) {
+inline SurfaceMesh icosphere(int levels, double radius, const Vec3& centre = {0, 0, 0}) {
   SurfaceMesh s = tools::mesh::icosphere(levels);
-  for (Point& p : s.points)
+  for (Vec3& p : s.points)
     for (int k = 0; k < 3; ++k) p[k] = centre[k] + radius * p[k];
   return s;
 }
@@ -53,9 +52,10 @@ inline SurfaceMesh openBand(std::size_t around, std::size_t rows, double radius,
 /// normals outward.
 inline SurfaceMesh tessellatedBox(std::size_t n, double side) {
   SurfaceMesh s;
-  std::map<Point, std::size_t> index;  // the faces share their edges' points
+  std::map<Vec3, std::size_t, tools::mesh::LexicographicLess>
+      index;  // the faces share their edges' points
   auto point = [&](int axis, double level, std::size_t i, std::size_t j) {
-    Point p;
+    Vec3 p;
     p[axis] = level;
     p[(axis + 1) % 3] = side * static_cast<double>(i) / static_cast<double>(n);
     p[(axis + 2) % 3] = side * static_cast<double>(j) / static_cast<double>(n);
@@ -84,7 +84,7 @@ inline SurfaceMesh tessellatedBox(std::size_t n, double side) {
 /// `b`'s triangles after `a`'s, as one surface.
 inline SurfaceMesh merged(const SurfaceMesh& a, const SurfaceMesh& b) {
   SurfaceMesh s = a;
-  for (const Point& p : b.points) s.points.push_back(p);
+  for (const Vec3& p : b.points) s.points.push_back(p);
   for (const Tri& t : b.triangles)
     s.triangles.push_back({t[0] + a.points.size(), t[1] + a.points.size(), t[2] + a.points.size()});
   return s;

@@ -46,8 +46,8 @@ TEST_P(SurfaceFileRoundTrip, KeepsTrianglesAndPointsInMillimetresAndMetres) {
     double worst = 0;
     for (std::size_t t = 0; t < sphere.triangles.size(); ++t)
       for (int k = 0; k < 3; ++k) {
-        const Point& p = sphere.points[sphere.triangles[t][k]];
-        const Point& q = back.points[back.triangles[t][k]];
+        const Vec3& p = sphere.points[sphere.triangles[t][k]];
+        const Vec3& q = back.points[back.triangles[t][k]];
         worst = std::max(worst, std::hypot(p[0] - q[0], p[1] - q[1], p[2] - q[2]));
       }
     EXPECT_LT(worst, 1e-7) << "m; unit " << unit;  // single precision of ~0.4 m (or 400 mm)

@@ -23,8 +23,7 @@ using tools::mesh::Tri;
 /// `centre`: `stacks` bands from pole to pole (along z), `slices` around, fans at the poles (their
 /// thin triangles as a CT surface may have); normals outward. 2 · slices · (stacks - 1)
 /// triangles.
-inline SurfaceMesh ellipsoidSurface(int stacks, int slices, std::array<double, 3> axes,
-                                    std::array<double, 3> centre = {0, 0, 0}) {
+inline SurfaceMesh ellipsoidSurface(int stacks, int slices, Vec3 axes, Vec3 centre = Vec3::Zero()) {
   SurfaceMesh s;
   auto at = [&](double polar, double azimuth) {
     s.points.push_back({centre[0] + axes[0] * std::sin(polar) * std::cos(azimuth),
@@ -53,7 +52,7 @@ inline SurfaceMesh ellipsoidSurface(int stacks, int slices, std::array<double, 3
 /// length / 2 to centre.x + length / 2, `around` × `along` quads split in two; both ends open
 /// (two boundary loops); normals away from the axis.
 inline SurfaceMesh tubeSurface(double radius, double length, int around, int along,
-                               std::array<double, 3> centre = {0, 0, 0}) {
+                               Vec3 centre = Vec3::Zero()) {
   SurfaceMesh s;
   for (int j = 0; j <= along; ++j)
     for (int i = 0; i < around; ++i) {

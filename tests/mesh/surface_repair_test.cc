@@ -30,7 +30,7 @@ std::string defectOf(const SurfaceMesh& s, SurfaceKind kind, const RepairOptions
 }
 
 /// The point "(x, y, z) m" after `after` in `message`.
-Point pointIn(const std::string& message, const std::string& after) {
+Vec3 pointIn(const std::string& message, const std::string& after) {
   const std::regex pattern(after + R"( \(([-0-9.e+]+), ([-0-9.e+]+), ([-0-9.e+]+)\) m)");
   std::smatch m;
   if (!std::regex_search(message, m, pattern)) {
@@ -40,7 +40,7 @@ Point pointIn(const std::string& message, const std::string& after) {
   return {std::stod(m[1]), std::stod(m[2]), std::stod(m[3])};
 }
 
-double distance(const Point& a, const Point& b) {
+double distance(const Vec3& a, const Vec3& b) {
   return std::hypot(a[0] - b[0], a[1] - b[1], a[2] - b[2]);
 }
 
@@ -83,7 +83,7 @@ TEST(SurfaceRepair, UnweldedTrianglesAreWeldedBack) {
     Tri u;
     for (int k = 0; k < 3; ++k) {
       u[k] = soup.points.size();
-      Point p = sphere.points[t[k]];
+      Vec3 p = sphere.points[t[k]];
       p[k] += 3e-7 * ((soup.points.size() % 3) - 1.0);
       soup.points.push_back(p);
     }
@@ -115,7 +115,7 @@ TEST(SurfaceRepair, RemovedPatchIsFilled) {
   // The triangles within 6 mm of a vertex: a hole of 12 edges.
   SurfaceMesh sphere = icosphere(4, 0.05);
   const double volume = enclosedVolume(sphere);
-  const Point centre = sphere.points[40];
+  const Vec3 centre = sphere.points[40];
   std::erase_if(sphere.triangles, [&](const Tri& t) {
     for (std::size_t v : t)
       if (distance(sphere.points[v], centre) < 0.006) return true;
@@ -196,7 +196,7 @@ TEST(SurfaceRepair, BlocksTouchingAlongAnEdgeAreSplitApart) {
   const double side = 0.02;
   const SurfaceMesh a = tessellatedBox(4, side);
   SurfaceMesh b = a;
-  for (Point& p : b.points) {
+  for (Vec3& p : b.points) {
     p[0] += side;
     p[1] += side;
   }
@@ -217,7 +217,7 @@ TEST(SurfaceRepair, BlocksTouchingAlongAnEdgeAreSplitApart) {
     EXPECT_NEAR(volume, 2 * side * side * side, 0.01 * 2 * side * side * side);
     EXPECT_LT(volume, 2 * side * side * side);
     // The sheets no longer touch: every vertex of the contact line moved off it, into its block.
-    for (const Point& p : r.surface.points)
+    for (const Vec3& p : r.surface.points)
       EXPECT_GT(std::hypot(p[0] - side, p[1] - side), 1e-4) << p[0] << " " << p[1] << " " << p[2];
   }
 }
@@ -226,9 +226,9 @@ TEST(SurfaceRepair, BlocksTouchingAlongAnEdgeAreSplitApart) {
 // bow-tie); each sphere gets its own copy of it.
 TEST(SurfaceRepair, ABowTieVertexIsSplit) {
   const SurfaceMesh a = icosphere(2, 0.05);
-  const Point tip = a.points[0];
+  const Vec3 tip = a.points[0];
   SurfaceMesh b = a;
-  for (Point& p : b.points)
+  for (Vec3& p : b.points)
     for (int k = 0; k < 3; ++k) p[k] = 2 * tip[k] - p[k];  // point reflection through the tip
   for (Tri& t : b.triangles) std::swap(t[1], t[2]);
   const RepairedSurface r = repairSurface(merged(a, b), SurfaceKind::kClosed);
@@ -240,7 +240,7 @@ TEST(SurfaceRepair, ABowTieVertexIsSplit) {
   EXPECT_NEAR(r.enclosed_volume, 2 * enclosedVolume(a), 0.01 * enclosedVolume(a));
   // The two copies: a tenth of an edge (1.5 mm) from the tip, on either side of it.
   std::size_t near_tip = 0;
-  for (const Point& p : r.surface.points) {
+  for (const Vec3& p : r.surface.points) {
     const double d = distance(p, tip);
     if (d < 0.01) {
       ++near_tip;
@@ -255,7 +255,7 @@ TEST(SurfaceRepair, OverlappingSpheresAreRejectedAsSelfIntersecting) {
   const std::string message = defectOf(s, SurfaceKind::kClosed);
   EXPECT_EQ(message.rfind("it intersects itself: ", 0), 0u) << message;
   // The crossing is on both spheres (within the polyhedra's sag, 0.3 mm).
-  const Point p = pointIn(message, "cross at");
+  const Vec3 p = pointIn(message, "cross at");
   EXPECT_NEAR(distance(p, {0, 0, 0}), 0.05, 5e-4);
   EXPECT_NEAR(distance(p, {0.05, 0.01, 0}), 0.05, 5e-4);
 }
@@ -271,7 +271,7 @@ TEST(SurfaceRepair, LargeTrianglesCuttingThroughAreFound) {
       defectOf(merged(icosphere(3, 0.05), tet), SurfaceKind::kClosed, options);
   EXPECT_EQ(message.rfind("it intersects itself: ", 0), 0u) << message;
   EXPECT_NE(message.find(" and triangle 1,28"), std::string::npos) << message;  // the tet's
-  const Point p = pointIn(message, "cross at");
+  const Vec3 p = pointIn(message, "cross at");
   EXPECT_NEAR(p[2], 0, 1e-12);
   EXPECT_NEAR(std::hypot(p[0], p[1]), 0.05, 5e-4);
 }
@@ -311,8 +311,8 @@ TEST(SurfaceRepair, SmallHoleInTheSkinIsFilledAndInwardSkinTurned) {
   EXPECT_EQ(turned.repairs.back(), "turned 1 inside-out piece (2,560 triangles) outward");
   // Outward: the first triangle's normal points away from the axis.
   const Tri& t = turned.surface.triangles[0];
-  const Point &a = turned.surface.points[t[0]], &b = turned.surface.points[t[1]],
-              &c = turned.surface.points[t[2]];
+  const Vec3 &a = turned.surface.points[t[0]], &b = turned.surface.points[t[1]],
+             &c = turned.surface.points[t[2]];
   const double nx = (b[1] - a[1]) * (c[2] - a[2]) - (b[2] - a[2]) * (c[1] - a[1]);
   const double ny = (b[2] - a[2]) * (c[0] - a[0]) - (b[0] - a[0]) * (c[2] - a[2]);
   EXPECT_GT(nx * a[0] + ny * a[1], 0);
@@ -346,7 +346,7 @@ TEST(SurfaceRepair, DegenerateAndDuplicateTrianglesAreRemoved) {
   const double volume = enclosedVolume(sphere);
   const Tri t = sphere.triangles[5];
   const std::size_t a = t[0], b = t[1], c = t[2], m = sphere.points.size();
-  Point mid;
+  Vec3 mid;
   for (int k = 0; k < 3; ++k) mid[k] = (sphere.points[a][k] + sphere.points[b][k]) / 2;
   sphere.points.push_back(mid);
   sphere.triangles[5] = {a, m, c};
@@ -378,7 +378,7 @@ TEST(SurfaceRepair, GeometryOnlySurfacesMayOverlapTouchAndBeOpen) {
   // A bone touching the first at a vertex and a duplicate triangle: the clean-up still runs
   // (the shared vertex welded, the duplicate dropped), the bow-tie stays.
   SurfaceMesh touching = a;
-  for (Point& p : touching.points)
+  for (Vec3& p : touching.points)
     for (int k = 0; k < 3; ++k) p[k] = 2 * a.points[0][k] - p[k];
   for (Tri& t : touching.triangles) std::swap(t[1], t[2]);
   SurfaceMesh dirty = merged(s, touching);

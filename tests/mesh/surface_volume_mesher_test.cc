@@ -66,7 +66,7 @@ TEST_F(SurfaceVolumeMesherTest, EllipsoidHasTheTargetCountAndTheSurfacesVolume) 
   // Remeshed, not the input's 9,024 triangles kept: about 1,500 at this size.
   EXPECT_LT(mesh::boundaryTriangles(m.mesh).size(), surface.triangles.size() / 2);
   // Its nodes stay on or inside the ellipsoid: (x/a)² + ... ≤ 1, within the chords' sag.
-  for (const mesh::Point& p : m.mesh.points) {
+  for (const Vec3& p : m.mesh.points) {
     const double r2 = std::pow((p[0] - 0.01) / 0.06, 2) + std::pow((p[1] + 0.02) / 0.05, 2) +
                       std::pow((p[2] - 0.3) / 0.04, 2);
     ASSERT_LE(r2, 1 + 1e-6);
@@ -185,7 +185,7 @@ TEST_F(SurfaceVolumeMesherTest, SliversAndAHandleAreRepairedAsTheyAreAndMesh) {
   // Slivers: on each of 20 edges of a sphere, a vertex 1 % of the way along, splitting the two
   // triangles beside it into two each (four triangles, two of them needles).
   mesh::SurfaceMesh sphere = mesh::icosphere(3);
-  for (mesh::Point& p : sphere.points)
+  for (Vec3& p : sphere.points)
     for (double& c : p) c *= 0.05;
   for (std::size_t e = 0; e < 20; ++e) {
     const mesh::Tri t = sphere.triangles[7 * e];
@@ -197,7 +197,7 @@ TEST_F(SurfaceVolumeMesherTest, SliversAndAHandleAreRepairedAsTheyAreAndMesh) {
     std::size_t d = 0;
     for (std::size_t v : sphere.triangles[u])
       if (v != a && v != b) d = v;
-    mesh::Point p;
+    Vec3 p;
     for (int k = 0; k < 3; ++k)
       p[k] = sphere.points[a][k] + 0.01 * (sphere.points[b][k] - sphere.points[a][k]);
     const std::size_t q = sphere.points.size();

@@ -48,7 +48,7 @@ TEST_F(WallShellTest, Patient1SkinGivesTheShippedWallsVolume) {
   const double volume = testing::tetQuality(shipped.positions(), shipped.tetrahedra()).volume;
   const mesh::SurfaceMesh input = testing::surfaceOf(testing::topologyOf(*skin));
   const mesh::SurfaceMesh shell =
-      mesh::wallShell(input, thickness, {offset[0], offset[1], offset[2]});
+      mesh::wallShell(input, thickness, Vec3(offset[0], offset[1], offset[2]));
   EXPECT_TRUE(closedAndConsistent(shell.triangles));
   EXPECT_NEAR(mesh::enclosedVolume(shell), volume, 0.02 * volume);  // positive: outward
   // The skin's triangles come first and face away from the body (the skin's own normals).
@@ -114,7 +114,7 @@ TEST_F(WallShellTest, OpenTubesWallMeshesToTheAnnulus) {
   EXPECT_NEAR(q.volume, expected, 0.02 * expected);
 }
 
-double distance(const mesh::Point& a, const mesh::Point& b) {
+double distance(const Vec3& a, const Vec3& b) {
   return std::hypot(a[0] - b[0], a[1] - b[1], a[2] - b[2]);
 }
 
@@ -246,7 +246,7 @@ TEST_F(WallShellTest, SkinPatchKeepsTheNearComponentCutSmoothlyByTheSphere) {
     for (std::size_t& v : t) v += first_points;
     skin.triangles.push_back(t);
   }
-  const mesh::Point centre = {0.02, 0, 0.11};
+  const Vec3 centre = {0.02, 0, 0.11};
   const double radius = 0.2;
   bool reaches_second = false;
   for (std::size_t v = first_points; v < skin.points.size(); ++v)
@@ -270,7 +270,7 @@ TEST_F(WallShellTest, SkinPatchKeepsTheNearComponentCutSmoothlyByTheSphere) {
     const auto& q = patch.points[t[0]];
     EXPECT_GT(n.dot(Eigen::Vector3d(0, q[1], q[2])) * side, 0);
   }
-  for (const mesh::Point& q : patch.points) {
+  for (const Vec3& q : patch.points) {
     EXPECT_NEAR(std::hypot(q[1], q[2]), 0.1, 1e-3);  // on the first tube (chords sag 0.2 mm)
     EXPECT_LE(distance(q, centre), radius + 0.2 * edge);
   }
@@ -282,7 +282,7 @@ TEST_F(WallShellTest, SkinPatchKeepsTheNearComponentCutSmoothlyByTheSphere) {
   for (const auto& [e, n] : uses) {
     if (n != 1) continue;
     for (std::size_t v : {e.first, e.second}) {
-      const mesh::Point& q = patch.points[v];
+      const Vec3& q = patch.points[v];
       if (std::abs(std::abs(q[0]) - 0.2) < 1e-12) continue;
       EXPECT_NEAR(distance(q, centre), radius, 0.2 * edge);
       ++rim;
@@ -297,7 +297,7 @@ TEST_F(WallShellTest, SkinPatchKeepsTheNearComponentCutSmoothlyByTheSphere) {
     const double x = -0.2 + 0.4 * (i + 0.5) / nx;
     for (int k = 0; k < na; ++k) {
       const double angle = 2 * std::numbers::pi * (k + 0.5) / na;
-      const mesh::Point q = {x, 0.1 * std::cos(angle), 0.1 * std::sin(angle)};
+      const Vec3 q = {x, 0.1 * std::cos(angle), 0.1 * std::sin(angle)};
       if (distance(q, centre) <= radius) exact += (0.4 / nx) * (2 * std::numbers::pi * 0.1 / na);
     }
   }

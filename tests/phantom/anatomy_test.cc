@@ -14,14 +14,13 @@ namespace haystack {
 namespace {
 
 namespace phantom = tools::phantom;
-using tools::mesh::Point;
 
 // Written out here, not the library's mesh::enclosedVolume(): tumourSurface() is scaled by that
 // one.
 double volumeByDivergence(const tools::mesh::SurfaceMesh& m) {
   double v = 0;
   for (const auto& t : m.triangles) {
-    const Point &a = m.points[t[0]], &b = m.points[t[1]], &c = m.points[t[2]];
+    const Vec3 &a = m.points[t[0]], &b = m.points[t[1]], &c = m.points[t[2]];
     v += (a[0] * (b[1] * c[2] - b[2] * c[1]) - a[1] * (b[0] * c[2] - b[2] * c[0]) +
           a[2] * (b[0] * c[1] - b[1] * c[0])) /
          6;
@@ -31,8 +30,8 @@ double volumeByDivergence(const tools::mesh::SurfaceMesh& m) {
 
 double diameter(const tools::mesh::SurfaceMesh& m) {
   double d = 0;
-  for (const Point& p : m.points)
-    for (const Point& q : m.points)
+  for (const Vec3& p : m.points)
+    for (const Vec3& q : m.points)
       d = std::max(d, std::hypot(p[0] - q[0], p[1] - q[1], p[2] - q[2]));
   return d;
 }
@@ -53,7 +52,7 @@ TEST_P(AnatomyTest, TumoursMatchTableOneInSizeAndSituation) {
     EXPECT_NEAR(diameter(surface), t.spec.diameter, 0.10 * t.spec.diameter);
     // The situations, measured independently on the written surface's points.
     double vessel = 1e9, skin = 1e9;
-    for (const Point& p : surface.points) {
+    for (const Vec3& p : surface.points) {
       vessel = std::min(vessel, phantom::vesselDistance(a.vessels, p, nullptr));
       skin = std::min(skin, phantom::skinDistance(a.wall, p));
       EXPECT_LT(a.liver.implicit(p), 1.0) << "tumour outside the liver";
@@ -84,12 +83,12 @@ TEST_P(AnatomyTest, VesselsLieInsideTheLiverAndTheLiverBelowTheWall) {
   for (const auto& tree : a.vessels) {
     const auto surface = phantom::vesselSurface(tree);
     EXPECT_GT(volumeByDivergence(surface), 0) << tree.name;
-    for (const Point& p : surface.points) EXPECT_LT(a.liver.implicit(p), 1.0) << tree.name;
+    for (const Vec3& p : surface.points) EXPECT_LT(a.liver.implicit(p), 1.0) << tree.name;
   }
   // The liver's top stays below the wall's inner surface (skin distance > thickness).
   for (const auto& tree : a.vessels)
     for (const auto& branch : tree.branches)
-      for (const Point& p : branch.centreline)
+      for (const Vec3& p : branch.centreline)
         EXPECT_GT(phantom::skinDistance(a.wall, p), a.wall.thickness);
   // Five small anchors, each centred in or on the liver (the ligaments' on its surface): the
   // vessels' entries fixed, the two ligaments by springs.

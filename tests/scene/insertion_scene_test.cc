@@ -19,10 +19,10 @@ TEST(InsertionSceneTest, TheEmbeddedGuideIsTheShippedUrdfByteForByte) {
 }
 
 TEST(InsertionSceneTest, GuideSettingsInvertTheGuidesDirection) {
-  const Point entry{0.01, -0.02, 0.003};
+  const Vec3 entry{0.01, -0.02, 0.003};
   for (const auto& [a, t] : {std::pair{0.5, 0.3}, std::pair{-2.0, 1.2}, std::pair{3.0, 0.05},
                              std::pair{-1.5707963267948966, 0.124}}) {
-    const Point v{std::sin(t) * std::cos(a), std::sin(t) * std::sin(a), -std::cos(t)};
+    const Vec3 v{std::sin(t) * std::cos(a), std::sin(t) * std::sin(a), -std::cos(t)};
     const auto g = guideSettings(entry, v);
     EXPECT_STREQ(g[0].joint, "entry_x");
     EXPECT_STREQ(g[1].joint, "entry_y");

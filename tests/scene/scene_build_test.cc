@@ -128,7 +128,7 @@ TEST_F(SceneBuildTest, RoundTripOfAPhantomPatientKeepsTheVolumes) {
 /// the band of surface_builders.h stretched onto it, normals inward (as a segmentation may give).
 mesh::SurfaceMesh ctSkin(int around, int along) {
   mesh::SurfaceMesh s = testing::reversed(testing::openBand(around, along, 1.0, 0.30));
-  for (mesh::Point& p : s.points) p = {0.20 * p[1], -0.15 + p[2], 0.15 * p[0] - 0.15};
+  for (Vec3& p : s.points) p = {0.20 * p[1], -0.15 + p[2], 0.15 * p[0] - 0.15};
   return s;
 }
 
@@ -143,7 +143,7 @@ TEST_F(SceneBuildTest, CopesWithACtLikeSkinOpenAtTheCutPlanesWithHolesAndDuplica
   mesh::writeSurfaceFile(skin_file, skin, 1e-3);
   // Another organ: a 2 cm ball behind the liver's left end, away from the needle.
   mesh::SurfaceMesh stomach = mesh::icosphere(2);
-  for (mesh::Point& p : stomach.points) p = {0.12 + 0.02 * p[0], 0.02 * p[1], -0.12 + 0.02 * p[2]};
+  for (Vec3& p : stomach.points) p = {0.12 + 0.02 * p[0], 0.02 * p[1], -0.12 + 0.02 * p[2]};
   const std::string stomach_file = dir_ + "/stomach.obj";
   mesh::writeSurfaceFile(stomach_file, stomach, 1e-3);
   const auto r = build(
@@ -175,7 +175,7 @@ TEST_F(SceneBuildTest, AnApproachTheNeedleGuideCannotReachIsRejectedBeforeMeshin
   // Patient 1 moved 30 cm along x: the entry point is beyond the guide's entry_x (±0.25 m).
   auto shifted = [&](const std::string& msh, const std::string& file) {
     mesh::SurfaceMesh s = mesh::readSurfaceFile(msh, 1.0);
-    for (mesh::Point& p : s.points) p[0] += 0.3;
+    for (Vec3& p : s.points) p[0] += 0.3;
     mesh::writeSurfaceFile(dir_ + "/" + file, s, 1e-3);
     return dir_ + "/" + file;
   };
@@ -220,7 +220,7 @@ TEST_F(SceneBuildTest, ALiverInTheWrongUnitIsRejected) {
 TEST_F(SceneBuildTest, ALiverWithALargeHoleIsRejectedWithItsFileNamed) {
   mesh::SurfaceMesh s = mesh::readSurfaceFile(kPatient + "liver_surface.msh", 1.0);
   // A hole 6 cm across: the triangles within 3 cm of the first one's first vertex taken away.
-  const mesh::Point c = s.points[s.triangles[0][0]];
+  const Vec3 c = s.points[s.triangles[0][0]];
   std::vector<mesh::Tri> kept;
   for (const mesh::Tri& t : s.triangles)
     if (std::hypot(s.points[t[0]][0] - c[0], s.points[t[0]][1] - c[1], s.points[t[0]][2] - c[2]) >
@@ -259,7 +259,7 @@ TEST_F(SceneBuildTest, ASkinWithANonManifoldEdgeATightBumpAndACropBuilds) {
   for (std::size_t v = 0; v < skin.points.size(); ++v)
     if ((at(v) - wanted).norm() < (at(top) - wanted).norm()) top = v;
   const Vec3 bump = at(top);
-  for (mesh::Point& p : skin.points) {
+  for (Vec3& p : skin.points) {
     const Vec3 q(p[0], p[1], p[2]);
     const Vec3 moved = q + 0.01 * std::exp(-(q - bump).squaredNorm() / 1e-4) * outward(q);
     p = {moved.x(), moved.y(), moved.z()};

@@ -140,7 +140,7 @@ struct MeshCommand : Command {
       return usage("ribs", e.what());
     }
     const std::size_t open_edges = mesh::openEdgeCount(ribs_mesh.triangles);
-    mesh::Point lo = ribs_mesh.points.front(), hi = lo;
+    Vec3 lo = ribs_mesh.points.front(), hi = lo;
     for (const auto& p : ribs_mesh.points)
       for (int k = 0; k < 3; ++k) lo[k] = std::min(lo[k], p[k]), hi[k] = std::max(hi[k], p[k]);
     // Enclosed volume by the divergence theorem: positive when the normals point outwards.

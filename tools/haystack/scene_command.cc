@@ -48,7 +48,7 @@ struct SceneCommand : Command {
       if (tumour_radii.size() != 3) return usage("--tumor-radii takes three numbers A,B,C");
       for (double r : tumour_radii)
         if (!(r > 0)) return usage("--tumor-radii must be > 0");
-      o.tumour_centre = std::array<double, 3>{tumour_centre[0], tumour_centre[1], tumour_centre[2]};
+      o.tumour_centre = Vec3(tumour_centre[0], tumour_centre[1], tumour_centre[2]);
       o.tumour_radii = {tumour_radii[0], tumour_radii[1], tumour_radii[2]};
     } else if (!tumour_radii.empty()) {
       return usage("--tumor-radii goes with --tumor-center, not with --tumor");

@@ -64,7 +64,7 @@ double buildGeometry(const MeshRequest& request, double& smallest_extent) {
 
 }  // namespace
 
-Point warpOrgan(const Point& p, const OrganShape& shape) {
+Vec3 warpOrgan(const Vec3& p, const OrganShape& shape) {
   const double u = p[0] / shape.semi_axes[0];  // -1 at the right lobe's end, +1 at the left's
   // Thickness tapers from the right lobe to the left; the middle is lifted (domed top, concave
   // visceral face); the left lobe is slightly narrower. Shears stay under ~0.35 (defaults).
@@ -74,7 +74,7 @@ Point warpOrgan(const Point& p, const OrganShape& shape) {
   return {p[0], p[1] * width, p[2] * thickness + lift};
 }
 
-Point unwarpOrgan(const Point& q, const OrganShape& shape) {
+Vec3 unwarpOrgan(const Vec3& q, const OrganShape& shape) {
   const double u = q[0] / shape.semi_axes[0];  // x is unchanged by the warp
   const double thickness = 1.0 - shape.taper * u;
   const double width = 1.0 - shape.narrowing * u;
@@ -119,7 +119,7 @@ GeneratedMesh generateMesh(const MeshRequest& request) {
       std::vector<double> coords, parametric;
       gmsh::model::mesh::getNodes(tags, coords, parametric, -1, -1, false, false);
       for (std::size_t i = 0; i < tags.size(); ++i) {
-        const Point p =
+        const Vec3 p =
             warpOrgan({coords[3 * i], coords[3 * i + 1], coords[3 * i + 2]}, request.organ);
         gmsh::model::mesh::setNode(tags[i], {p[0], p[1], p[2]}, {});
       }

@@ -25,7 +25,7 @@ enum class Shape {
 };
 
 /// Organ geometry: the ellipsoid's semi-axes before the warp, m.
-inline constexpr std::array<double, 3> kOrganSemiAxes = {0.10, 0.075, 0.05};
+inline const Vec3 kOrganSemiAxes{0.10, 0.075, 0.05};
 /// Slab geometry, m.
 inline constexpr double kSlabOuterRadius = 0.16;
 inline constexpr double kSlabThickness = 0.025;
@@ -45,7 +45,7 @@ struct SlabShape {
 /// (a = semi_axes[0]), the warp maps (x, y, z) to (x, y (1 - narrowing u), z (1 - taper u) +
 /// lift (1 - u²)): |taper|, |narrowing| < 0.5 keep its Jacobian positive.
 struct OrganShape {
-  std::array<double, 3> semi_axes = kOrganSemiAxes;  // m, each > 0
+  Vec3 semi_axes = kOrganSemiAxes;  // m, each > 0
   double taper = 0.3;      // thickness: 1 + taper at the right lobe's end (-x), 1 - taper at +x
   double narrowing = 0.1;  // width: 1 + narrowing at -x, 1 - narrowing at +x
   double lift = 0.01;      // m, the middle's rise (domed top, concave underside)
@@ -53,10 +53,10 @@ struct OrganShape {
 
 struct MeshRequest {
   Shape shape = Shape::kBox;
-  std::array<double, 3> box_size = {0.1, 0.01, 0.01};  // m, kBox only, each > 0
-  SlabShape slab;                                      // kSlab only
-  OrganShape organ;                                    // kOrgan only
-  std::size_t target_elements = 1000;                  // tetrahedra wanted, > 0
+  Vec3 box_size{0.1, 0.01, 0.01};      // m, kBox only, each > 0
+  SlabShape slab;                      // kSlab only
+  OrganShape organ;                    // kOrgan only
+  std::size_t target_elements = 1000;  // tetrahedra wanted, > 0
 };
 
 struct GeneratedMesh {
@@ -77,8 +77,8 @@ GeneratedMesh generateMesh(const MeshRequest& request);
 
 /// The organ's warp, applied to the meshed ellipsoid (m → m). Smooth, with a positive Jacobian
 /// determinant everywhere in the ellipsoid.
-Point warpOrgan(const Point& p, const OrganShape& shape = {});
+Vec3 warpOrgan(const Vec3& p, const OrganShape& shape = {});
 /// The inverse of warpOrgan(): the point of the unwarped ellipsoid that goes to `q`.
-Point unwarpOrgan(const Point& q, const OrganShape& shape = {});
+Vec3 unwarpOrgan(const Vec3& q, const OrganShape& shape = {});
 
 }  // namespace haystack::tools::mesh

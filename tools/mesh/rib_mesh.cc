@@ -26,7 +26,7 @@ std::string number(double v) {
 
 }  // namespace
 
-Point ribCentre(const RibRequest& r, int k, double x) {
+Vec3 ribCentre(const RibRequest& r, int k, double x) {
   const double centre_radius = r.slab.outer_radius - r.slab.thickness / 2;
   const double u = x / r.half_length;
   const double theta = std::asin(r.first_y / centre_radius) + k * r.spacing / centre_radius -
@@ -100,7 +100,7 @@ SurfaceMesh generateRibs(const RibRequest& r) {
       const int j = end == 0 ? 0 : sections - 1;
       Eigen::Vector3d centre = Eigen::Vector3d::Zero();
       for (int i = 0; i < r.around; ++i) {
-        const Point& p = mesh.points[vertex(j, i)];
+        const Vec3& p = mesh.points[vertex(j, i)];
         centre += Eigen::Vector3d(p[0], p[1], p[2]);
       }
       centre /= r.around;

@@ -41,6 +41,6 @@ struct RibError : std::invalid_argument {
 SurfaceMesh generateRibs(const RibRequest& request);
 
 /// The centreline of rib `k` (0 ≤ k < count) of `request` at `x` (|x| ≤ half_length), m.
-Point ribCentre(const RibRequest& request, int k, double x);
+Vec3 ribCentre(const RibRequest& request, int k, double x);
 
 }  // namespace haystack::tools::mesh

@@ -62,7 +62,7 @@ SurfaceMesh toSurface(const std::string& path, const components::MeshData& data,
   return s;
 }
 
-Point scaled(const Point& p, double metres_per_unit) {
+Vec3 scaled(const Vec3& p, double metres_per_unit) {
   return {p[0] / metres_per_unit, p[1] / metres_per_unit, p[2] / metres_per_unit};
 }
 
@@ -73,7 +73,7 @@ void writeStl(std::ostream& out, const SurfaceMesh& s, double metres_per_unit) {
   const auto count = static_cast<std::uint32_t>(s.triangles.size());
   out.write(reinterpret_cast<const char*>(&count), 4);  // little-endian hosts only (x86, arm64)
   for (const Tri& t : s.triangles) {
-    Point p[3];
+    Vec3 p[3];
     for (int k = 0; k < 3; ++k) p[k] = scaled(s.points[t[k]], metres_per_unit);
     const double u[3] = {p[1][0] - p[0][0], p[1][1] - p[0][1], p[1][2] - p[0][2]};
     const double v[3] = {p[2][0] - p[0][0], p[2][1] - p[0][1], p[2][2] - p[0][2]};
@@ -90,14 +90,14 @@ void writeStl(std::ostream& out, const SurfaceMesh& s, double metres_per_unit) {
 }
 
 /// "x y z" with 17 significant digits.
-std::string coordinates(const Point& p) {
+std::string coordinates(const Vec3& p) {
   char text[96];
   std::snprintf(text, sizeof text, "%.17g %.17g %.17g", p[0], p[1], p[2]);
   return text;
 }
 
 void writeObj(std::ostream& out, const SurfaceMesh& s, double metres_per_unit) {
-  for (const Point& p : s.points) out << "v " << coordinates(scaled(p, metres_per_unit)) << '\n';
+  for (const Vec3& p : s.points) out << "v " << coordinates(scaled(p, metres_per_unit)) << '\n';
   for (const Tri& t : s.triangles)
     out << "f " << t[0] + 1 << ' ' << t[1] + 1 << ' ' << t[2] + 1 << '\n';
 }
@@ -106,14 +106,14 @@ void writePly(std::ostream& out, const SurfaceMesh& s, double metres_per_unit) {
   out << "ply\nformat ascii 1.0\nelement vertex " << s.points.size()
       << "\nproperty double x\nproperty double y\nproperty double z\nelement face "
       << s.triangles.size() << "\nproperty list uchar int vertex_indices\nend_header\n";
-  for (const Point& p : s.points) out << coordinates(scaled(p, metres_per_unit)) << '\n';
+  for (const Vec3& p : s.points) out << coordinates(scaled(p, metres_per_unit)) << '\n';
   for (const Tri& t : s.triangles) out << "3 " << t[0] << ' ' << t[1] << ' ' << t[2] << '\n';
 }
 
 void writeVtk(std::ostream& out, const SurfaceMesh& s, double metres_per_unit) {
   out << "# vtk DataFile Version 4.2\nhaystack surface\nASCII\nDATASET POLYDATA\nPOINTS "
       << s.points.size() << " double\n";
-  for (const Point& p : s.points) out << coordinates(scaled(p, metres_per_unit)) << '\n';
+  for (const Vec3& p : s.points) out << coordinates(scaled(p, metres_per_unit)) << '\n';
   out << "POLYGONS " << s.triangles.size() << ' ' << 4 * s.triangles.size() << '\n';
   for (const Tri& t : s.triangles) out << "3 " << t[0] << ' ' << t[1] << ' ' << t[2] << '\n';
 }

@@ -10,16 +10,13 @@
 
 namespace haystack::tools::mesh {
 
-namespace {
-using Vec = Eigen::Vector3d;
-Vec vec(const Point& p) { return {p[0], p[1], p[2]}; }
-}  // namespace
+namespace {}  // namespace
 
 SurfaceMesh icosphere(int levels) {
   const double t = (1 + std::sqrt(5.0)) / 2;
-  std::vector<Vec> p = {{-1, t, 0},  {1, t, 0},  {-1, -t, 0}, {1, -t, 0}, {0, -1, t},  {0, 1, t},
-                        {0, -1, -t}, {0, 1, -t}, {t, 0, -1},  {t, 0, 1},  {-t, 0, -1}, {-t, 0, 1}};
-  for (Vec& v : p) v.normalize();
+  std::vector<Vec3> p = {{-1, t, 0},  {1, t, 0},  {-1, -t, 0}, {1, -t, 0}, {0, -1, t},  {0, 1, t},
+                         {0, -1, -t}, {0, 1, -t}, {t, 0, -1},  {t, 0, 1},  {-t, 0, -1}, {-t, 0, 1}};
+  for (Vec3& v : p) v.normalize();
   std::vector<Tri> tris = {{0, 11, 5}, {0, 5, 1},  {0, 1, 7},   {0, 7, 10}, {0, 10, 11},
                            {1, 5, 9},  {5, 11, 4}, {11, 10, 2}, {10, 7, 6}, {7, 1, 8},
                            {3, 9, 4},  {3, 4, 2},  {3, 2, 6},   {3, 6, 8},  {3, 8, 9},
@@ -40,9 +37,9 @@ SurfaceMesh icosphere(int levels) {
     tris = std::move(next);
   }
   SurfaceMesh out;
-  for (const Vec& v : p) out.points.push_back({v.x(), v.y(), v.z()});
+  for (const Vec3& v : p) out.points.push_back({v.x(), v.y(), v.z()});
   for (auto f : tris) {
-    const Vec n = (p[f[1]] - p[f[0]]).cross(p[f[2]] - p[f[0]]);
+    const Vec3 n = (p[f[1]] - p[f[0]]).cross(p[f[2]] - p[f[0]]);
     if (n.dot(p[f[0]] + p[f[1]] + p[f[2]]) < 0) std::swap(f[1], f[2]);
     out.triangles.push_back(f);
   }
@@ -52,15 +49,15 @@ SurfaceMesh icosphere(int levels) {
 double enclosedVolume(const SurfaceMesh& m) {
   double v = 0;
   for (const auto& t : m.triangles)
-    v += vec(m.points[t[0]]).dot(vec(m.points[t[1]]).cross(vec(m.points[t[2]]))) / 6;
+    v += m.points[t[0]].dot(m.points[t[1]].cross(m.points[t[2]])) / 6;
   return v;
 }
 
-double windingNumber(const SurfaceMesh& m, const Point& p) {
-  const Vec x = vec(p);
+double windingNumber(const SurfaceMesh& m, const Vec3& p) {
+  const Vec3 x = p;
   double total = 0;
   for (const auto& t : m.triangles) {
-    const Vec a = vec(m.points[t[0]]) - x, b = vec(m.points[t[1]]) - x, c = vec(m.points[t[2]]) - x;
+    const Vec3 a = m.points[t[0]] - x, b = m.points[t[1]] - x, c = m.points[t[2]] - x;
     const double la = a.norm(), lb = b.norm(), lc = c.norm();
     const double numerator = a.dot(b.cross(c));
     const double denominator = la * lb * lc + a.dot(b) * lc + b.dot(c) * la + c.dot(a) * lb;

@@ -9,7 +9,7 @@ namespace haystack::tools::mesh {
 /// A triangulated surface (one or several pieces). Unless said otherwise closed, with normals
 /// (right-hand rule) pointing outwards.
 struct SurfaceMesh {
-  std::vector<Point> points;  // (n x 3), metres
+  std::vector<Vec3> points;  // (n x 3), metres
   std::vector<Tri> triangles;
 };
 
@@ -23,6 +23,6 @@ double enclosedVolume(const SurfaceMesh& surface);
 /// The generalised winding number of `surface` (closed) about `p`: the sum of the solid angles
 /// of its triangles seen from p over 4π (Van Oosterom & Strackee's formula). About 1 inside,
 /// 0 outside for outward normals, whatever the mesh's small defects; O(triangles) per point.
-double windingNumber(const SurfaceMesh& surface, const Point& p);
+double windingNumber(const SurfaceMesh& surface, const Vec3& p);
 
 }  // namespace haystack::tools::mesh

@@ -20,17 +20,17 @@ namespace {
 
 constexpr std::size_t kNone = std::numeric_limits<std::size_t>::max();
 
-Point sub(const Point& a, const Point& b) { return {a[0] - b[0], a[1] - b[1], a[2] - b[2]}; }
-Point cross(const Point& a, const Point& b) {
+Vec3 sub(const Vec3& a, const Vec3& b) { return {a[0] - b[0], a[1] - b[1], a[2] - b[2]}; }
+Vec3 cross(const Vec3& a, const Vec3& b) {
   return {a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]};
 }
-double dot(const Point& a, const Point& b) { return a[0] * b[0] + a[1] * b[1] + a[2] * b[2]; }
-double norm(const Point& a) { return std::sqrt(dot(a, a)); }
-Point lerp(const Point& a, const Point& b, double t) {
+double dot(const Vec3& a, const Vec3& b) { return a[0] * b[0] + a[1] * b[1] + a[2] * b[2]; }
+double norm(const Vec3& a) { return std::sqrt(dot(a, a)); }
+Vec3 lerp(const Vec3& a, const Vec3& b, double t) {
   return {a[0] + t * (b[0] - a[0]), a[1] + t * (b[1] - a[1]), a[2] + t * (b[2] - a[2])};
 }
 /// Signed volume of the tetrahedron (a, b, c, d) times 6.
-double orient(const Point& a, const Point& b, const Point& c, const Point& d) {
+double orient(const Vec3& a, const Vec3& b, const Vec3& c, const Vec3& d) {
   return dot(cross(sub(b, a), sub(c, a)), sub(d, a));
 }
 
@@ -43,7 +43,7 @@ std::string count(std::size_t n) {
 std::string counted(std::size_t n, const char* one, const char* many) {
   return count(n) + " " + (n == 1 ? one : many);
 }
-std::string at(const Point& p) {
+std::string at(const Vec3& p) {
   char text[96];
   std::snprintf(text, sizeof text, "(%.4g, %.4g, %.4g) m", p[0], p[1], p[2]);
   return text;
@@ -82,7 +82,7 @@ struct UnionFind {
 /// The surface being repaired; `origin` numbers each triangle as the input does (kNone for the
 /// triangles the repairs add), for messages.
 struct Work {
-  std::vector<Point> points;
+  std::vector<Vec3> points;
   std::vector<Tri> triangles;
   std::vector<std::size_t> origin;
 
@@ -184,7 +184,7 @@ std::size_t weld(Work& w, double tolerance) {
     std::vector<std::size_t> next(w.points.size(), kNone);
     for (std::size_t v = 0; v < w.points.size(); ++v) {
       if (!used[v]) continue;
-      const Point& p = w.points[v];
+      const Vec3& p = w.points[v];
       std::int64_t lo[3], hi[3];
       for (int k = 0; k < 3; ++k) {
         lo[k] = index(p[k] - tolerance);
@@ -209,7 +209,8 @@ std::size_t weld(Work& w, double tolerance) {
     for (std::size_t v = 0; v < w.points.size(); ++v)
       if (used[v]) order.push_back(v);
     std::sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) {
-      return std::tie(w.points[a], a) < std::tie(w.points[b], b);
+      const Vec3 &pa = w.points[a], &pb = w.points[b];
+      return LexicographicLess()(pa, pb) || (pa == pb && a < b);
     });
     for (std::size_t i = 1; i < order.size(); ++i)
       if (w.points[order[i]] == w.points[order[i - 1]]) sets.join(order[i], order[i - 1]);
@@ -370,7 +371,7 @@ std::pair<std::size_t, std::size_t> dropFragments(Work& w, double fraction) {
   return {dropped_pieces, dropped_triangles};
 }
 
-Point midpoint(const Work& w, std::size_t a, std::size_t b) {
+Vec3 midpoint(const Work& w, std::size_t a, std::size_t b) {
   return lerp(w.points[a], w.points[b], 0.5);
 }
 
@@ -441,11 +442,11 @@ Split splitNonManifold(Work& w) {
     ++split.edges;
     split.triangles += j - i;
     const std::size_t lo = uses[i].lo, hi = uses[i].hi;
-    const Point axis = sub(w.points[hi], w.points[lo]);
+    const Vec3 axis = sub(w.points[hi], w.points[lo]);
     // Each triangle's direction away from the edge, perpendicular to it, and its angle.
     struct Wing {
       std::size_t use;
-      Point out;
+      Vec3 out;
       double angle;
     };
     std::vector<Wing> wings;
@@ -455,13 +456,13 @@ Split splitNonManifold(Work& w) {
       std::size_t c = v[0];
       for (std::size_t x : v)
         if (x != lo && x != hi) c = x;
-      Point r = sub(w.points[c], w.points[lo]);
+      Vec3 r = sub(w.points[c], w.points[lo]);
       const double along = axis2 > 0 ? dot(r, axis) / axis2 : 0;
       for (int k = 0; k < 3; ++k) r[k] -= along * axis[k];
       wings.push_back({u, r, 0});
     }
-    const Point& ref = wings[0].out;
-    const Point side = cross(axis, ref);
+    const Vec3& ref = wings[0].out;
+    const Vec3 side = cross(axis, ref);
     for (Wing& wing : wings) wing.angle = std::atan2(dot(side, wing.out), dot(ref, wing.out));
     std::sort(wings.begin(), wings.end(),
               [](const Wing& a, const Wing& b) { return a.angle < b.angle; });
@@ -472,7 +473,7 @@ Split splitNonManifold(Work& w) {
       const EdgeUse& ua = uses[wings[a].use];
       const EdgeUse& ub = uses[wings[b].use];
       if (ua.forward == ub.forward) return 0;
-      Point mid;
+      Vec3 mid;
       for (int c = 0; c < 3; ++c) {
         const double la = norm(wings[a].out), lb = norm(wings[b].out);
         mid[c] = (la > 0 ? wings[a].out[c] / la : 0) + (lb > 0 ? wings[b].out[c] / lb : 0);
@@ -523,10 +524,10 @@ Split splitNonManifold(Work& w) {
       if (fans.find(a) == a) roots.push_back(a);
     if (roots.size() < 2) continue;
     ++split.vertices;
-    const Point at_v = w.points[v];
+    const Vec3 at_v = w.points[v];
     for (std::size_t r = 0; r < roots.size(); ++r) {
       // The fan's centre (its corners' other vertices, averaged) and its mean edge at v.
-      Point centre{0, 0, 0};
+      Vec3 centre{0, 0, 0};
       double edge = 0;
       std::size_t count = 0;
       for (std::size_t a = 0; a < corners.size(); ++a)
@@ -539,10 +540,9 @@ Split splitNonManifold(Work& w) {
             }
       for (double& c : centre) c /= static_cast<double>(count);
       edge /= static_cast<double>(count);
-      const Point towards = sub(centre, at_v);
+      const Vec3 towards = sub(centre, at_v);
       const double length = norm(towards);
-      const Point moved =
-          length > 0 ? lerp(at_v, centre, std::min(1.0, 0.1 * edge / length)) : at_v;
+      const Vec3 moved = length > 0 ? lerp(at_v, centre, std::min(1.0, 0.1 * edge / length)) : at_v;
       std::size_t copy = v;
       if (r > 0) {
         copy = w.points.size();
@@ -655,8 +655,8 @@ double perimeter(const Work& w, const std::vector<std::size_t>& loop) {
   return length;
 }
 
-Point centroid(const Work& w, const std::vector<std::size_t>& loop) {
-  Point c{0, 0, 0};
+Vec3 centroid(const Work& w, const std::vector<std::size_t>& loop) {
+  Vec3 c{0, 0, 0};
   for (std::size_t v : loop)
     for (int k = 0; k < 3; ++k) c[k] += w.points[v][k] / static_cast<double>(loop.size());
   return c;
@@ -678,7 +678,7 @@ void fillLoop(Work& w, const std::vector<std::size_t>& loop) {
 }
 
 double bboxDiagonal(const Work& w) {
-  Point lo = w.points[w.triangles[0][0]], hi = lo;
+  Vec3 lo = w.points[w.triangles[0][0]], hi = lo;
   for (const Tri& t : w.triangles)
     for (std::size_t v : t)
       for (int k = 0; k < 3; ++k) {
@@ -688,7 +688,7 @@ double bboxDiagonal(const Work& w) {
   return norm(sub(hi, lo));
 }
 
-double tetVolume(const Point& a, const Point& b, const Point& c) { return dot(a, cross(b, c)) / 6; }
+double tetVolume(const Vec3& a, const Vec3& b, const Vec3& c) { return dot(a, cross(b, c)) / 6; }
 
 /// Reverses the pieces that enclose a negative volume, the open loops capped by fans around their
 /// centroids. Returns {pieces reversed, triangles in them}.
@@ -709,7 +709,7 @@ std::pair<std::size_t, std::size_t> turnOutward(Work& w,
       sets.join(t[1], t[2]);
     }
     for (const auto& loop : open) {
-      const Point c = centroid(w, loop);
+      const Vec3 c = centroid(w, loop);
       double& v = volume[sets.find(loop[0])];
       for (std::size_t i = 0; i < loop.size(); ++i)
         v += tetVolume(w.points[loop[(i + 1) % loop.size()]], w.points[loop[i]], c);
@@ -729,8 +729,8 @@ std::pair<std::size_t, std::size_t> turnOutward(Work& w,
 
 /// Whether segment pq crosses triangle abc (strictly: touching does not count); `where` is the
 /// crossing point.
-bool segmentCrosses(const Point& p, const Point& q, const Point& a, const Point& b, const Point& c,
-                    Point& where) {
+bool segmentCrosses(const Vec3& p, const Vec3& q, const Vec3& a, const Vec3& b, const Vec3& c,
+                    Vec3& where) {
   const double dp = orient(a, b, c, p), dq = orient(a, b, c, q);
   if (!((dp > 0 && dq < 0) || (dp < 0 && dq > 0))) return false;
   const double s1 = orient(p, q, a, b), s2 = orient(p, q, b, c), s3 = orient(p, q, c, a);
@@ -741,7 +741,7 @@ bool segmentCrosses(const Point& p, const Point& q, const Point& a, const Point&
 
 /// Whether triangles s and t (not sharing an edge) cross. Sharing a vertex, they cross only if an
 /// edge opposite the shared vertex crosses the other triangle (coplanar overlaps not tested).
-bool trianglesCross(const Work& w, const Tri& s, const Tri& t, Point& where) {
+bool trianglesCross(const Work& w, const Tri& s, const Tri& t, Vec3& where) {
   int shared_s = -1, shared_t = -1;
   for (int i = 0; i < 3; ++i)
     for (int j = 0; j < 3; ++j)
@@ -764,8 +764,8 @@ bool trianglesCross(const Work& w, const Tri& s, const Tri& t, Point& where) {
 
 void rejectSelfIntersections(const Work& w) {
   const std::size_t n = w.triangles.size();
-  std::vector<Point> lo(n), hi(n);
-  Point all_lo = w.points[w.triangles[0][0]], all_hi = all_lo;
+  std::vector<Vec3> lo(n), hi(n);
+  Vec3 all_lo = w.points[w.triangles[0][0]], all_hi = all_lo;
   double mean_extent = 0;
   for (std::size_t t = 0; t < n; ++t) {
     lo[t] = hi[t] = w.points[w.triangles[t][0]];
@@ -795,15 +795,15 @@ void rejectSelfIntersections(const Work& w) {
     if (total <= 8.0 * static_cast<double>(n) + 1000) break;
     cell *= 1.5;
   }
-  auto cellOf = [&](const Point& p, int k) {
+  auto cellOf = [&](const Vec3& p, int k) {
     return std::min(dims[k] - 1, static_cast<std::uint64_t>((p[k] - all_lo[k]) / cell));
   };
-  auto cellIndex = [&](const Point& p) {
+  auto cellIndex = [&](const Vec3& p) {
     return (cellOf(p, 0) * dims[1] + cellOf(p, 1)) * dims[2] + cellOf(p, 2);
   };
   std::size_t crossings = 0;
   std::pair<std::size_t, std::size_t> first{kNone, kNone};
-  Point first_at{};
+  Vec3 first_at = Vec3::Zero();
   auto overlap = [&](std::size_t s, std::size_t t) {
     for (int k = 0; k < 3; ++k)
       if (lo[s][k] > hi[t][k] || lo[t][k] > hi[s][k]) return false;
@@ -813,7 +813,7 @@ void rejectSelfIntersections(const Work& w) {
     int shared = 0;
     for (std::size_t u : w.triangles[s])
       for (std::size_t v : w.triangles[t]) shared += u == v;
-    Point where;
+    Vec3 where;
     if (shared >= 2 || !trianglesCross(w, w.triangles[s], w.triangles[t], where)) return;
     ++crossings;
     const std::pair<std::size_t, std::size_t> pair{std::min(s, t), std::max(s, t)};
@@ -848,7 +848,7 @@ void rejectSelfIntersections(const Work& w) {
         const std::size_t s = entries[i].second, t = entries[j].second;
         if (!overlap(s, t)) continue;
         // Each pair once: in the cell of the low corner of the boxes' overlap.
-        Point overlap_lo;
+        Vec3 overlap_lo;
         for (int k = 0; k < 3; ++k) overlap_lo[k] = std::max(lo[s][k], lo[t][k]);
         if (cellIndex(overlap_lo) == entries[a].first) test(s, t);
       }

@@ -41,7 +41,7 @@ GeneratedMesh meshEnclosedVolume(const SurfaceMesh& surface, std::size_t target_
     for (std::size_t v : t) tag_of[v] = 1;
   std::vector<std::size_t> node_tags;
   std::vector<double> coords;
-  Point lo, hi;
+  Vec3 lo, hi;
   lo.fill(std::numeric_limits<double>::infinity());
   hi.fill(-std::numeric_limits<double>::infinity());
   for (std::size_t i = 0; i < surface.points.size(); ++i) {

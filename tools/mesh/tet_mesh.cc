@@ -11,26 +11,26 @@ namespace haystack::tools::mesh {
 
 namespace {
 
-Point sub(const Point& a, const Point& b) { return {a[0] - b[0], a[1] - b[1], a[2] - b[2]}; }
-Point cross(const Point& a, const Point& b) {
+Vec3 sub(const Vec3& a, const Vec3& b) { return {a[0] - b[0], a[1] - b[1], a[2] - b[2]}; }
+Vec3 cross(const Vec3& a, const Vec3& b) {
   return {a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]};
 }
-double dot(const Point& a, const Point& b) { return a[0] * b[0] + a[1] * b[1] + a[2] * b[2]; }
-double norm(const Point& a) { return std::sqrt(dot(a, a)); }
+double dot(const Vec3& a, const Vec3& b) { return a[0] * b[0] + a[1] * b[1] + a[2] * b[2]; }
+double norm(const Vec3& a) { return std::sqrt(dot(a, a)); }
 
 // Faces opposite each vertex, outward for a positively oriented tetrahedron (SOFA's order).
 constexpr std::array<std::array<int, 3>, 4> kFaces = {{{1, 2, 3}, {0, 3, 2}, {1, 3, 0}, {0, 2, 1}}};
 
 }  // namespace
 
-double signedVolume(const Point& a, const Point& b, const Point& c, const Point& d) {
+double signedVolume(const Vec3& a, const Vec3& b, const Vec3& c, const Vec3& d) {
   return dot(cross(sub(b, a), sub(c, a)), sub(d, a)) / 6.0;
 }
 
-double radiusRatio(const Point& a, const Point& b, const Point& c, const Point& d) {
+double radiusRatio(const Vec3& a, const Vec3& b, const Vec3& c, const Vec3& d) {
   const double volume = std::abs(signedVolume(a, b, c, d));
   if (volume <= 0) return 0;
-  const std::array<Point, 4> p = {a, b, c, d};
+  const std::array<Vec3, 4> p = {a, b, c, d};
   double area = 0;
   for (const auto& f : kFaces)
     area += 0.5 * norm(cross(sub(p[f[1]], p[f[0]]), sub(p[f[2]], p[f[0]])));
@@ -44,10 +44,9 @@ double radiusRatio(const Point& a, const Point& b, const Point& c, const Point& 
   return r_circ > 0 ? 3 * r_in / r_circ : 0;
 }
 
-std::array<double, 2> dihedralRange(const Point& a, const Point& b, const Point& c,
-                                    const Point& d) {
-  const std::array<Point, 4> p = {a, b, c, d};
-  std::array<Point, 4> n;
+std::array<double, 2> dihedralRange(const Vec3& a, const Vec3& b, const Vec3& c, const Vec3& d) {
+  const std::array<Vec3, 4> p = {a, b, c, d};
+  std::array<Vec3, 4> n;
   for (int k = 0; k < 4; ++k) {
     const auto& f = kFaces[k];
     n[k] = cross(sub(p[f[1]], p[f[0]]), sub(p[f[2]], p[f[0]]));
@@ -73,15 +72,15 @@ MeshQuality computeQuality(const TetMesh& mesh) {
   q.min = {std::numeric_limits<double>::infinity(), std::numeric_limits<double>::infinity(),
            std::numeric_limits<double>::infinity()};
   q.max = {-q.min[0], -q.min[1], -q.min[2]};
-  for (const Point& p : mesh.points)
+  for (const Vec3& p : mesh.points)
     for (int k = 0; k < 3; ++k) {
       q.min[k] = std::min(q.min[k], p[k]);
       q.max[k] = std::max(q.max[k], p[k]);
     }
   double sum = 0;
   for (const Tet& t : mesh.tets) {
-    const Point &a = mesh.points[t[0]], &b = mesh.points[t[1]], &c = mesh.points[t[2]],
-                &d = mesh.points[t[3]];
+    const Vec3 &a = mesh.points[t[0]], &b = mesh.points[t[1]], &c = mesh.points[t[2]],
+               &d = mesh.points[t[3]];
     const double volume = signedVolume(a, b, c, d);
     q.volume += volume;
     if (volume <= 0) ++q.inverted;
@@ -135,14 +134,14 @@ std::size_t peelBoundarySlivers(TetMesh& mesh) {
   for (const auto& [f, count] : face_count)
     if (count == 1)
       for (int j = 0; j < 3; ++j) ++boundary_edges[edge(f[j], f[(j + 1) % 3])];
-  auto normal = [](const Point& a, const Point& b, const Point& c) {
+  auto normal = [](const Vec3& a, const Vec3& b, const Vec3& c) {
     return cross(sub(b, a), sub(c, a));
   };
   std::vector<Tet> kept;
   kept.reserve(mesh.tets.size());
   for (const Tet& t : mesh.tets) {
-    const std::array<Point, 4> p = {mesh.points[t[0]], mesh.points[t[1]], mesh.points[t[2]],
-                                    mesh.points[t[3]]};
+    const std::array<Vec3, 4> p = {mesh.points[t[0]], mesh.points[t[1]], mesh.points[t[2]],
+                                   mesh.points[t[3]]};
     std::vector<int> on_boundary;  // local faces (opposite vertex k) on the boundary
     for (int k = 0; k < 4; ++k) {
       const auto& f = kFaces[k];
@@ -152,7 +151,7 @@ std::size_t peelBoundarySlivers(TetMesh& mesh) {
     if (peel) {
       const auto& f = kFaces[on_boundary[0]];
       const auto& g = kFaces[on_boundary[1]];
-      const Point n = normal(p[f[0]], p[f[1]], p[f[2]]), m = normal(p[g[0]], p[g[1]], p[g[2]]);
+      const Vec3 n = normal(p[f[0]], p[f[1]], p[f[2]]), m = normal(p[g[0]], p[g[1]], p[g[2]]);
       const double cosine = dot(n, m) / (norm(n) * norm(m));
       // The interior faces' common edge joins the vertices opposite the boundary faces.
       const auto opposite = edge(t[on_boundary[0]], t[on_boundary[1]]);
@@ -194,7 +193,7 @@ std::size_t openEdgeCount(const std::vector<Tri>& triangles) {
 
 namespace {
 
-bool writeMsh(const std::string& path, const std::vector<Point>& points,
+bool writeMsh(const std::string& path, const std::vector<Vec3>& points,
               const std::vector<std::size_t>& node_of, int element_type, int tag,
               const std::vector<std::vector<std::size_t>>& elements, std::string& error) {
   std::ofstream out(path);
@@ -237,7 +236,7 @@ bool writeSurfaceMsh(const std::string& path, const TetMesh& mesh,
   std::vector<std::size_t> node_of(mesh.points.size(), kUnused);
   for (const Tri& t : triangles)
     for (std::size_t v : t) node_of[v] = 0;
-  std::vector<Point> points;
+  std::vector<Vec3> points;
   for (std::size_t i = 0; i < mesh.points.size(); ++i)
     if (node_of[i] != kUnused) {
       node_of[i] = points.size();

@@ -1,20 +1,29 @@
 #pragma once
 
+#include <algorithm>
 #include <array>
 #include <cstddef>
 #include <string>
 #include <vector>
 
+#include "framework/types.h"
+
 namespace haystack::tools::mesh {
 
-using Point = std::array<double, 3>;
+/// Points in lexicographic order (x, then y, then z): for sorting and ordered maps.
+struct LexicographicLess {
+  bool operator()(const Vec3& a, const Vec3& b) const {
+    return std::lexicographical_compare(a.begin(), a.end(), b.begin(), b.end());
+  }
+};
+
 using Tet = std::array<std::size_t, 4>;
 using Tri = std::array<std::size_t, 3>;
 
 /// A linear tetrahedral mesh, the generator's output. Indices are 0-based into `points`.
 struct TetMesh {
-  std::vector<Point> points;  // (n x 3), metres
-  std::vector<Tet> tets;      // (n_tet x 4), positively oriented (signed volume > 0)
+  std::vector<Vec3> points;  // (n x 3), metres
+  std::vector<Tet> tets;     // (n_tet x 4), positively oriented (signed volume > 0)
 };
 
 /// Shape measures of a mesh's tetrahedra.
@@ -27,16 +36,16 @@ struct MeshQuality {
   double max_dihedral_deg = 0;
   /// Tetrahedra with signed volume <= 0 (inverted or flat).
   std::size_t inverted = 0;
-  double volume = 0;   // m³, sum of the signed volumes
-  Point min{}, max{};  // bounding box, m
+  double volume = 0;                            // m³, sum of the signed volumes
+  Vec3 min = Vec3::Zero(), max = Vec3::Zero();  // bounding box, m
 };
 
 /// Signed volume ((b - a) × (c - a)) · (d - a) / 6, m³.
-double signedVolume(const Point& a, const Point& b, const Point& c, const Point& d);
+double signedVolume(const Vec3& a, const Vec3& b, const Vec3& c, const Vec3& d);
 /// Radius ratio 3 r_in / r_circ of one tetrahedron (0 when flat).
-double radiusRatio(const Point& a, const Point& b, const Point& c, const Point& d);
+double radiusRatio(const Vec3& a, const Vec3& b, const Vec3& c, const Vec3& d);
 /// The smallest and largest of the six dihedral angles of one tetrahedron, in degrees.
-std::array<double, 2> dihedralRange(const Point& a, const Point& b, const Point& c, const Point& d);
+std::array<double, 2> dihedralRange(const Vec3& a, const Vec3& b, const Vec3& c, const Vec3& d);
 
 MeshQuality computeQuality(const TetMesh& mesh);
 

@@ -18,17 +18,14 @@ namespace haystack::tools::mesh {
 
 namespace {
 
-using Vec = Eigen::Vector3d;
 constexpr std::size_t kNone = std::numeric_limits<std::size_t>::max();
-
-Vec vec(const Point& p) { return {p[0], p[1], p[2]}; }
 
 std::string number(double v) {
   char text[32];
   std::snprintf(text, sizeof text, "%.4g", v);
   return text;
 }
-std::string where(const Vec& p) {
+std::string where(const Vec3& p) {
   return "(" + number(p.x()) + ", " + number(p.y()) + ", " + number(p.z()) + ") m";
 }
 
@@ -40,7 +37,7 @@ void requireValidIndices(const SurfaceMesh& skin) {
 
 /// The skin's used vertices (in input order) and its triangles renumbered onto them.
 struct CompactSkin {
-  std::vector<Vec> points;  // (n x 3), m
+  std::vector<Vec3> points;  // (n x 3), m
   std::vector<Tri> triangles;
 };
 CompactSkin compact(const SurfaceMesh& skin) {
@@ -51,7 +48,7 @@ CompactSkin compact(const SurfaceMesh& skin) {
   for (std::size_t i = 0; i < skin.points.size(); ++i)
     if (index[i] != kNone) {
       index[i] = out.points.size();
-      out.points.push_back(vec(skin.points[i]));
+      out.points.push_back(skin.points[i]);
     }
   for (const Tri& t : skin.triangles)
     out.triangles.push_back({index[t[0]], index[t[1]], index[t[2]]});
@@ -80,13 +77,13 @@ std::set<std::pair<std::size_t, std::size_t>> boundaryEdges(const CompactSkin& s
 /// Unit vertex normals as the triangles' orientation gives them (area-weighted), then averaged
 /// with their neighbours' `passes` times so that the offset follows the skin's shape rather
 /// than its triangles' noise.
-std::vector<Vec> smoothedNormals(const CompactSkin& skin, int passes) {
+std::vector<Vec3> smoothedNormals(const CompactSkin& skin, int passes) {
   const std::size_t n = skin.points.size();
-  std::vector<Vec> normal(n, Vec::Zero());
+  std::vector<Vec3> normal(n, Vec3::Zero());
   std::vector<std::vector<std::size_t>> neighbours(n);
   for (const Tri& t : skin.triangles) {
-    const Vec& a = skin.points[t[0]];
-    const Vec area = (skin.points[t[1]] - a).cross(skin.points[t[2]] - a);  // 2 × area × normal
+    const Vec3& a = skin.points[t[0]];
+    const Vec3 area = (skin.points[t[1]] - a).cross(skin.points[t[2]] - a);  // 2 × area × normal
     for (int j = 0; j < 3; ++j) {
       normal[t[j]] += area;
       // Both others: at the boundary, a vertex is the next one of only one of its neighbours.
@@ -98,7 +95,7 @@ std::vector<Vec> smoothedNormals(const CompactSkin& skin, int passes) {
     std::sort(around.begin(), around.end());
     around.erase(std::unique(around.begin(), around.end()), around.end());
   }
-  auto normalise = [&](std::vector<Vec>& field) {
+  auto normalise = [&](std::vector<Vec3>& field) {
     for (std::size_t i = 0; i < n; ++i) {
       const double length = field[i].norm();
       if (!(length > 0))
@@ -109,7 +106,7 @@ std::vector<Vec> smoothedNormals(const CompactSkin& skin, int passes) {
   };
   normalise(normal);
   for (int pass = 0; pass < passes; ++pass) {
-    std::vector<Vec> next = normal;
+    std::vector<Vec3> next = normal;
     for (std::size_t i = 0; i < n; ++i)
       for (std::size_t j : neighbours[i]) next[i] += normal[j];
     normalise(next);
@@ -137,17 +134,17 @@ double meanEdgeLength(const CompactSkin& skin,
 
 }  // namespace
 
-SurfaceMesh skinPatch(const SurfaceMesh& skin, const Point& centre, double radius) {
+SurfaceMesh skinPatch(const SurfaceMesh& skin, const Vec3& centre, double radius) {
   if (!(radius > 0) || !std::isfinite(radius))
     throw WallShellError("the skin patch's radius must be > 0 m, not " + number(radius));
   requireValidIndices(skin);
-  const Vec c = vec(centre);
+  const Vec3 c = centre;
   // The skin vertex nearest the centre (over all the triangles' vertices).
   std::size_t nearest = kNone;
   double best = std::numeric_limits<double>::infinity();
   for (const Tri& t : skin.triangles)
     for (std::size_t v : t)
-      if (const double d = (vec(skin.points[v]) - c).squaredNorm(); d < best) best = d, nearest = v;
+      if (const double d = (skin.points[v] - c).squaredNorm(); d < best) best = d, nearest = v;
 
   // Cut along the sphere |x - c| = radius through the triangles, not along their edges: a rim
   // of edges is jagged, and the wall's band along it would be full of slivers. phi < 0 inside;
@@ -157,12 +154,12 @@ SurfaceMesh skinPatch(const SurfaceMesh& skin, const Point& centre, double radiu
   std::vector<double> shortest(skin.points.size(), std::numeric_limits<double>::infinity());
   for (const Tri& t : skin.triangles)
     for (int j = 0; j < 3; ++j) {
-      const double l = (vec(skin.points[t[j]]) - vec(skin.points[t[(j + 1) % 3]])).norm();
+      const double l = (skin.points[t[j]] - skin.points[t[(j + 1) % 3]]).norm();
       shortest[t[j]] = std::min(shortest[t[j]], l);
       shortest[t[(j + 1) % 3]] = std::min(shortest[t[(j + 1) % 3]], l);
     }
   for (std::size_t v = 0; v < skin.points.size(); ++v) {
-    phi[v] = (vec(skin.points[v]) - c).norm() - radius;
+    phi[v] = (skin.points[v] - c).norm() - radius;
     if (std::abs(phi[v]) < 0.2 * shortest[v]) phi[v] = 0;
   }
   SurfaceMesh cut;
@@ -205,7 +202,7 @@ SurfaceMesh skinPatch(const SurfaceMesh& skin, const Point& centre, double radiu
   }
   if (seeds.empty())
     throw WallShellError("no skin lies within " + number(radius) + " m of " + where(c) +
-                         " around the skin's nearest vertex " + where(vec(skin.points[nearest])));
+                         " around the skin's nearest vertex " + where(skin.points[nearest]));
   // Flood over shared edges from the triangles at the nearest vertex.
   std::vector<bool> in_patch(cut.triangles.size(), false);
   std::vector<std::size_t> stack = seeds;
@@ -234,7 +231,7 @@ SurfaceMesh skinPatch(const SurfaceMesh& skin, const Point& centre, double radiu
   return patch;
 }
 
-SurfaceMesh wallShell(const SurfaceMesh& input, double thickness, const Point& inside,
+SurfaceMesh wallShell(const SurfaceMesh& input, double thickness, const Vec3& inside,
                       WallShellReport* report) {
   if (!(thickness > 0) || !std::isfinite(thickness))
     throw WallShellError("the wall's thickness must be > 0 m, not " + number(thickness));
@@ -245,10 +242,10 @@ SurfaceMesh wallShell(const SurfaceMesh& input, double thickness, const Point& i
   // Averaging over about `thickness`: one pass per edge length, a few at most.
   const int passes =
       std::clamp(int(std::ceil(thickness / meanEdgeLength(skin, nullptr) - 1e-9)), 1, 10);
-  std::vector<Vec> direction = smoothedNormals(skin, passes);
+  std::vector<Vec3> direction = smoothedNormals(skin, passes);
 
   // Which way is the body: decided at the skin vertex nearest `inside`.
-  const Vec body = vec(inside);
+  const Vec3 body = inside;
   std::size_t nearest = 0;
   for (std::size_t i = 1; i < n; ++i)
     if ((skin.points[i] - body).squaredNorm() < (skin.points[nearest] - body).squaredNorm())
@@ -260,7 +257,7 @@ SurfaceMesh wallShell(const SurfaceMesh& input, double thickness, const Point& i
                          ": which side is the body is undecided");
   const bool normals_into_body = side > 0;
   if (!normals_into_body)
-    for (Vec& d : direction) d = -d;
+    for (Vec3& d : direction) d = -d;
 
   // Each vertex's depth: the thickness, thinned where the copy folds (the skin curves more
   // tightly than the thickness there: a navel, a crease between a fold of fat and the body).
@@ -275,10 +272,10 @@ SurfaceMesh wallShell(const SurfaceMesh& input, double thickness, const Point& i
   std::vector<std::pair<std::size_t, std::size_t>> edges;
   for (const Tri& t : skin.triangles)
     for (int j = 0; j < 3; ++j) edges.emplace_back(t[j], t[(j + 1) % 3]);
-  std::vector<Vec> copy(n);
+  std::vector<Vec3> copy(n);
   std::size_t folded = 0;
   double worst = 1;
-  Vec worst_at = Vec::Zero();
+  Vec3 worst_at = Vec3::Zero();
   for (;;) {
     for (std::size_t i = 0; i < n; ++i) copy[i] = skin.points[i] + depth[i] * direction[i];
     // A copied triangle whose normal turns against its original's has folded over.
@@ -286,9 +283,9 @@ SurfaceMesh wallShell(const SurfaceMesh& input, double thickness, const Point& i
     worst = 1;
     std::vector<bool> thin(n, false);
     for (const Tri& t : skin.triangles) {
-      const Vec before =
+      const Vec3 before =
           (skin.points[t[1]] - skin.points[t[0]]).cross(skin.points[t[2]] - skin.points[t[0]]);
-      const Vec after = (copy[t[1]] - copy[t[0]]).cross(copy[t[2]] - copy[t[0]]);
+      const Vec3 after = (copy[t[1]] - copy[t[0]]).cross(copy[t[2]] - copy[t[0]]);
       const double length = before.norm() * after.norm();
       const double cosine = length > 0 ? before.dot(after) / length : -1;
       if (cosine > kMinCosine) continue;
@@ -338,8 +335,8 @@ SurfaceMesh wallShell(const SurfaceMesh& input, double thickness, const Point& i
   }
 
   SurfaceMesh shell;
-  for (const Vec& p : skin.points) shell.points.push_back({p.x(), p.y(), p.z()});
-  for (const Vec& p : copy) shell.points.push_back({p.x(), p.y(), p.z()});
+  for (const Vec3& p : skin.points) shell.points.push_back({p.x(), p.y(), p.z()});
+  for (const Vec3& p : copy) shell.points.push_back({p.x(), p.y(), p.z()});
   // The skin faces out of the wall, away from the body; its copy faces into the body.
   auto outwards = [&](const Tri& t) { return normals_into_body ? Tri{t[0], t[2], t[1]} : t; };
   for (const Tri& t : skin.triangles) {
@@ -358,7 +355,7 @@ SurfaceMesh wallShell(const SurfaceMesh& input, double thickness, const Point& i
     if (layer == layers) return i + n;
     auto [it, inserted] = layer_vertex.try_emplace({i, layer}, shell.points.size());
     if (inserted) {
-      const Vec p = skin.points[i] + (depth[i] * layer / layers) * direction[i];
+      const Vec3 p = skin.points[i] + (depth[i] * layer / layers) * direction[i];
       shell.points.push_back({p.x(), p.y(), p.z()});
     }
     return it->second;

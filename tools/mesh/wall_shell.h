@@ -20,13 +20,13 @@ struct WallShellError : std::invalid_argument {
 /// its shortest edge of the sphere taken as on it), the edge-connected component holding the skin
 /// vertex nearest `centre`. Points: the used skin vertices in their input order, then the
 /// crossings; orientation unchanged. Throws WallShellError when nothing is kept.
-SurfaceMesh skinPatch(const SurfaceMesh& skin, const Point& centre, double radius);
+SurfaceMesh skinPatch(const SurfaceMesh& skin, const Vec3& centre, double radius);
 
 /// Where wallShell() made the wall thinner than asked.
 struct WallShellReport {
   std::size_t thinned_vertices = 0;  // skin vertices whose wall is thinner than the thickness
   double min_thickness = 0;          // m, the thinnest (the thickness when none was thinned)
-  Point thinnest_at{};               // m, the skin vertex where it is thinnest
+  Vec3 thinnest_at = Vec3::Zero();   // m, the skin vertex where it is thinnest
 };
 
 /// The closed surface of a wall `thickness` (m, > 0) thick under an open, consistently oriented
@@ -46,7 +46,7 @@ struct WallShellReport {
 /// or a crease too sharp for any wall), naming where; also when an edge has more than two
 /// triangles or they are oriented inconsistently, or the result encloses no volume. A copy
 /// that crosses a distant part of the skin (a body thinner than twice the wall) is not detected.
-SurfaceMesh wallShell(const SurfaceMesh& skin, double thickness, const Point& inside,
+SurfaceMesh wallShell(const SurfaceMesh& skin, double thickness, const Vec3& inside,
                       WallShellReport* report = nullptr);
 
 }  // namespace haystack::tools::mesh

@@ -14,11 +14,7 @@ namespace haystack::tools::phantom {
 
 namespace {
 
-using Vec = Eigen::Vector3d;
 constexpr double kPi = std::numbers::pi;
-
-Vec vec(const Point& p) { return {p[0], p[1], p[2]}; }
-Point point(const Vec& v) { return {v.x(), v.y(), v.z()}; }
 
 // Table 1 (diameters in mm, volumes in mm³).
 const std::array<TumourSpec, 12> kTableOne = {{
@@ -98,13 +94,13 @@ const std::vector<BranchSpec> kBranches = {
 const std::array<const char*, 3> kTreeNames = {"portal_vein", "hepatic_veins", "vena_cava"};
 
 /// Catmull-Rom through `nodes`, at most `step` between samples.
-std::vector<Vec> smooth(const std::vector<Vec>& nodes, double step, std::vector<double>* s) {
-  std::vector<Vec> out{nodes.front()};
+std::vector<Vec3> smooth(const std::vector<Vec3>& nodes, double step, std::vector<double>* s) {
+  std::vector<Vec3> out{nodes.front()};
   s->assign(1, 0.0);
   const int n = int(nodes.size());
   for (int i = 0; i + 1 < n; ++i) {
-    const Vec p0 = nodes[std::max(0, i - 1)], p1 = nodes[i], p2 = nodes[i + 1],
-              p3 = nodes[std::min(n - 1, i + 2)];
+    const Vec3 p0 = nodes[std::max(0, i - 1)], p1 = nodes[i], p2 = nodes[i + 1],
+               p3 = nodes[std::min(n - 1, i + 2)];
     const int pieces = std::max(1, int(std::ceil((p2 - p1).norm() / step)));
     for (int j = 1; j <= pieces; ++j) {
       const double t = double(j) / pieces, t2 = t * t, t3 = t2 * t;
@@ -117,14 +113,14 @@ std::vector<Vec> smooth(const std::vector<Vec>& nodes, double step, std::vector<
 }
 
 /// The support function of the ellipsoid: how far its surface reaches along unit `d`.
-double reach(const std::array<Vec, 3>& axes, const std::array<double, 3>& radii, const Vec& d) {
+double reach(const std::array<Vec3, 3>& axes, const Vec3& radii, const Vec3& d) {
   double sum = 0;
   for (int k = 0; k < 3; ++k) sum += std::pow(radii[k] * axes[k].dot(d), 2);
   return std::sqrt(sum);
 }
 
 /// A uniformly random rotation (Shoemake's method), as three orthonormal axes.
-std::array<Vec, 3> randomAxes(Random& random) {
+std::array<Vec3, 3> randomAxes(Random& random) {
   const double u1 = random.uniform(), u2 = random.uniform(), u3 = random.uniform();
   const Eigen::Quaterniond q(
       std::sqrt(u1) * std::cos(2 * kPi * u3), std::sqrt(1 - u1) * std::sin(2 * kPi * u2),
@@ -134,20 +130,20 @@ std::array<Vec, 3> randomAxes(Random& random) {
 }
 
 /// The tumour's surface points: the unit points `unit` on its ellipsoid, scaled by `scale`.
-std::vector<Vec> onTumour(const Tumour& t, const std::vector<Point>& unit, double scale = 1) {
-  std::vector<Vec> out;
+std::vector<Vec3> onTumour(const Tumour& t, const std::vector<Vec3>& unit, double scale = 1) {
+  std::vector<Vec3> out;
   out.reserve(unit.size());
-  for (const Point& u : unit) {
-    Vec p = vec(t.centre);
-    for (int k = 0; k < 3; ++k) p += scale * t.radii[k] * u[k] * vec(t.axes[k]);
+  for (const Vec3& u : unit) {
+    Vec3 p = t.centre;
+    for (int k = 0; k < 3; ++k) p += scale * t.radii[k] * u[k] * t.axes[k];
     out.push_back(p);
   }
   return out;
 }
 
 /// Distance from the segment a-b to `p`.
-double segmentDistance(const Vec& a, const Vec& b, const Vec& p) {
-  const Vec ab = b - a;
+double segmentDistance(const Vec3& a, const Vec3& b, const Vec3& p) {
+  const Vec3 ab = b - a;
   const double t = std::clamp((p - a).dot(ab) / ab.squaredNorm(), 0.0, 1.0);
   return (a + t * ab - p).norm();
 }
@@ -159,32 +155,32 @@ const TumourSpec& tableOne(int k) {
   return kTableOne[k - 1];
 }
 
-Point LiverPose::toWorld(const Point& local) const {
+Vec3 LiverPose::toWorld(const Vec3& local) const {
   const double c = std::cos(yaw), s = std::sin(yaw);
   return {c * local[0] - s * local[1] + offset[0], s * local[0] + c * local[1] + offset[1],
           local[2] + offset[2]};
 }
 
-Point LiverPose::toLocal(const Point& world) const {
+Vec3 LiverPose::toLocal(const Vec3& world) const {
   const double c = std::cos(yaw), s = std::sin(yaw);
   const double x = world[0] - offset[0], y = world[1] - offset[1];
   return {c * x + s * y, -s * x + c * y, world[2] - offset[2]};
 }
 
-double LiverPose::implicit(const Point& world) const {
-  const Point p = mesh::unwarpOrgan(toLocal(world), shape);
+double LiverPose::implicit(const Vec3& world) const {
+  const Vec3 p = mesh::unwarpOrgan(toLocal(world), shape);
   double f = 0;
   for (int k = 0; k < 3; ++k) f += std::pow(p[k] / shape.semi_axes[k], 2);
   return f;
 }
 
-double vesselDistance(const std::vector<VesselTree>& trees, const Point& q, std::string* tree) {
-  const Vec p = vec(q);
+double vesselDistance(const std::vector<VesselTree>& trees, const Vec3& q, std::string* tree) {
+  const Vec3 p = q;
   double best = std::numeric_limits<double>::infinity();
   for (const VesselTree& t : trees)
     for (const VesselBranch& b : t.branches)
       for (std::size_t i = 0; i + 1 < b.centreline.size(); ++i) {
-        const Vec a = vec(b.centreline[i]), ab = vec(b.centreline[i + 1]) - a;
+        const Vec3 a = b.centreline[i], ab = b.centreline[i + 1] - a;
         const double s = std::clamp((p - a).dot(ab) / ab.squaredNorm(), 0.0, 1.0);
         const double d =
             (a + s * ab - p).norm() - (b.radius[i] + s * (b.radius[i + 1] - b.radius[i]));
@@ -196,7 +192,7 @@ double vesselDistance(const std::vector<VesselTree>& trees, const Point& q, std:
   return best;
 }
 
-double skinDistance(const mesh::SlabShape& wall, const Point& p) {
+double skinDistance(const mesh::SlabShape& wall, const Vec3& p) {
   return wall.outer_radius - std::hypot(p[1], p[2] + wall.outer_radius);
 }
 
@@ -205,7 +201,7 @@ mesh::SurfaceMesh tumourSurface(const Tumour& tumour, int levels) {
   mesh::SurfaceMesh out = unit;
   auto place = [&](double scale) {
     const auto p = onTumour(tumour, unit.points, scale);
-    for (std::size_t i = 0; i < p.size(); ++i) out.points[i] = point(p[i]);
+    for (std::size_t i = 0; i < p.size(); ++i) out.points[i] = p[i];
   };
   place(1);
   // Centred volumes scale as the cube of the radii.
@@ -217,22 +213,22 @@ mesh::SurfaceMesh vesselSurface(const VesselTree& tree, int around) {
   mesh::SurfaceMesh out;
   for (const VesselBranch& b : tree.branches) {
     const std::size_t n = b.centreline.size(), base = out.points.size();
-    std::vector<Vec> c;
-    for (const Point& p : b.centreline) c.push_back(vec(p));
+    std::vector<Vec3> c;
+    for (const Vec3& p : b.centreline) c.push_back(p);
     // Sections in frames carried along the centreline by parallel transport (no twist).
-    Vec tangent = (c[1] - c[0]).normalized();
-    Vec normal = tangent.unitOrthogonal();
+    Vec3 tangent = (c[1] - c[0]).normalized();
+    Vec3 normal = tangent.unitOrthogonal();
     for (std::size_t j = 0; j < n; ++j) {
-      const Vec next_tangent =
+      const Vec3 next_tangent =
           (j == 0) ? tangent
                    : (j + 1 == n ? (c[j] - c[j - 1]) : (c[j + 1] - c[j - 1])).normalized();
       normal = (normal - normal.dot(next_tangent) * next_tangent).normalized();
       tangent = next_tangent;
-      const Vec binormal = tangent.cross(normal);
+      const Vec3 binormal = tangent.cross(normal);
       for (int i = 0; i < around; ++i) {
         const double phi = 2 * kPi * i / around;
-        out.points.push_back(
-            point(c[j] + b.radius[j] * (std::cos(phi) * normal + std::sin(phi) * binormal)));
+        out.points.push_back(c[j] +
+                             b.radius[j] * (std::cos(phi) * normal + std::sin(phi) * binormal));
       }
     }
     auto vertex = [&](std::size_t j, int i) { return base + j * around + i % around; };
@@ -286,14 +282,14 @@ Anatomy makeAnatomy(std::uint32_t seed, int patient) {
   const double gap = random.uniform(0.008, 0.010);
   const double inner = a.wall.outer_radius - a.wall.thickness - gap;
   double lowest = std::numeric_limits<double>::infinity();
-  Point lo{1e9, 1e9, 1e9}, hi{-1e9, -1e9, -1e9};
-  Point rightmost{1e9, 0, 0};  // the surface's point of least x: the right lobe's end
-  Point leftmost{-1e9, 0, 0};  // of largest x: the left lobe's end
+  Vec3 lo{1e9, 1e9, 1e9}, hi{-1e9, -1e9, -1e9};
+  Vec3 rightmost{1e9, 0, 0};  // the surface's point of least x: the right lobe's end
+  Vec3 leftmost{-1e9, 0, 0};  // of largest x: the left lobe's end
   for (int i = 0; i <= 100; ++i)
     for (int j = 0; j < 200; ++j) {
       const double th = kPi * i / 100, ph = 2 * kPi * j / 200;
       const auto& s = liver.shape.semi_axes;
-      const Point w =
+      const Vec3 w =
           liver.toWorld(mesh::warpOrgan({s[0] * std::sin(th) * std::cos(ph),
                                          s[1] * std::sin(th) * std::sin(ph), s[2] * std::cos(th)},
                                         liver.shape));
@@ -322,30 +318,30 @@ Anatomy makeAnatomy(std::uint32_t seed, int patient) {
   }
 
   // Vessels: jitter the nodes, pull each in until its tube stays 2 mm inside the liver.
-  std::vector<Vec> nodes;
+  std::vector<Vec3> nodes;
   for (const NodeSpec& n : kNodes) {
-    Vec v(n.x, n.y, n.z);
+    Vec3 v(n.x, n.y, n.z);
     if (!n.fixed)
       for (int k = 0; k < 3; ++k) v[k] += random.uniform(-0.04, 0.04);
     nodes.push_back(v);
   }
-  auto world = [&](const Vec& n) {
+  auto world = [&](const Vec3& n) {
     const auto& s = liver.shape.semi_axes;
-    return vec(
+    return Vec3(
         liver.toWorld(mesh::warpOrgan({n.x() * s[0], n.y() * s[1], n.z() * s[2]}, liver.shape)));
   };
   for (int tree = 0; tree < 3; ++tree) a.vessels.push_back({kTreeNames[tree], {}});
   for (const BranchSpec& spec : kBranches) {
-    std::vector<Vec> w;
+    std::vector<Vec3> w;
     for (int index : spec.nodes) {
       const double radius = spec.r0;
       for (int iteration = 0; iteration < 40; ++iteration) {
         bool inside = true;
-        const Vec p = world(nodes[index]);
+        const Vec3 p = world(nodes[index]);
         for (int k = 0; k < 6; ++k) {
-          Vec q = p;
+          Vec3 q = p;
           q[k / 2] += (k % 2 ? 1 : -1) * (radius + 0.002);
-          inside &= liver.implicit(point(q)) < 1;
+          inside &= liver.implicit(q) < 1;
         }
         if (inside) break;
         nodes[index] *= 0.97;
@@ -354,7 +350,7 @@ Anatomy makeAnatomy(std::uint32_t seed, int patient) {
     }
     std::vector<double> s;
     VesselBranch branch;
-    for (const Vec& p : smooth(w, 0.004, &s)) branch.centreline.push_back(point(p));
+    for (const Vec3& p : smooth(w, 0.004, &s)) branch.centreline.push_back(p);
     const double last = double(spec.nodes.size() - 1);
     for (double t : s) branch.radius.push_back(spec.r0 + (spec.r1 - spec.r0) * t / last);
     a.vessels[spec.tree].branches.push_back(std::move(branch));
@@ -376,7 +372,7 @@ Anatomy makeAnatomy(std::uint32_t seed, int patient) {
   a.fixed.push_back({"left_triangular_ligament", leftmost, kLigamentAnchor, kLigamentStiffness});
 
   // Tumours: rejection sampling, each constraint checked on 162 points of the surface.
-  const std::vector<Point> probe = mesh::icosphere(2).points;
+  const std::vector<Vec3> probe = mesh::icosphere(2).points;
   std::vector<std::pair<const VesselBranch*, std::size_t>> segments;
   for (const VesselTree& t : a.vessels)
     for (const VesselBranch& b : t.branches)
@@ -394,26 +390,26 @@ Anatomy makeAnatomy(std::uint32_t seed, int patient) {
       const double rb = std::min(ra, std::sqrt(bc * random.uniform(1.0, 1.6)));
       t.radii = {ra, rb, bc / rb};
       const auto axes = randomAxes(random);
-      Vec centre;
+      Vec3 centre;
       if (t.spec.close_to_vessels) {
         const auto [branch, i] = segments[random.index(segments.size())];
-        const Vec p0 = vec(branch->centreline[i]), p1 = vec(branch->centreline[i + 1]);
+        const Vec3 p0 = branch->centreline[i], p1 = branch->centreline[i + 1];
         const double s = random.uniform();
-        const Vec axis = (p1 - p0).normalized();
-        const Vec u = axis.unitOrthogonal(), v = axis.cross(u);
+        const Vec3 axis = (p1 - p0).normalized();
+        const Vec3 u = axis.unitOrthogonal(), v = axis.cross(u);
         const double phi = random.uniform(0, 2 * kPi);
-        const Vec d = std::cos(phi) * u + std::sin(phi) * v;
+        const Vec3 d = std::cos(phi) * u + std::sin(phi) * v;
         const double r = branch->radius[i] + s * (branch->radius[i + 1] - branch->radius[i]);
         centre =
             p0 + s * (p1 - p0) + (r + random.uniform(0.001, 0.0035) + reach(axes, t.radii, d)) * d;
       } else {
-        centre = Vec(random.uniform(lo[0], hi[0]), random.uniform(lo[1], hi[1]),
-                     random.uniform(lo[2], hi[2]));
+        centre = Vec3(random.uniform(lo[0], hi[0]), random.uniform(lo[1], hi[1]),
+                      random.uniform(lo[2], hi[2]));
       }
-      t.centre = point(centre);
-      for (int j = 0; j < 3; ++j) t.axes[j] = point(axes[j]);
+      t.centre = centre;
+      for (int j = 0; j < 3; ++j) t.axes[j] = axes[j];
       // The straight approach: along the skin's normal, through the wall's axis.
-      const Vec radial(0, centre.y(), centre.z() + a.wall.outer_radius);
+      const Vec3 radial(0, centre.y(), centre.z() + a.wall.outer_radius);
       const double rho = radial.norm();
       const double angle = std::atan2(radial.y(), radial.z());
       if (std::abs(centre.x()) > a.wall.length / 2 - 0.04 ||
@@ -422,36 +418,37 @@ Anatomy makeAnatomy(std::uint32_t seed, int patient) {
       const auto surface = onTumour(t, probe);
       bool ok = true;
       double skin = std::numeric_limits<double>::infinity();
-      for (const Vec& p : surface) {
-        ok &= liver.implicit(point(p + 0.003 * (p - centre).normalized())) < 1;
-        skin = std::min(skin, skinDistance(a.wall, point(p)));
+      for (const Vec3& p : surface) {
+        ok &= liver.implicit(p + 0.003 * (p - centre).normalized()) < 1;
+        skin = std::min(skin, skinDistance(a.wall, p));
       }
       if (!ok) continue;
       if (t.spec.close_to_skin ? skin > kCloseToSkin - 0.002 : skin < kFarFromSkin + 0.002)
         continue;
-      const Vec out = radial / rho;
-      const Vec entry(centre.x(), a.wall.outer_radius * out.y(),
-                      a.wall.outer_radius * out.z() - a.wall.outer_radius);
+      const Vec3 out = radial / rho;
+      const Vec3 entry(centre.x(), a.wall.outer_radius * out.y(),
+                       a.wall.outer_radius * out.z() - a.wall.outer_radius);
       double ribs = std::numeric_limits<double>::infinity();
       for (int r = 0; r < a.ribs.count; ++r)
         for (double x = centre.x() - 0.03; x <= centre.x() + 0.03; x += 0.001) {
           if (std::abs(x) > a.ribs.half_length) continue;
-          ribs = std::min(ribs, segmentDistance(entry, centre, vec(mesh::ribCentre(a.ribs, r, x))) -
-                                    a.ribs.radius);
+          ribs =
+              std::min(ribs, segmentDistance(entry, centre, Vec3(mesh::ribCentre(a.ribs, r, x))) -
+                                 a.ribs.radius);
         }
       if (ribs < 0.004) continue;
       double vessel = std::numeric_limits<double>::infinity();
       std::string nearest;
-      for (const Vec& p : surface) {
+      for (const Vec3& p : surface) {
         std::string name;
-        const double d = vesselDistance(a.vessels, point(p), &name);
+        const double d = vesselDistance(a.vessels, p, &name);
         if (d < vessel) vessel = d, nearest = name;
       }
       if (t.spec.close_to_vessels ? (vessel < 0.0005 || vessel > kCloseToVessel - 0.0005)
                                   : vessel < kFarFromVessel + 0.001)
         continue;
-      t.entry = point(entry);
-      t.direction = point(-out);
+      t.entry = entry;
+      t.direction = -out;
       t.depth = a.wall.outer_radius - rho;
       t.rib_clearance = ribs;
       placed = true;
@@ -461,7 +458,7 @@ Anatomy makeAnatomy(std::uint32_t seed, int patient) {
     // The final measures, on the triangulated surface that will be written.
     t.vessel_distance = std::numeric_limits<double>::infinity();
     t.skin_distance = std::numeric_limits<double>::infinity();
-    for (const Point& p : tumourSurface(t).points) {
+    for (const Vec3& p : tumourSurface(t).points) {
       std::string name;
       const double d = vesselDistance(a.vessels, p, &name);
       if (d < t.vessel_distance) t.vessel_distance = d, t.nearest_vessel = name;

@@ -22,8 +22,6 @@
 
 namespace haystack::tools::phantom {
 
-using mesh::Point;
-
 /// Table 1 of the paper: dataset k (1..12) is tumour (k - 1) % 3 + 1 of patient (k - 1) / 3 + 1.
 struct TumourSpec {
   double diameter = 0;  // m, the tumour's largest extent
@@ -47,8 +45,8 @@ inline constexpr double kFarFromSkin = 0.055;
 
 /// One branch of a vessel tree: a polyline with a radius at each node (a tapering tube).
 struct VesselBranch {
-  std::vector<Point> centreline;  // (n x 3), m, world frame, n >= 2
-  std::vector<double> radius;     // (n), m, > 0
+  std::vector<Vec3> centreline;  // (n x 3), m, world frame, n >= 2
+  std::vector<double> radius;    // (n), m, > 0
 };
 
 /// A vessel tree: the portal vein, the hepatic veins or the vena cava.
@@ -64,35 +62,35 @@ struct VesselTree {
 /// gathered the strain of a pushed lobe in the elements at its edge (docs/deformation.md §2).
 struct FixedRegion {
   std::string name;
-  Point centre{};        // m, world frame
-  double radius = 0;     // m
-  double stiffness = 0;  // N/m per node; 0: held rigidly
+  Vec3 centre = Vec3::Zero();  // m, world frame
+  double radius = 0;           // m
+  double stiffness = 0;        // N/m per node; 0: held rigidly
 };
 
 /// The liver: the organ shape of `haystack mesh organ` with per-patient parameters, turned by
 /// `yaw` about z and moved by `offset` (world = Rz(yaw) · warpOrgan(p) + offset).
 struct LiverPose {
   mesh::OrganShape shape;
-  double yaw = 0;                           // rad
-  Point offset{};                           // m
-  Point toWorld(const Point& local) const;  // from the warped organ's frame
-  Point toLocal(const Point& world) const;  // its inverse
+  double yaw = 0;                         // rad
+  Vec3 offset = Vec3::Zero();             // m
+  Vec3 toWorld(const Vec3& local) const;  // from the warped organ's frame
+  Vec3 toLocal(const Vec3& world) const;  // its inverse
   /// (x/a)² + (y/b)² + (z/c)² of the unwarped point: < 1 inside the liver.
-  double implicit(const Point& world) const;
+  double implicit(const Vec3& world) const;
 };
 
 /// An ellipsoidal tumour.
 struct Tumour {
   int dataset = 0;  // k of DSk
   TumourSpec spec;
-  Point centre{};                 // m, world
-  std::array<Point, 3> axes{};    // orthonormal, world; axes[0] along the longest radius
-  std::array<double, 3> radii{};  // m, radii[0] >= radii[1] >= radii[2]
+  Vec3 centre = Vec3::Zero();     // m, world
+  std::array<Vec3, 3> axes{};     // orthonormal, world; axes[0] along the longest radius
+  Vec3 radii = Vec3::Zero();      // m, radii[0] >= radii[1] >= radii[2]
   double vessel_distance = 0;     // m, surface to the nearest vessel's surface
   std::string nearest_vessel;     // its tree's name
   double skin_distance = 0;       // m, surface to the skin (nearest point)
-  Point entry{};                  // m, the default entry point on the skin, above the tumour
-  Point direction{};              // unit, from the entry towards the centre
+  Vec3 entry = Vec3::Zero();      // m, the default entry point on the skin, above the tumour
+  Vec3 direction = Vec3::Zero();  // unit, from the entry towards the centre
   double depth = 0;               // m, from the entry to the centre
   double rib_clearance = 0;       // m, from the straight path to the nearest rib's surface
 };
@@ -129,8 +127,8 @@ mesh::SurfaceMesh vesselSurface(const VesselTree& tree, int around = 12);
 
 /// Distance from `p` to the surface of the vessel trees (negative inside a vessel), m, and the
 /// tree it belongs to.
-double vesselDistance(const std::vector<VesselTree>& trees, const Point& p, std::string* tree);
+double vesselDistance(const std::vector<VesselTree>& trees, const Vec3& p, std::string* tree);
 /// Distance from `p` (inside the wall or below it) to the skin, the wall's outer cylinder, m.
-double skinDistance(const mesh::SlabShape& wall, const Point& p);
+double skinDistance(const mesh::SlabShape& wall, const Vec3& p);
 
 }  // namespace haystack::tools::phantom

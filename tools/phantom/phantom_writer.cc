@@ -28,7 +28,7 @@ std::string format(const char* pattern, double v) {
   std::snprintf(text, sizeof text, pattern, v);
   return text;
 }
-json jpoint(const Point& p) { return json::array({p[0], p[1], p[2]}); }
+json jpoint(const Vec3& p) { return json::array({p[0], p[1], p[2]}); }
 
 void writeText(const fs::path& path, const std::string& text) {
   std::ofstream out(path, std::ios::binary);
@@ -141,7 +141,7 @@ void writePatient(const Anatomy& a, const PhantomOptions& options, std::ostream&
   liver_request.target_elements = options.liver_elements;
   mesh::TetMesh liver;
   statistics["liver"] = meshVolume("liver", liver_request, liver, log);
-  for (Point& p : liver.points) p = a.liver.toWorld(p);  // a rigid motion: orientation kept
+  for (Vec3& p : liver.points) p = a.liver.toWorld(p);  // a rigid motion: orientation kept
   if (!mesh::writeVolumeMsh((dir / "liver.msh").string(), liver, error) ||
       !mesh::writeSurfaceMsh((dir / "liver_surface.msh").string(), liver,
                              mesh::boundaryTriangles(liver), error))
@@ -153,7 +153,7 @@ void writePatient(const Anatomy& a, const PhantomOptions& options, std::ostream&
   for (const FixedRegion& r : a.fixed) {
     std::size_t n = 0;
     for (std::size_t i = 0; i < liver.points.size(); ++i) {
-      const Point& p = liver.points[i];
+      const Vec3& p = liver.points[i];
       const bool inside =
           std::hypot(p[0] - r.centre[0], p[1] - r.centre[1], p[2] - r.centre[2]) <= r.radius;
       n += inside;
@@ -215,12 +215,12 @@ void writePatient(const Anatomy& a, const PhantomOptions& options, std::ostream&
     writeSurface(ds / "tumour.msh", surface);
     writeText(ds / ("DS" + std::to_string(t.dataset) + ".scn"), datasetScene(a, t));
     double diameter = 0;
-    for (const Point& p : surface.points)
-      for (const Point& q : surface.points)
+    for (const Vec3& p : surface.points)
+      for (const Vec3& q : surface.points)
         diameter = std::max(diameter, std::hypot(p[0] - q[0], p[1] - q[1], p[2] - q[2]));
     const double volume = mesh::enclosedVolume(surface);
     json axes = json::array();
-    for (const Point& axis : t.axes) axes.push_back(jpoint(axis));
+    for (const Vec3& axis : t.axes) axes.push_back(jpoint(axis));
     const json dataset = {{"dataset", "DS" + std::to_string(t.dataset)},
                           {"patient", a.patient},
                           {"seed", a.seed},

@@ -11,7 +11,7 @@ namespace haystack::tools::scene {
 
 namespace {
 
-std::string triple(const Point& p) {
+std::string triple(const Vec3& p) {
   return sceneNumber(p[0]) + " " + sceneNumber(p[1]) + " " + sceneNumber(p[2]);
 }
 
@@ -104,7 +104,7 @@ std::string_view needleGuideUrdf() {
   return {reinterpret_cast<const char*>(kNeedleGuideUrdfBytes), sizeof kNeedleGuideUrdfBytes};
 }
 
-std::array<GuideSetting, 5> guideSettings(const Point& entry, const Point& d) {
+std::array<GuideSetting, 5> guideSettings(const Vec3& entry, const Vec3& d) {
   // tilt from atan2 rather than acos(-d_z): accurate near the vertical, where most needles are.
   const double across = std::hypot(d[0], d[1]);
   const double tilt = std::atan2(across, -d[2]);

@@ -13,18 +13,18 @@
 #include <string_view>
 #include <vector>
 
-namespace haystack::tools::scene {
+#include "framework/types.h"
 
-using Point = std::array<double, 3>;
+namespace haystack::tools::scene {
 
 /// An axis-aligned box of liver nodes held fixed, m, world frame.
 struct FixedBox {
-  Point min{}, max{};
+  Vec3 min = Vec3::Zero(), max = Vec3::Zero();
 };
 /// A ball of liver nodes, m, world frame, held fixed or, with a stiffness, by springs to their
 /// rest positions (a compliant anchor: a ligament).
 struct FixedBall {
-  Point centre{};
+  Vec3 centre = Vec3::Zero();
   double radius = 0;     // m, > 0
   double stiffness = 0;  // N/m per node, >= 0; 0: held rigidly
 };
@@ -55,9 +55,9 @@ struct InsertionScene {
   /// (its organs).
   std::vector<SceneSurface> bones;
   std::vector<SceneSurface> organs;
-  Point entry{};         // m, the needle's entry point on the skin
-  Point direction{};     // unit, the insertion direction
-  double max_depth = 0;  // m, travel past the entry at which the controller stops, > 0
+  Vec3 entry = Vec3::Zero();      // m, the needle's entry point on the skin
+  Vec3 direction = Vec3::Zero();  // unit, the insertion direction
+  double max_depth = 0;           // m, travel past the entry at which the controller stops, > 0
 };
 
 /// The scene's XML text. Throws std::invalid_argument when `scene` is inconsistent (no or both
@@ -81,7 +81,7 @@ struct GuideSetting {
 /// The guide's joint values that put the needle on `entry` (m) along the unit `direction`:
 /// entry_x, entry_y, entry_z = entry; azimuth a and tilt t of v = (sin t cos a, sin t sin a,
 /// -cos t), with t in [0, pi] and a in (-pi, pi] (0 for a vertical direction).
-std::array<GuideSetting, 5> guideSettings(const Point& entry, const Point& direction);
+std::array<GuideSetting, 5> guideSettings(const Vec3& entry, const Vec3& direction);
 
 /// `v` with 9 significant digits, the form every number of the scene has.
 std::string sceneNumber(double v);

@@ -29,11 +29,8 @@ namespace {
 
 namespace fs = std::filesystem;
 using nlohmann::json;
-using Vec = Eigen::Vector3d;
 
-Vec vec(const mesh::Point& p) { return {p[0], p[1], p[2]}; }
-mesh::Point point(const Vec& v) { return {v.x(), v.y(), v.z()}; }
-json jpoint(const mesh::Point& p) { return json::array({p[0], p[1], p[2]}); }
+json jpoint(const Vec3& p) { return json::array({p[0], p[1], p[2]}); }
 std::string millimetres(double metres) {
   char text[32];
   std::snprintf(text, sizeof text, "%.1f mm", metres * 1e3);
@@ -81,16 +78,16 @@ Input readInput(const std::string& file, const std::string& role, double metres_
 /// The surface's bounding-box diagonal, m.
 double extent(const mesh::SurfaceMesh& s) {
   Eigen::AlignedBox3d box;
-  for (const mesh::Point& p : s.points) box.extend(vec(p));
+  for (const Vec3& p : s.points) box.extend(p);
   return box.diagonal().norm();
 }
 
 /// The centroid of the volume a closed surface encloses, m.
-Vec volumeCentroid(const mesh::SurfaceMesh& s) {
-  Vec sum = Vec::Zero();
+Vec3 volumeCentroid(const mesh::SurfaceMesh& s) {
+  Vec3 sum = Vec3::Zero();
   double volume = 0;
   for (const mesh::Tri& t : s.triangles) {
-    const Vec a = vec(s.points[t[0]]), b = vec(s.points[t[1]]), c = vec(s.points[t[2]]);
+    const Vec3 a = s.points[t[0]], b = s.points[t[1]], c = s.points[t[2]];
     const double v = a.dot(b.cross(c)) / 6;  // the tetrahedron (origin, a, b, c)
     sum += v * (a + b + c) / 4;
     volume += v;
@@ -99,12 +96,12 @@ Vec volumeCentroid(const mesh::SurfaceMesh& s) {
 }
 
 /// The point of `s` nearest to x.
-Vec nearestOn(const mesh::SurfaceMesh& s, const Vec& x) {
-  Vec best = vec(s.points.at(0));
+Vec3 nearestOn(const mesh::SurfaceMesh& s, const Vec3& x) {
+  Vec3 best = s.points.at(0);
   double best_distance = (best - x).norm();
   for (const mesh::Tri& t : s.triangles) {
-    const Vec q = components::closestPointOnTriangle(x, vec(s.points[t[0]]), vec(s.points[t[1]]),
-                                                     vec(s.points[t[2]]));
+    const Vec3 q =
+        components::closestPointOnTriangle(x, s.points[t[0]], s.points[t[1]], s.points[t[2]]);
     if ((q - x).norm() < best_distance) best = q, best_distance = (q - x).norm();
   }
   return best;
@@ -114,23 +111,23 @@ Vec nearestOn(const mesh::SurfaceMesh& s, const Vec& x) {
 class NearSurface {
  public:
   explicit NearSurface(const mesh::SurfaceMesh& s) : surface_(s) {
-    for (const mesh::Point& p : s.points) points_.push_back(vec(p));
+    for (const Vec3& p : s.points) points_.push_back(p);
     for (const mesh::Tri& t : s.triangles)
       triangles_.push_back({Index(t[0]), Index(t[1]), Index(t[2])});
     grid_.build(points_, triangles_);
   }
   /// Whether x lies within `d` (m) of the surface.
-  bool within(const Vec& x, double d) {
-    grid_.candidates(x - Vec::Constant(d), x + Vec::Constant(d), found_);
+  bool within(const Vec3& x, double d) {
+    grid_.candidates(x - Vec3::Constant(d), x + Vec3::Constant(d), found_);
     for (Index i : found_) {
       const auto& t = triangles_[i];
-      const Vec q =
+      const Vec3 q =
           components::closestPointOnTriangle(x, points_[t[0]], points_[t[1]], points_[t[2]]);
       if ((q - x).norm() <= d) return true;
     }
     return false;
   }
-  bool inside(const Vec& x) const { return mesh::windingNumber(surface_, point(x)) > 0.5; }
+  bool inside(const Vec3& x) const { return mesh::windingNumber(surface_, x) > 0.5; }
 
  private:
   const mesh::SurfaceMesh& surface_;
@@ -199,7 +196,7 @@ mesh::TetMesh meshVolume(const std::string& name, const mesh::SurfaceMesh& surfa
 /// Throws when the guide's joints cannot put the needle on `entry` along `direction` (a value
 /// outside a joint's <limit>): the guide assumes the scene's z out of the skin and the entry
 /// point near the origin, which a user's frame may not be.
-void checkGuideReach(const fs::path& urdf, const mesh::Point& entry, const mesh::Point& direction) {
+void checkGuideReach(const fs::path& urdf, const Vec3& entry, const Vec3& direction) {
   components::NeedleGuideModel model;
   std::string problem;
   if (components::readNeedleGuideModel(urdf.string(), "needle", model, problem) !=
@@ -233,10 +230,10 @@ std::vector<FixedBall> vesselEntries(const mesh::SurfaceMesh& liver,
   NearSurface near(liver);
   std::vector<FixedBall> balls;
   for (const Input& v : vessels)
-    for (const mesh::Point& p : v.surface.points) {
-      const Vec x = vec(p);
+    for (const Vec3& p : v.surface.points) {
+      const Vec3 x = p;
       bool covered = false;
-      for (const FixedBall& b : balls) covered |= (vec(b.centre) - x).norm() < o.fixed_radius;
+      for (const FixedBall& b : balls) covered |= (b.centre - x).norm() < o.fixed_radius;
       if (covered || !near.within(x, o.entry_distance)) continue;
       balls.push_back({p, o.fixed_radius});
     }
@@ -267,15 +264,15 @@ void buildScene(const SceneBuildOptions& o, std::ostream& log) {
     if (!o.tumour_centre) throw SceneBuildError("give --tumor FILE or --tumor-center and radii");
     tumour.role = "tumour";
     tumour.surface = mesh::icosphere(3);
-    for (mesh::Point& p : tumour.surface.points)
+    for (Vec3& p : tumour.surface.points)
       for (int k = 0; k < 3; ++k) p[k] = ((*o.tumour_centre)[k] + o.tumour_radii[k] * p[k]) * unit;
     log << "  tumour: an ellipsoid of radii " << millimetres(o.tumour_radii[0] * unit) << ", "
         << millimetres(o.tumour_radii[1] * unit) << ", " << millimetres(o.tumour_radii[2] * unit)
         << "\n";
   }
-  const Vec centre = volumeCentroid(tumour.surface);
+  const Vec3 centre = volumeCentroid(tumour.surface);
   std::size_t outside = 0;
-  for (const mesh::Point& p : tumour.surface.points)
+  for (const Vec3& p : tumour.surface.points)
     outside += mesh::windingNumber(liver.surface, p) < 0.5;
   if (outside > 0)
     throw SceneBuildError(
@@ -283,14 +280,14 @@ void buildScene(const SceneBuildOptions& o, std::ostream& log) {
         ": the tumour is not inside the liver (" + std::to_string(outside) + " of its " +
         std::to_string(tumour.surface.points.size()) + " surface points are outside)");
   double tumour_radius = 0;
-  for (const mesh::Point& p : tumour.surface.points)
-    tumour_radius = std::max(tumour_radius, (vec(p) - centre).norm());
+  for (const Vec3& p : tumour.surface.points)
+    tumour_radius = std::max(tumour_radius, (p - centre).norm());
 
   // The default straight approach: from the skin point nearest the tumour's centre.
-  const Vec entry = nearestOn(skin.surface, centre);
+  const Vec3 entry = nearestOn(skin.surface, centre);
   const double depth = (centre - entry).norm();
   if (!(depth > 0)) throw SceneBuildError(o.skin + ": the tumour's centre lies on the skin");
-  const Vec direction = (centre - entry) / depth;
+  const Vec3 direction = (centre - entry) / depth;
 
   fs::path out(o.out);
   std::error_code ec;
@@ -299,15 +296,15 @@ void buildScene(const SceneBuildOptions& o, std::ostream& log) {
   // The needle guide, next to the scene (which must not depend on the repository), read back to
   // check that it reaches the default approach before anything is meshed.
   writeText(out / kNeedleGuideFile, std::string(needleGuideUrdf()));
-  checkGuideReach(out / kNeedleGuideFile, point(entry), point(direction));
+  checkGuideReach(out / kNeedleGuideFile, entry, direction);
 
   log << "meshing:\n";
   json meshes;
   mesh::SurfaceMesh patch, shell;
   mesh::WallShellReport thinned;
   try {
-    patch = mesh::skinPatch(skin.surface, point(entry), o.wall_radius);
-    shell = mesh::wallShell(patch, o.wall_thickness, point(centre), &thinned);
+    patch = mesh::skinPatch(skin.surface, entry, o.wall_radius);
+    shell = mesh::wallShell(patch, o.wall_thickness, centre, &thinned);
   } catch (const std::exception& e) {
     throw SceneBuildError(o.skin + ": the abdominal wall: " + e.what());
   }
@@ -335,9 +332,9 @@ void buildScene(const SceneBuildOptions& o, std::ostream& log) {
         "place");
   std::size_t fixed_nodes = 0;
   json fixed = json::array();
-  for (const mesh::Point& p : liver_mesh.points) {
+  for (const Vec3& p : liver_mesh.points) {
     bool in = false;
-    for (const FixedBall& b : balls) in |= (vec(p) - vec(b.centre)).norm() <= b.radius;
+    for (const FixedBall& b : balls) in |= (p - b.centre).norm() <= b.radius;
     fixed_nodes += in;
   }
   for (const FixedBall& b : balls)
@@ -355,8 +352,8 @@ void buildScene(const SceneBuildOptions& o, std::ostream& log) {
   std::vector<std::string> warnings;
   std::size_t liver_in_wall = 0;
   NearSurface near_wall(shell);  // a point inside the layer is within its thickness of a face
-  for (const mesh::Point& p : liver_mesh.points)
-    liver_in_wall += near_wall.within(vec(p), o.wall_thickness) && near_wall.inside(vec(p));
+  for (const Vec3& p : liver_mesh.points)
+    liver_in_wall += near_wall.within(p, o.wall_thickness) && near_wall.inside(p);
   if (liver_in_wall > 0)
     warnings.push_back(std::to_string(liver_in_wall) +
                        " liver nodes lie inside the abdominal wall's layer (a thinner "
@@ -418,8 +415,8 @@ void buildScene(const SceneBuildOptions& o, std::ostream& log) {
       record(b, file);
     }
   if (!o.tumour.empty()) record(tumour, "tumour.msh");
-  s.entry = point(entry);
-  s.direction = point(direction);
+  s.entry = entry;
+  s.direction = direction;
   s.max_depth = std::min(needle_reach, depth + tumour_radius + 0.02);
   s.comment =
       "Built by haystack scene build from a user's surfaces (build.json lists them, with the "
@@ -445,7 +442,7 @@ void buildScene(const SceneBuildOptions& o, std::ostream& log) {
                        {"meshes", meshes},
                        {"fixed_regions", fixed},
                        {"tumour",
-                        {{"centre", jpoint(point(centre))},
+                        {{"centre", jpoint(centre)},
                          {"volume", mesh::enclosedVolume(tumour.surface)},
                          {"radius", tumour_radius}}},
                        {"needle",

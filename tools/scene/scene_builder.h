@@ -15,6 +15,8 @@
 #include <string>
 #include <vector>
 
+#include "framework/types.h"
+
 namespace haystack::tools::scene {
 
 struct SceneBuildOptions {
@@ -23,8 +25,8 @@ struct SceneBuildOptions {
   std::vector<std::string> bones;    // obstacles (ribs, spine)
   std::vector<std::string> organs;   // other organs, obstacles too
   std::string tumour;                // a closed surface, or empty with tumour_centre given
-  std::optional<std::array<double, 3>> tumour_centre;  // in the files' unit
-  std::array<double, 3> tumour_radii{};                // in the files' unit, axis-aligned, > 0
+  std::optional<Vec3> tumour_centre;   // in the files' unit
+  Vec3 tumour_radii = Vec3::Zero();    // in the files' unit, axis-aligned, > 0
   double metres_per_unit = 1e-3;       // of every file and every length below given by the user
   std::string out;                     // output folder (created if missing)
   std::size_t wall_elements = 25000;   // tetrahedra wanted in the abdominal wall
