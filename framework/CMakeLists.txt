@@ -12,6 +12,7 @@ add_library(haystack_framework STATIC
   mechanical_system.cc
   node.cc
   scene.cc
+  scene_graph_builder.cc
   scene_loader.cc
   string_distance.cc
   thread_pool.cc

@@ -20,7 +20,7 @@ add_library(haystack_scene_writer STATIC
   scene/insertion_scene.cc
 )
 haystack_target_defaults(haystack_scene_writer)
-target_link_libraries(haystack_scene_writer PUBLIC Eigen3::Eigen)
+target_link_libraries(haystack_scene_writer PUBLIC Eigen3::Eigen PRIVATE haystack_framework)
 # The needle guide's URDF, embedded byte for byte so that every scene written gets its own copy
 # (scenes must not depend on where the repository is); scenes/needle/needle_guide.urdf stays the
 # only source: editing it re-runs CMake, which regenerates the header.

@@ -81,13 +81,14 @@ TEST(InsertionSceneTest, TheNeedleIsPlacedByTheGuideAndThePlanningProblemLinksTh
                      "    <MeshGmshLoader name=\"loader\" filename=\"skin.msh\"/>"),
             std::string::npos)
       << xml;
-  EXPECT_NE(xml.find("<PlanningProblem name=\"problem\" skin=\"@Skin/surface\" "
-                     "target=\"@Liver/Tumour/surface\"\n"
-                     "      bones=\"@Ribs/surface @Spine/surface\"\n"
-                     "      vessels=\"@Liver/PortalVein/surface\"\n"
-                     "      guide=\"@Needle/guide\" controller=\"@Needle/controller\" "
-                     "wallRegion=\"@AbdominalWall/nearEntry\"/>"),
-            std::string::npos)
+  EXPECT_NE(
+      xml.find("<PlanningProblem name=\"problem\" skin=\"@Skin/surface\" "
+               "target=\"@Liver/Tumour/surface\"\n"
+               "                   bones=\"@Ribs/surface @Spine/surface\" "
+               "vessels=\"@Liver/PortalVein/surface\"\n"
+               "                   guide=\"@Needle/guide\" controller=\"@Needle/controller\"\n"
+               "                   wallRegion=\"@AbdominalWall/nearEntry\"/>"),
+      std::string::npos)
       << xml;
   EXPECT_EQ(xml.find("organs="), std::string::npos) << "none given";
 
@@ -102,14 +103,12 @@ TEST(InsertionSceneTest, BallsWithAStiffnessAreHeldBySpringsTheOthersAreFixed) {
   InsertionScene s = minimalScene();
   s.fixed_balls = {{{0, 0, -0.1}, 0.015}, {{0.1, 0, -0.1}, 0.02, 20}, {{-0.1, 0, -0.1}, 0.02, 20}};
   const std::string xml = insertionSceneXml(s);
-  EXPECT_NE(xml.find("<SphereROI name=\"roi\" centers=\"0 0 -0.1\"\n"
-                     "                            radii=\"0.015\"/>\n"
+  EXPECT_NE(xml.find("<SphereROI name=\"roi\" centers=\"0 0 -0.1\" radii=\"0.015\"/>\n"
                      "    <FixedConstraint name=\"fixed\" indices=\"@roi.indices\"/>"),
             std::string::npos)
       << xml;
-  EXPECT_NE(xml.find("<SphereROI name=\"ligaments\" centers=\"0.1 0 -0.1\n"
-                     "                            -0.1 0 -0.1\"\n"
-                     "                            radii=\"0.02 0.02\"/>\n"
+  EXPECT_NE(xml.find("<SphereROI name=\"ligaments\" centers=\"0.1 0 -0.1  -0.1 0 -0.1\" "
+                     "radii=\"0.02 0.02\"/>\n"
                      "    <RestShapeSpringsForceField name=\"ligamentSprings\" "
                      "points=\"@ligaments.indices\" stiffness=\"20\"/>"),
             std::string::npos)

@@ -6,11 +6,13 @@
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
+#include <functional>
 #include <sstream>
 #include <string>
 #include <vector>
 
 #include "framework/base_mechanical_state.h"
+#include "framework/scene_graph_builder.h"
 #include "framework/scene_loader.h"
 #include "tools/haystack/bench_insertion.h"
 #include "tools/haystack/bench_plan.h"
@@ -24,37 +26,51 @@ namespace {
 
 using Clock = std::chrono::steady_clock;
 
-/// One solver configuration of the benchmark.
+/// One solver configuration of the benchmark: what it adds to the body's node.
 struct SolverSetup {
   const char* name;
-  const char* xml;
+  void (*add)(SceneNodeBuilder& body);
 };
+
+/// A PCG solver named "solver" preconditioned by `preconditioner`, stopping at 1e-3 or 200
+/// iterations; refresh_iterations 0: SOFA's default (none).
+void addPcg(SceneNodeBuilder& body, int update_step, int refresh_iterations,
+            const char* preconditioner) {
+  SceneComponentBuilder& pcg = body.add("PCGLinearSolver", "solver");
+  pcg.set("iterations", 200).set("tolerance", 1e-3).set("update_step", update_step);
+  if (refresh_iterations > 0) pcg.set("refresh_iterations", refresh_iterations);
+  pcg.set("preconditioner", preconditioner);
+}
 
 const SolverSetup kSolvers[] = {
-    {"SparseLDL every step", "<SparseLDLSolver name=\"solver\"/>"},
+    {"SparseLDL every step", [](SceneNodeBuilder& body) { body.add("SparseLDLSolver", "solver"); }},
     {"PCG, LDL every 10 steps",
-     "<PCGLinearSolver name=\"solver\" iterations=\"200\" tolerance=\"1e-3\" update_step=\"10\" "
-     "preconditioner=\"@ldl\"/><SparseLDLSolver name=\"ldl\"/>"},
+     [](SceneNodeBuilder& body) {
+       addPcg(body, 10, 0, "@ldl");
+       body.add("SparseLDLSolver", "ldl");
+     }},
     {"PCG, warped LDL once",
-     "<PCGLinearSolver name=\"solver\" iterations=\"200\" tolerance=\"1e-3\" "
-     "update_step=\"1000000\" preconditioner=\"@warp\"/><WarpPreconditioner name=\"warp\"/>"
-     "<SparseLDLSolver name=\"ldl\"/>"},
+     [](SceneNodeBuilder& body) {
+       addPcg(body, 1000000, 0, "@warp");
+       body.add("WarpPreconditioner", "warp");
+       body.add("SparseLDLSolver", "ldl");
+     }},
     {"PCG, warped LDL if > 10 it.",
-     "<PCGLinearSolver name=\"solver\" iterations=\"200\" tolerance=\"1e-3\" "
-     "update_step=\"1000000\" refresh_iterations=\"10\" preconditioner=\"@warp\"/>"
-     "<WarpPreconditioner name=\"warp\"/><SparseLDLSolver name=\"ldl\"/>"},
+     [](SceneNodeBuilder& body) {
+       addPcg(body, 1000000, 10, "@warp");
+       body.add("WarpPreconditioner", "warp");
+       body.add("SparseLDLSolver", "ldl");
+     }},
 };
 
-/// A structured box of nx x ny x nz cubes of `size` m, 6 tetrahedra each, as MeshTopology
-/// attributes, its face x = 0 to be fixed.
-struct Box {
-  std::string positions, tetrahedra, fixed;
-  std::size_t count = 0;
-};
+/// What puts a body's mesh into its node: a loader and a topology, or a MeshTopology inline.
+using AddTopology = std::function<void(SceneNodeBuilder& body)>;
 
-Box makeBox(int nx, int ny, int nz, double size) {
-  const BoxMesh mesh(nx, ny, nz, nx * size, ny * size, nz * size);
-  return {mesh.positionsText(), mesh.tetrahedraText(), mesh.faceText(0), mesh.tetrahedra.size()};
+AddTopology meshFile(const std::string& path) {
+  return [path](SceneNodeBuilder& body) {
+    body.add("MeshGmshLoader", "loader").set("filename", path);
+    body.add("TetrahedronSetTopologyContainer", "topology").set("src", "@loader");
+  };
 }
 
 /// N: the force of the pressed case, chosen so the liver moves by about the 25 mm the paper
@@ -67,18 +83,32 @@ enum class Load {
   kPress,  // no gravity, 1.5 N pressed on a patch of the surface: what an insertion does
 };
 
-std::string bodyScene(const std::string& topology_xml, const std::string& fixed_xml,
-                      const std::string& load_xml, Load load, const char* method, double young,
-                      const char* solver) {
-  std::ostringstream xml;
-  xml << "<Node name=\"root\" dt=\"0.01\" gravity=\""
-      << (load == Load::kSag ? "0 -9.81 0" : "0 0 0") << "\"><Node name=\"body\">"
-      << "<EulerImplicitSolver rayleighMass=\"0.1\" rayleighStiffness=\"0.1\"/>" << solver
-      << topology_xml << "<MechanicalObject name=\"dofs\"/>"
-      << "<MeshMatrixMass massDensity=\"1000\" lumping=\"1\"/>" << fixed_xml
-      << (load == Load::kPress ? load_xml : "") << "<TetrahedronFEMForceField method=\"" << method
-      << "\" youngModulus=\"" << young << "\" poissonRatio=\"0.45\"/></Node></Node>";
-  return xml.str();
+/// The nodes held fixed, and those pressed with `force` (N, shared among them).
+struct Regions {
+  std::vector<Index> fixed, pressed;
+  Vec3 force = Vec3::Zero();
+};
+
+SceneDescription bodyScene(const AddTopology& topology, const Regions& regions, Load load,
+                           const char* method, double young, const SolverSetup& solver) {
+  SceneGraphBuilder scene;
+  scene.root()
+      .set("dt", 0.01)
+      .set("gravity", load == Load::kSag ? Vec3(0, -9.81, 0) : Vec3(0, 0, 0));
+  SceneNodeBuilder& body = scene.root().child("body");
+  body.add("EulerImplicitSolver").set("rayleighMass", 0.1).set("rayleighStiffness", 0.1);
+  solver.add(body);
+  topology(body);
+  body.add("MechanicalObject", "dofs");
+  body.add("MeshMatrixMass").set("massDensity", 1000).set("lumping", true);
+  body.add("FixedConstraint").set("indices", regions.fixed);
+  if (load == Load::kPress)
+    body.add("ConstantForceField").set("indices", regions.pressed).set("totalForce", regions.force);
+  body.add("TetrahedronFEMForceField")
+      .set("method", method)
+      .set("youngModulus", young)
+      .set("poissonRatio", 0.45);
+  return scene.description("bench");
 }
 
 struct Result {
@@ -89,8 +119,8 @@ struct Result {
   double max_displacement = 0;  // m, from the initial positions
 };
 
-Result runSteps(const std::string& xml, int steps, const Factory& factory) {
-  auto scene = instantiateScene(parseSceneText(xml, "bench"), factory);
+Result runSteps(const SceneDescription& description, int steps, const Factory& factory) {
+  auto scene = instantiateScene(description, factory);
   auto* dofs = dynamic_cast<BaseMechanicalState*>(scene->root().findComponent("body/dofs"));
   const std::vector<Vec3> initial = dofs ? dofs->points() : std::vector<Vec3>{};
   scene->step();  // first step: symbolic analysis, allocations
@@ -188,21 +218,17 @@ struct BenchCommand : Command {
         std::fprintf(stderr, "haystack bench: error: %s not found (--mesh-dir)\n", path.c_str());
         return 1;
       }
-      const std::string topology =
-          "<MeshGmshLoader name=\"loader\" filename=\"" + path +
-          "\"/><TetrahedronSetTopologyContainer name=\"topology\" src=\"@loader\"/>";
+      const AddTopology topology = meshFile(path);
       // Fixed and loaded nodes from the mesh, so the benchmark needs no engine.
-      std::string fixed, load;
-      regions(topology, m.fixed_below_x, fixed, load);
+      const Regions body_regions = regions(topology, m.fixed_below_x);
       std::printf("\n  %s: %s\n", m.label, path.c_str());
       for (const auto& c : cases) {
         std::printf("   %s\n", c.label);
         std::vector<Vec3> reference;
         for (const auto& s : kSolvers) {
           try {
-            const Result r =
-                runSteps(bodyScene(topology, fixed, load, c.load, m.method, m.young, s.xml), steps,
-                         *factory);
+            const Result r = runSteps(
+                bodyScene(topology, body_regions, c.load, m.method, m.young, s), steps, *factory);
             std::printf("    %-28s %9.2f ms/step  (%zu DoFs, moved up to %.1f mm", s.name,
                         r.ms_per_step, r.dofs, r.max_displacement * 1e3);
             if (reference.empty()) {
@@ -223,14 +249,13 @@ struct BenchCommand : Command {
     return 0;
   }
 
-  /// A FixedConstraint on the nodes with x < below_x, and a ConstantForceField of kPressForce
-  /// on the nodes within 15 mm of the surface point at the middle of the body's thinnest side,
-  /// pushing inwards.
-  void regions(const std::string& topology, double below_x, std::string& fixed, std::string& load) {
-    auto scene = instantiateScene(parseSceneText("<Node name=\"root\">" + topology +
-                                                     "<MechanicalObject name=\"dofs\"/></Node>",
-                                                 "bench"),
-                                  *factory);
+  /// The nodes with x < below_x (fixed), and those within 15 mm of the surface point at the
+  /// middle of the body's thinnest side (pressed inwards with kPressForce).
+  Regions regions(const AddTopology& topology, double below_x) {
+    SceneGraphBuilder mesh_only;
+    topology(mesh_only.root());
+    mesh_only.root().add("MechanicalObject", "dofs");
+    auto scene = instantiateScene(mesh_only.description("bench"), *factory);
     auto* dofs = dynamic_cast<BaseMechanicalState*>(scene->root().findComponent("dofs"));
     const auto points = dofs->points();
     Vec3 low = points.front(), high = points.front();
@@ -251,18 +276,13 @@ struct BenchCommand : Command {
         top_height = points[i][axis];
       }
     }
-    std::ostringstream fixed_indices, loaded_indices;
+    Regions out;
     for (std::size_t i = 0; i < points.size(); ++i) {
-      if (points[i].x() < below_x) fixed_indices << i << ' ';
-      if ((points[i] - points[top]).norm() < 0.015) loaded_indices << i << ' ';
+      if (points[i].x() < below_x) out.fixed.push_back(i);
+      if ((points[i] - points[top]).norm() < 0.015) out.pressed.push_back(i);
     }
-    Vec3 force = Vec3::Zero();
-    force[axis] = -kPressForce;
-    std::ostringstream total;
-    total << force.x() << ' ' << force.y() << ' ' << force.z();
-    fixed = "<FixedConstraint indices=\"" + fixed_indices.str() + "\"/>";
-    load = "<ConstantForceField indices=\"" + loaded_indices.str() + "\" totalForce=\"" +
-           total.str() + "\"/>";
+    out.force[axis] = -kPressForce;
+    return out;
   }
 
   void printScalingTable() {
@@ -275,15 +295,21 @@ struct BenchCommand : Command {
     for (int target : sizes) {
       // An elongated box, 2:1:1 cubes, with about `target` tetrahedra.
       const int n = std::max(1, static_cast<int>(std::round(std::cbrt(target / 12.0))));
-      const Box box = makeBox(2 * n, n, n, 0.2 / (2 * n));
-      const std::string topology = "<MeshTopology name=\"topology\" position=\"" + box.positions +
-                                   "\" tetrahedra=\"" + box.tetrahedra + "\"/>";
-      const std::string fixed = "<FixedConstraint indices=\"" + box.fixed + "\"/>";
-      counts.push_back(static_cast<double>(box.count));
-      std::printf("    %10zu %8d", box.count, 3 * (2 * n + 1) * (n + 1) * (n + 1));
+      const double size = 0.2 / (2 * n);  // m, the cubes' edge
+      const BoxMesh box(2 * n, n, n, 2 * n * size, n * size, n * size);
+      const AddTopology topology = [&box](SceneNodeBuilder& body) {
+        body.add("MeshTopology", "topology")
+            .set("position", box.points)
+            .set("tetrahedra", box.tetrahedra);
+      };
+      Regions clamped;
+      for (int j = 0; j <= box.ny; ++j)
+        for (int k = 0; k <= box.nz; ++k) clamped.fixed.push_back(box.node(0, j, k));
+      counts.push_back(static_cast<double>(box.tetrahedra.size()));
+      std::printf("    %10zu %8d", box.tetrahedra.size(), 3 * (2 * n + 1) * (n + 1) * (n + 1));
       for (std::size_t s = 0; s < std::size(kSolvers); ++s) {
         const Result r =
-            runSteps(bodyScene(topology, fixed, "", Load::kSag, "large", 1000, kSolvers[s].xml),
+            runSteps(bodyScene(topology, clamped, Load::kSag, "large", 1000, kSolvers[s]),
                      std::max(3, steps / 4), *factory);
         times[s].push_back(r.ms_per_step);
         std::printf(" %28.2f", r.ms_per_step);

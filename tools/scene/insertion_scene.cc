@@ -2,55 +2,53 @@
 
 #include <cmath>
 #include <cstdio>
-#include <sstream>
 #include <stdexcept>
 
+#include "framework/scene_graph_builder.h"
 #include "needle_guide_urdf.h"  // generated: kNeedleGuideUrdfBytes
 
 namespace haystack::tools::scene {
 
 namespace {
 
-std::string triple(const Vec3& p) {
-  return sceneNumber(p[0]) + " " + sceneNumber(p[1]) + " " + sceneNumber(p[2]);
-}
+/// Lengths with the scene's 9 significant digits (sceneNumber).
+SceneValue length(double v) { return SceneValue::number(v, 9); }
+SceneValue length(const Vec3& p) { return SceneValue::number(p, 9); }
 
-/// A SphereROI element over `balls`.
-std::string sphereRoi(const std::string& name, const std::vector<FixedBall>& balls) {
-  const std::string indent = "\n                            ";  // under the first centre
+/// A SphereROI named `name` over `balls`, in `node`.
+void sphereRoi(SceneNodeBuilder& node, const std::string& name,
+               const std::vector<FixedBall>& balls) {
   std::string centres, radii;
   for (const FixedBall& b : balls) {
-    centres += (centres.empty() ? "" : indent) + triple(b.centre);
+    centres += (centres.empty() ? "" : "  ") + length(b.centre).text();
     radii += (radii.empty() ? "" : " ") + sceneNumber(b.radius);
   }
-  return "<SphereROI name=\"" + name + "\" centers=\"" + centres + "\"" + indent + "radii=\"" +
-         radii + "\"/>";
+  node.add("SphereROI", name).set("centers", centres).set("radii", radii);
 }
 
 /// The liver's anchors: the nodes held fixed (a ROI named "roi" and a FixedConstraint), and those
-/// held by springs (a ROI named "ligaments" and a RestShapeSpringsForceField), in `indent`.
-std::string anchors(const InsertionScene& s, const std::string& indent) {
+/// held by springs (a ROI named "ligaments" and a RestShapeSpringsForceField).
+void anchors(SceneNodeBuilder& liver, const InsertionScene& s) {
   if (!s.fixed_boxes.empty()) {
-    const std::string under = "\n                            ";  // under the first box
     std::string boxes;
     for (const FixedBox& b : s.fixed_boxes)
-      boxes += (boxes.empty() ? "" : under) + triple(b.min) + "  " + triple(b.max);
-    return indent + "<BoxROI name=\"roi\" box=\"" + boxes + "\"/>\n" + indent +
-           "<FixedConstraint name=\"fixed\" indices=\"@roi.indices\"/>\n";
+      boxes += (boxes.empty() ? "" : "  ") + length(b.min).text() + "  " + length(b.max).text();
+    liver.add("BoxROI", "roi").set("box", boxes);
+    liver.add("FixedConstraint", "fixed").set("indices", "@roi.indices");
+    return;
   }
   std::vector<FixedBall> rigid, sprung;
   for (const FixedBall& b : s.fixed_balls) (b.stiffness > 0 ? sprung : rigid).push_back(b);
-  std::string out;
-  if (!rigid.empty())
-    out += indent + sphereRoi("roi", rigid) + "\n" + indent +
-           "<FixedConstraint name=\"fixed\" indices=\"@roi.indices\"/>\n";
-  if (!sprung.empty()) {
-    out += indent + sphereRoi("ligaments", sprung) + "\n" + indent +
-           "<RestShapeSpringsForceField name=\"ligamentSprings\" points=\"@ligaments.indices\" "
-           "stiffness=\"" +
-           sceneNumber(sprung.front().stiffness) + "\"/>\n";
+  if (!rigid.empty()) {
+    sphereRoi(liver, "roi", rigid);
+    liver.add("FixedConstraint", "fixed").set("indices", "@roi.indices");
   }
-  return out;
+  if (!sprung.empty()) {
+    sphereRoi(liver, "ligaments", sprung);
+    liver.add("RestShapeSpringsForceField", "ligamentSprings")
+        .set("points", "@ligaments.indices")
+        .set("stiffness", length(sprung.front().stiffness));
+  }
 }
 
 void check(const InsertionScene& s) {
@@ -79,17 +77,28 @@ void check(const InsertionScene& s) {
       throw std::invalid_argument("insertion scene: \"--\" in an XML comment");
 }
 
+/// A tissue's body in `node`: its tetrahedral mesh, state, lumped mass (1000 kg/m³) and FEM
+/// (youngModulus in Pa).
+void tissueBody(SceneNodeBuilder& node, const std::string& mesh, const char* method,
+                double young_modulus, double poisson_ratio) {
+  node.add("MeshGmshLoader", "loader").set("filename", mesh);
+  node.add("TetrahedronSetTopologyContainer", "topology").set("src", "@loader");
+  node.add("MechanicalObject", "dofs").set("template", "Vec3d").set("src", "@loader");
+  node.add("MeshMatrixMass", "mass").set("massDensity", 1000).set("lumping", true);
+  node.add("TetrahedronFEMForceField", "FEM")
+      .set("method", method)
+      .set("youngModulus", young_modulus)
+      .set("poissonRatio", poisson_ratio);
+}
+
 /// A Node holding a static triangulated surface, mapped to the liver or not.
-void surfaceNode(std::ostream& s, const SceneSurface& surface, const std::string& indent,
-                 bool mapped) {
-  s << indent << "<Node name=\"" << surface.name << "\">\n"
-    << indent << "  <MeshGmshLoader name=\"loader\" filename=\"" << surface.file << "\"/>\n"
-    << indent << "  <MeshTopology name=\"topology\" src=\"@loader\"/>\n"
-    << indent << "  <MechanicalObject name=\"surface\" template=\"Vec3d\" src=\"@loader\"/>\n";
+void surfaceNode(SceneNodeBuilder& parent, const SceneSurface& surface, bool mapped) {
+  SceneNodeBuilder& node = parent.child(surface.name);
+  node.add("MeshGmshLoader", "loader").set("filename", surface.file);
+  node.add("MeshTopology", "topology").set("src", "@loader");
+  node.add("MechanicalObject", "surface").set("template", "Vec3d").set("src", "@loader");
   if (mapped)
-    s << indent
-      << "  <BarycentricMapping name=\"mapping\" input=\"@../dofs\" output=\"@surface\"/>\n";
-  s << indent << "</Node>\n";
+    node.add("BarycentricMapping", "mapping").set("input", "@../dofs").set("output", "@surface");
 }
 
 }  // namespace
@@ -142,110 +151,118 @@ std::string insertionSceneXml(const InsertionScene& scene) {
   const std::string bones = links({&scene.bones}, "");
   const std::string organs = links({&scene.organs}, "");
   const std::string vessels = links({&scene.mapped}, "Liver/");
-  std::ostringstream s;
-  s << "<?xml version=\"1.0\"?>\n"
-    << "<!-- " << scene.comment << " -->\n"
-    << "<Node name=\"root\" dt=\"0.01\" gravity=\"0 0 0\">\n"
-    << "  <FreeMotionAnimationLoop parallelODESolving=\"true\"/>\n"
-    << "  <GenericConstraintSolver name=\"constraintSolver\" maxIterations=\"1000\" "
-       "tolerance=\"1e-8\" refineAfter=\"20\"/>\n"
-    << "  <Node name=\"AbdominalWall\">\n"
-    << "    <EulerImplicitSolver name=\"odeSolver\" rayleighMass=\"0.1\"/>\n"
-    << "    <PCGLinearSolver name=\"linearSolver\" iterations=\"100\" tolerance=\"1e-6\" "
-       "update_step=\"1000000\"\n"
-    << "                     absoluteTolerance=\"1e-12\" preconditioner=\"@ldl\"/>\n"
-    << "    <SparseLDLSolver name=\"ldl\"/>\n"
-    << "    <MeshGmshLoader name=\"loader\" filename=\"" << scene.wall_mesh << "\"/>\n"
-    << "    <TetrahedronSetTopologyContainer name=\"topology\" src=\"@loader\"/>\n"
-    << "    <MechanicalObject name=\"dofs\" template=\"Vec3d\" src=\"@loader\"/>\n"
-    << "    <MeshMatrixMass name=\"mass\" massDensity=\"1000\" lumping=\"true\"/>\n"
-    << "    <TetrahedronFEMForceField name=\"FEM\" method=\"small\" youngModulus=\"5000\" "
-       "poissonRatio=\"0.45\"/>\n"
-    << "    <SphereROI name=\"nearEntry\" centers=\"" << triple(scene.entry)
-    << "\" radii=\"0.10\"/>\n"
-    << "    <ComplementaryROI name=\"farFromEntry\" nbSet=\"1\" setS1=\"@nearEntry.indices\"/>\n"
-    << "    <FixedConstraint name=\"fixed\" indices=\"@farFromEntry.indices\"/>\n"
-    << "    <LinearSolverConstraintCorrection/>\n"
-    << "  </Node>\n"
-    << "  <Node name=\"Liver\">\n"
-    << "    <EulerImplicitSolver name=\"odeSolver\" rayleighMass=\"0.1\"/>\n"
-    << "    <PCGLinearSolver name=\"linearSolver\" iterations=\"200\" tolerance=\"1e-3\" "
-       "update_step=\"1000000\"\n"
-    << "                     refresh_iterations=\"3\" absoluteTolerance=\"1e-12\" "
-       "preconditioner=\"@warp\"/>\n"
-    << "    <WarpPreconditioner name=\"warp\" linearSolver=\"@ldl\"/>\n"
-    << "    <SparseLDLSolver name=\"ldl\"/>\n"
-    << "    <MeshGmshLoader name=\"loader\" filename=\"" << scene.liver_mesh << "\"/>\n"
-    << "    <TetrahedronSetTopologyContainer name=\"topology\" src=\"@loader\"/>\n"
-    << "    <MechanicalObject name=\"dofs\" template=\"Vec3d\" src=\"@loader\"/>\n"
-    << "    <MeshMatrixMass name=\"mass\" massDensity=\"1000\" lumping=\"true\"/>\n"
-    << "    <TetrahedronFEMForceField name=\"FEM\" method=\"large\" youngModulus=\"1000\" "
-       "poissonRatio=\"0.49\"/>\n"
-    << "    <!-- " << scene.fixed_comment << " -->\n"
-    << anchors(scene, "    ") << "    <LinearSolverConstraintCorrection/>\n"
-    << "    <Node name=\"Tumour\">\n"
-    << "      <MeshGmshLoader name=\"loader\" filename=\"" << scene.tumour_mesh << "\"/>\n"
-    << "      <MeshTopology name=\"topology\" src=\"@loader\"/>\n"
-    << "      <MechanicalObject name=\"surface\" template=\"Vec3d\" src=\"@loader\"/>\n"
-    << "      <BarycentricMapping name=\"mapping\" input=\"@../dofs\" output=\"@surface\"/>\n"
-    << "    </Node>\n";
-  for (const SceneSurface& m : scene.mapped) surfaceNode(s, m, "    ", true);
-  s << "  </Node>\n";
-  surfaceNode(s, {"Skin", scene.skin_mesh}, "  ", false);
-  for (const SceneSurface& o : scene.bones) surfaceNode(s, o, "  ", false);
-  for (const SceneSurface& o : scene.organs) surfaceNode(s, o, "  ", false);
-  s << "  <Node name=\"Needle\">\n"
-    << "    <EulerImplicitSolver name=\"odeSolver\" rayleighMass=\"1\"/>\n"
-    << "    <SparseLDLSolver name=\"linearSolver\"/>\n"
-    << "    <!-- the needle and its guide (entry point, m; azimuth and tilt of the direction, "
-       "rad),\n"
-    << "         its tip 5 mm before the skin; before the frames, which copy its positions -->\n"
-    << "    <URDFNeedleGuide name=\"guide\" filename=\"" << scene.guide_file
-    << "\" standoff=\"0.005\"\n"
-    << "                     jointNames=\"" << joint_names << "\"\n"
-    << "                     jointValues=\"" << joint_values << "\"/>\n"
-    << "    <MechanicalObject name=\"frames\" template=\"Rigid3d\" position=\"@guide.position\"/>\n"
-    << "    <MeshTopology name=\"lines\" lines=\"@guide.edges\"/>\n"
-    << "    <UniformMass name=\"mass\" totalMass=\"0.001389\" vertexMass=\"1 1 2.016e-07 0 0 0 "
-       "6.12e-06 0 0 0 6.12e-06\"/>\n"
-    << "    <FixedConstraint name=\"base\" indices=\"0\"/>\n"
-    << "    <BeamFEMForceField name=\"beams\" radius=\"@guide.radius\" youngModulus=\"7.5e10\" "
-       "poissonRatio=\"0.3\"/>\n"
-    << "    <!-- pushes the base from where the guide put it, along the needle's axis -->\n"
-    << "    <NeedleInsertionController name=\"controller\" speed=\"0.04\" maxDepth=\""
-    << sceneNumber(scene.max_depth) << "\"\n"
-    << "                               target=\"@../Liver/Tumour/surface\"";
+
+  SceneGraphBuilder builder;
+  builder.comment(scene.comment);
+  SceneNodeBuilder& root = builder.root();
+  root.set("dt", 0.01).set("gravity", Vec3(0, 0, 0));
+  root.add("FreeMotionAnimationLoop").set("parallelODESolving", true);
+  root.add("GenericConstraintSolver", "constraintSolver")
+      .set("maxIterations", 1000)
+      .set("tolerance", 1e-8)
+      .set("refineAfter", 20);
+
+  SceneNodeBuilder& wall = root.child("AbdominalWall");
+  wall.add("EulerImplicitSolver", "odeSolver").set("rayleighMass", 0.1);
+  wall.add("PCGLinearSolver", "linearSolver")
+      .set("iterations", 100)
+      .set("tolerance", 1e-6)
+      .set("update_step", 1000000)
+      .set("absoluteTolerance", 1e-12)
+      .set("preconditioner", "@ldl");
+  wall.add("SparseLDLSolver", "ldl");
+  tissueBody(wall, scene.wall_mesh, "small", 5000, 0.45);
+  wall.add("SphereROI", "nearEntry").set("centers", length(scene.entry)).set("radii", 0.1);
+  wall.add("ComplementaryROI", "farFromEntry").set("nbSet", 1).set("setS1", "@nearEntry.indices");
+  wall.add("FixedConstraint", "fixed").set("indices", "@farFromEntry.indices");
+  wall.add("LinearSolverConstraintCorrection");
+
+  SceneNodeBuilder& liver = root.child("Liver");
+  liver.add("EulerImplicitSolver", "odeSolver").set("rayleighMass", 0.1);
+  liver.add("PCGLinearSolver", "linearSolver")
+      .set("iterations", 200)
+      .set("tolerance", 1e-3)
+      .set("update_step", 1000000)
+      .set("refresh_iterations", 3)
+      .set("absoluteTolerance", 1e-12)
+      .set("preconditioner", "@warp");
+  liver.add("WarpPreconditioner", "warp").set("linearSolver", "@ldl");
+  liver.add("SparseLDLSolver", "ldl");
+  tissueBody(liver, scene.liver_mesh, "large", 1000, 0.49);
+  liver.comment(scene.fixed_comment);
+  anchors(liver, scene);
+  liver.add("LinearSolverConstraintCorrection");
+  surfaceNode(liver, {"Tumour", scene.tumour_mesh}, true);
+  for (const SceneSurface& m : scene.mapped) surfaceNode(liver, m, true);
+
+  surfaceNode(root, {"Skin", scene.skin_mesh}, false);
+  for (const SceneSurface& o : scene.bones) surfaceNode(root, o, false);
+  for (const SceneSurface& o : scene.organs) surfaceNode(root, o, false);
+
+  SceneNodeBuilder& needle = root.child("Needle");
+  needle.add("EulerImplicitSolver", "odeSolver").set("rayleighMass", 1);
+  needle.add("SparseLDLSolver", "linearSolver");
+  needle.comment(
+      "the needle and its guide (entry point, m; azimuth and tilt of the direction, rad), its "
+      "tip 5 mm before the skin; before the frames, which copy its positions");
+  needle.add("URDFNeedleGuide", "guide")
+      .set("filename", scene.guide_file)
+      .set("standoff", 0.005)
+      .set("jointNames", joint_names)
+      .set("jointValues", joint_values);
+  needle.add("MechanicalObject", "frames")
+      .set("template", "Rigid3d")
+      .set("position", "@guide.position");
+  needle.add("MeshTopology", "lines").set("lines", "@guide.edges");
+  needle.add("UniformMass", "mass")
+      .set("totalMass", 0.001389)
+      .set("vertexMass",
+           std::vector<double>{1, 1, 2.016e-07, 0, 0, 0, 6.12e-06, 0, 0, 0, 6.12e-06});
+  needle.add("FixedConstraint", "base").set("indices", 0);
+  needle.add("BeamFEMForceField", "beams")
+      .set("radius", "@guide.radius")
+      .set("youngModulus", 7.5e10)
+      .set("poissonRatio", 0.3);
+  needle.comment("pushes the base from where the guide put it, along the needle's axis");
+  SceneComponentBuilder& controller = needle.add("NeedleInsertionController", "controller");
+  controller.set("speed", 0.04).set("maxDepth", length(scene.max_depth));
+  controller.set("target", "@../Liver/Tumour/surface");
   if (!obstacles.empty())
-    s << "\n                               obstacles=\"" << obstacles
-      << "\" obstacleMargin=\"@guide.radius\"";
-  s << "/>\n"
-    << "    <LinearSolverConstraintCorrection/>\n"
-    << "  </Node>\n"
-    << "  <!-- needle forces (scenes/insertion/README.md gives their sources), each spread over "
-       "the\n"
-    << "       tissue nodes within spreadRadius of its point -->\n"
-    << "  <NeedleInsertionConstraint name=\"wallInsertion\" needle=\"@Needle/frames\" "
-       "tissue=\"@AbdominalWall/dofs\"\n"
-    << "      punctureForce=\"0.6\" cuttingForce=\"0.3\" frictionForce=\"0.02\" "
-       "pointSpacing=\"0.005\" spreadRadius=\"0.01\"/>\n"
-    << "  <NeedleInsertionConstraint name=\"liverInsertion\" needle=\"@Needle/frames\" "
-       "tissue=\"@Liver/dofs\"\n"
-    << "      punctureForce=\"0.5\" cuttingForce=\"0.5\" frictionForce=\"0.075\" "
-       "pointSpacing=\"0.005\" spreadRadius=\"0.025\"/>\n"
-    << "  <!-- what the planner needs (plugins/planning/planning_problem.h): the skin, the target, "
-       "the\n"
-    << "       obstacles by kind, the needle's guide and controller, the wall's free region -->\n"
-    << "  <PlanningProblem name=\"problem\" skin=\"@Skin/surface\" "
-       "target=\"@Liver/Tumour/surface\"";
-  if (!bones.empty()) s << "\n      bones=\"" << bones << "\"";
-  if (!vessels.empty()) s << "\n      vessels=\"" << vessels << "\"";
-  if (!organs.empty()) s << "\n      organs=\"" << organs << "\"";
-  s << "\n      guide=\"@Needle/guide\" controller=\"@Needle/controller\" "
-       "wallRegion=\"@AbdominalWall/nearEntry\"";
-  if (!scene.patient_axes.empty()) s << " patientAxes=\"" << scene.patient_axes << "\"";
-  s << "/>\n"
-    << "</Node>\n";
-  return s.str();
+    controller.set("obstacles", obstacles).set("obstacleMargin", "@guide.radius");
+  needle.add("LinearSolverConstraintCorrection");
+
+  root.comment(
+      "needle forces (scenes/insertion/README.md gives their sources), each spread over the "
+      "tissue nodes within spreadRadius of its point");
+  root.add("NeedleInsertionConstraint", "wallInsertion")
+      .set("needle", "@Needle/frames")
+      .set("tissue", "@AbdominalWall/dofs")
+      .set("punctureForce", 0.6)
+      .set("cuttingForce", 0.3)
+      .set("frictionForce", 0.02)
+      .set("pointSpacing", 0.005)
+      .set("spreadRadius", 0.01);
+  root.add("NeedleInsertionConstraint", "liverInsertion")
+      .set("needle", "@Needle/frames")
+      .set("tissue", "@Liver/dofs")
+      .set("punctureForce", 0.5)
+      .set("cuttingForce", 0.5)
+      .set("frictionForce", 0.075)
+      .set("pointSpacing", 0.005)
+      .set("spreadRadius", 0.025);
+  root.comment(
+      "what the planner needs (plugins/planning/planning_problem.h): the skin, the target, the "
+      "obstacles by kind, the needle's guide and controller, the wall's free region");
+  SceneComponentBuilder& problem = root.add("PlanningProblem", "problem");
+  problem.set("skin", "@Skin/surface").set("target", "@Liver/Tumour/surface");
+  if (!bones.empty()) problem.set("bones", bones);
+  if (!vessels.empty()) problem.set("vessels", vessels);
+  if (!organs.empty()) problem.set("organs", organs);
+  problem.set("guide", "@Needle/guide")
+      .set("controller", "@Needle/controller")
+      .set("wallRegion", "@AbdominalWall/nearEntry");
+  if (!scene.patient_axes.empty()) problem.set("patientAxes", scene.patient_axes);
+  return builder.xml();
 }
 
 }  // namespace haystack::tools::scene
