@@ -237,21 +237,23 @@ SceneGraphBuilder& SceneGraphBuilder::comment(const std::string& text) {
   return *this;
 }
 
-std::string SceneGraphBuilder::xml() const {
-  SceneGraphWriter writer;
+SceneElement SceneGraphBuilder::write(SceneGraphWriter& writer) const {
   writer.emitLine("<?xml version=\"1.0\"?>");
   for (const std::string& c : comments_) writer.comment(c, 0);
-  writer.node(*root_, 0);
+  return writer.node(*root_, 0);
+}
+
+std::string SceneGraphBuilder::xml() const {
+  SceneGraphWriter writer;
+  write(writer);
   return writer.text();
 }
 
 SceneDescription SceneGraphBuilder::description(const std::string& file_label) const {
   SceneGraphWriter writer;
-  writer.emitLine("<?xml version=\"1.0\"?>");
-  for (const std::string& c : comments_) writer.comment(c, 0);
   SceneDescription out;
   out.file = file_label;
-  out.root = writer.node(*root_, 0);
+  out.root = write(writer);
   return out;
 }
 

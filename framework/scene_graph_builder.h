@@ -12,6 +12,8 @@
 
 namespace haystack {
 
+class SceneGraphWriter;  // scene_graph_builder.cc
+
 /// The text of one attribute value, formatted from its C++ type as the scene loader reads it:
 /// numbers in the shortest form that reads back to the same double (or with a given number of
 /// significant digits), booleans as SOFA writes them ("true", "false"), vectors and lists
@@ -116,6 +118,9 @@ class SceneGraphBuilder {
   SceneDescription description(const std::string& file_label) const;
 
  private:
+  /// Writes the whole scene into `writer`; returns the root's element.
+  SceneElement write(SceneGraphWriter& writer) const;
+
   std::unique_ptr<SceneNodeBuilder> root_;
   std::vector<std::string> comments_;
 };

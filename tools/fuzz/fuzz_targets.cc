@@ -382,31 +382,29 @@ int fuzzObj(const std::uint8_t* data, std::size_t size) {
   return 0;
 }
 
+/// The file through assimp with the post-processing the surface readers ask for.
+bool readThroughAssimp(const std::string& path, components::DegenerateFaces degenerate,
+                       MeshData& mesh) {
+  return readChecked(
+      path,
+      [degenerate](const std::string& p, MeshData& out, std::string& error) {
+        return components::readWithAssimp(
+            p, aiProcess_DropNormals | aiProcess_JoinIdenticalVertices, out, error, degenerate);
+      },
+      mesh);
+}
+
 int fuzzObjAssimp(const std::uint8_t* data, std::size_t size) {
   const std::string path = writeInput("input_assimp.obj", data, size);
   MeshData mesh;
-  readChecked(
-      path,
-      [](const std::string& p, MeshData& out, std::string& error) {
-        return components::readWithAssimp(p,
-                                          aiProcess_DropNormals | aiProcess_JoinIdenticalVertices,
-                                          out, error, components::DegenerateFaces::kKeep);
-      },
-      mesh);
+  readThroughAssimp(path, components::DegenerateFaces::kKeep, mesh);
   return 0;
 }
 
 int fuzzStl(const std::uint8_t* data, std::size_t size) {
   const std::string path = writeInput("input.stl", data, size);
   MeshData kept;
-  readChecked(
-      path,
-      [](const std::string& p, MeshData& out, std::string& error) {
-        return components::readWithAssimp(p,
-                                          aiProcess_DropNormals | aiProcess_JoinIdenticalVertices,
-                                          out, error, components::DegenerateFaces::kKeep);
-      },
-      kept);
+  readThroughAssimp(path, components::DegenerateFaces::kKeep, kept);
   MeshData mesh;
   std::string supported;
   if (readChecked(path, components::meshReaderFor(path, supported), mesh))
@@ -419,13 +417,7 @@ int fuzzPly(const std::uint8_t* data, std::size_t size) {
   for (auto degenerate :
        {components::DegenerateFaces::kKeep, components::DegenerateFaces::kReject}) {
     MeshData mesh;
-    readChecked(
-        path,
-        [degenerate](const std::string& p, MeshData& out, std::string& error) {
-          return components::readWithAssimp(
-              p, aiProcess_DropNormals | aiProcess_JoinIdenticalVertices, out, error, degenerate);
-        },
-        mesh);
+    readThroughAssimp(path, degenerate, mesh);
   }
   return 0;
 }
