@@ -117,12 +117,22 @@ SceneComponentBuilder& SceneComponentBuilder::set(const std::string& attribute,
   return *this;
 }
 
+SceneComponentBuilder& SceneComponentBuilder::set(const SceneAttributes& attributes) {
+  for (const auto& [attribute, value] : attributes) set(attribute, value);
+  return *this;
+}
+
 SceneNodeBuilder::SceneNodeBuilder(const std::string& name) {
   attributes_.emplace_back("name", name);
 }
 
 SceneNodeBuilder& SceneNodeBuilder::set(const std::string& attribute, const SceneValue& value) {
   setOnce(attributes_, attribute, value.text());
+  return *this;
+}
+
+SceneNodeBuilder& SceneNodeBuilder::set(const SceneAttributes& attributes) {
+  for (const auto& [attribute, value] : attributes) set(attribute, value);
   return *this;
 }
 

@@ -51,12 +51,17 @@ class SceneValue {
   std::string text_;
 };
 
+/// Attributes as data, in the order to write them: `{{"iterations", 25}, {"tolerance", 1e-9}}`.
+using SceneAttributes = std::vector<std::pair<std::string, SceneValue>>;
+
 /// One component of a node being built: its class and its attributes, in the order set.
 class SceneComponentBuilder {
  public:
   explicit SceneComponentBuilder(std::string class_name) : class_name_(std::move(class_name)) {}
   /// Sets an attribute; each at most once (aborts otherwise: a builder's own mistake).
   SceneComponentBuilder& set(const std::string& attribute, const SceneValue& value);
+  /// Sets each of `attributes` in turn.
+  SceneComponentBuilder& set(const SceneAttributes& attributes);
 
  private:
   friend class SceneGraphWriter;
@@ -71,6 +76,7 @@ class SceneNodeBuilder {
   /// Sets an attribute of the node (dt, gravity...); each at most once. The name is set by the
   /// parent's child().
   SceneNodeBuilder& set(const std::string& attribute, const SceneValue& value);
+  SceneNodeBuilder& set(const SceneAttributes& attributes);
   /// Adds a component of `class_name`, named `name` unless it is empty.
   SceneComponentBuilder& add(const std::string& class_name, const std::string& name = "");
   /// Adds a child node named `name`.

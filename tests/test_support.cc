@@ -84,23 +84,28 @@ std::string errorOf(Load load) {
 }  // namespace
 
 std::string DiagnosticsTest::loadError(const std::string& xml, const std::string& label) {
-  {
-    std::lock_guard<std::mutex> lock(mutex_);
-    expecting_errors_ = true;
-  }
-  const std::string text =
-      errorOf([&] { instantiateScene(parseSceneText(xml, label), testFactory()); });
-  std::lock_guard<std::mutex> lock(mutex_);
-  expecting_errors_ = false;
-  return text;
+  return expectingErrors([&] { instantiateScene(parseSceneText(xml, label), testFactory()); });
+}
+
+std::unique_ptr<Scene> DiagnosticsTest::load(const SceneGraphBuilder& scene,
+                                             const std::string& label) {
+  return instantiateScene(scene.description(label), testFactory());
+}
+
+std::string DiagnosticsTest::loadError(const SceneGraphBuilder& scene, const std::string& label) {
+  return expectingErrors([&] { instantiateScene(scene.description(label), testFactory()); });
 }
 
 std::string DiagnosticsTest::loadFileError(const std::string& path) {
+  return expectingErrors([&] { loadScene(path, testFactory()); });
+}
+
+std::string DiagnosticsTest::expectingErrors(const std::function<void()>& load) {
   {
     std::lock_guard<std::mutex> lock(mutex_);
     expecting_errors_ = true;
   }
-  const std::string text = errorOf([&] { loadScene(path, testFactory()); });
+  const std::string text = errorOf(load);
   std::lock_guard<std::mutex> lock(mutex_);
   expecting_errors_ = false;
   return text;

@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include <functional>
 #include <memory>
 #include <mutex>
 #include <regex>
@@ -10,9 +11,14 @@
 
 #include "components/register_components.h"
 #include "framework/diagnostics.h"
+#include "framework/scene_graph_builder.h"
 #include "framework/scene_loader.h"
 
 namespace haystack::testing {
+
+/// What a test puts into a node of a scene it builds (solvers, child nodes...), given to a
+/// helper that writes the rest of the scene.
+using NodeContent = std::function<void(SceneNodeBuilder&)>;
 
 /// A fixture that fails a test on any warning or error that the test did not declare with
 /// expectDiagnostic() (information messages are allowed). It sees every diagnostic of every
@@ -35,8 +41,15 @@ class DiagnosticsTest : public ::testing::Test {
   /// expected, so they do not fail the test.
   std::string loadError(const std::string& xml, const std::string& label = "bad.scn");
   std::string loadFileError(const std::string& path);
+  /// The same two for a scene built in code: instantiated from its element tree (the line
+  /// numbers in messages are those of scene.xml()).
+  std::unique_ptr<Scene> load(const SceneGraphBuilder& scene,
+                              const std::string& label = "test.scn");
+  std::string loadError(const SceneGraphBuilder& scene, const std::string& label = "bad.scn");
 
  private:
+  /// Runs a load that must fail, its diagnostics expected; returns the error as loadError does.
+  std::string expectingErrors(const std::function<void()>& load);
   int observer_ = 0;
   mutable std::mutex mutex_;
   std::vector<Diagnostic> seen_;
