@@ -16,6 +16,7 @@ add_library(haystack_framework STATIC
   scene_loader.cc
   string_distance.cc
   thread_pool.cc
+  xml_writer.cc
 )
 haystack_target_defaults(haystack_framework)
 target_link_libraries(haystack_framework PUBLIC Eigen3::Eigen Threads::Threads PRIVATE tinyxml2::tinyxml2)

@@ -5,6 +5,7 @@
 #include <sstream>
 
 #include "framework/error.h"
+#include "framework/xml_writer.h"
 
 namespace haystack {
 
@@ -28,30 +29,6 @@ std::string shortest(double value) {
   char text[32];
   const auto result = std::to_chars(text, text + sizeof text, value);
   return tidyExponent(std::string(text, result.ptr));
-}
-
-std::string escaped(const std::string& text) {
-  std::string out;
-  out.reserve(text.size());
-  for (char c : text) {
-    switch (c) {
-      case '&':
-        out += "&amp;";
-        break;
-      case '<':
-        out += "&lt;";
-        break;
-      case '>':
-        out += "&gt;";
-        break;
-      case '"':
-        out += "&quot;";
-        break;
-      default:
-        out += c;
-    }
-  }
-  return out;
 }
 
 void setOnce(std::vector<std::pair<std::string, std::string>>& attributes,
@@ -224,7 +201,7 @@ class SceneGraphWriter {
     const std::size_t hanging = current_.size() + 1;
     for (std::size_t i = 0; i < attributes.size(); ++i) {
       const auto& [name, value] = attributes[i];
-      const std::string piece = name + "=\"" + escaped(value) + "\"";
+      const std::string piece = name + "=\"" + xmlEscaped(value) + "\"";
       if (i > 0 && current_.size() + 1 + piece.size() + 2 > kColumns) {
         emitLine(current_);
         current_ = std::string(hanging - 1, ' ');

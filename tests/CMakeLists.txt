@@ -13,7 +13,7 @@ if(HAYSTACK_LCM_NO_VPTR)
 endif()
 target_link_libraries(haystack_tests PRIVATE haystack_lcm haystack_planning haystack_render haystack_phantom haystack_surface
                       haystack_components haystack_framework
-                      GTest::gtest GTest::gtest_main Threads::Threads)
+                      tinyxml2::tinyxml2 GTest::gtest GTest::gtest_main Threads::Threads)
 target_compile_definitions(haystack_tests PRIVATE
   HAYSTACK_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data"
   HAYSTACK_SCENES_DIR="${PROJECT_SOURCE_DIR}/scenes"

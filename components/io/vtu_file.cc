@@ -5,6 +5,8 @@
 #include <iomanip>
 #include <sstream>
 
+#include "framework/xml_writer.h"
+
 namespace haystack::components {
 
 namespace {
@@ -40,50 +42,35 @@ void appendLittleEndian(std::string& bytes, T value) {
   for (std::size_t b = 0; b < sizeof(T); ++b) bytes.push_back(char((bits >> (8 * b)) & 0xFF));
 }
 
-/// One DataArray: VTK type name, components, values.
+/// One DataArray: VTK type name, name (none if empty), components, values.
 template <class T>
-void writeArray(std::ostream& out, const char* type, const char* name, int components,
+void writeArray(XmlWriter& xml, const char* type, const std::string& name, int components,
                 const std::vector<T>& values, bool binary) {
-  out << "        <DataArray type=\"" << type << "\"";
-  if (name) out << " Name=\"" << name << "\"";
-  if (components > 1) out << " NumberOfComponents=\"" << components << "\"";
-  out << " format=\"" << (binary ? "binary" : "ascii") << "\">\n";
+  XmlAttributes attributes{{"type", type}};
+  if (!name.empty()) attributes.emplace_back("Name", name);
+  if (components > 1) attributes.emplace_back("NumberOfComponents", std::to_string(components));
+  attributes.emplace_back("format", binary ? "binary" : "ascii");
+  xml.open("DataArray", attributes);
   if (binary) {
     std::string header, data;
     for (const T& v : values) appendLittleEndian(data, v);
     appendLittleEndian(header, std::uint64_t{data.size()});
     // Header and data encoded as two base64 streams, as VTK's own writer does.
-    out << "          " << base64(header) << base64(data) << "\n";
+    xml.text() << base64(header) << base64(data) << '\n';
   } else {
-    out << "         ";
+    // Twelve values a line (one empty line for no values).
+    std::ostream& out = xml.text();
     for (std::size_t i = 0; i < values.size(); ++i) {
-      out << ' ';
+      if (i > 0) out << (i % 12 == 0 ? '\n' : ' ');
+      if (i > 0 && i % 12 == 0) xml.text();
       if constexpr (sizeof(T) == 1)
         out << int(values[i]);
       else
         out << values[i];
-      if (i % 12 == 11 && i + 1 < values.size()) out << "\n         ";
     }
-    out << "\n";
+    out << '\n';
   }
-  out << "        </DataArray>\n";
-}
-
-std::string xmlEscape(const std::string& text) {
-  std::string out;
-  for (char c : text) {
-    if (c == '&')
-      out += "&amp;";
-    else if (c == '<')
-      out += "&lt;";
-    else if (c == '>')
-      out += "&gt;";
-    else if (c == '"')
-      out += "&quot;";
-    else
-      out += c;
-  }
-  return out;
+  xml.close();
 }
 
 }  // namespace
@@ -95,37 +82,43 @@ bool writeVtuFile(const std::string& path, const std::string& comment,
   std::ofstream out(path);
   if (!out) return false;
   out << std::setprecision(17);
-  // "--" may not appear in an XML comment.
-  std::string text = xmlEscape(comment);
-  for (std::size_t at; (at = text.find("--")) != std::string::npos;) text.replace(at, 2, "- -");
-  out << "<?xml version=\"1.0\"?>\n<!-- " << text << " -->\n"
-      << "<VTKFile type=\"UnstructuredGrid\" version=\"1.0\" byte_order=\"LittleEndian\" "
-         "header_type=\"UInt64\">\n"
-      << "  <UnstructuredGrid>\n"
-      << "    <Piece NumberOfPoints=\"" << xyz.size() / 3 << "\" NumberOfCells=\""
-      << cells.types.size() << "\">\n";
-  auto writeData = [&](const std::vector<VtkPointArray>& arrays, const char* element) {
-    if (arrays.empty()) return;
-    out << "      <" << element;
-    for (const auto& a : arrays)
-      if (a.components == 3) {
-        out << " Vectors=\"" << xmlEscape(a.name) << "\"";
-        break;
-      }
-    out << ">\n";
-    for (const auto& a : arrays)
-      writeArray(out, "Float64", xmlEscape(a.name).c_str(), a.components, a.values, binary);
-    out << "      </" << element << ">\n";
-  };
-  writeData(point_data, "PointData");
-  writeData(cell_data, "CellData");
-  out << "      <Points>\n";
-  writeArray(out, "Float64", "Points", 3, xyz, binary);
-  out << "      </Points>\n      <Cells>\n";
-  writeArray(out, "Int64", "connectivity", 1, cells.connectivity, binary);
-  writeArray(out, "Int64", "offsets", 1, cells.offsets, binary);
-  writeArray(out, "UInt8", "types", 1, cells.types, binary);
-  out << "      </Cells>\n    </Piece>\n  </UnstructuredGrid>\n</VTKFile>\n";
+  {
+    XmlWriter xml(out);
+    xml.comment(comment);
+    xml.open("VTKFile", {{"type", "UnstructuredGrid"},
+                         {"version", "1.0"},
+                         {"byte_order", "LittleEndian"},
+                         {"header_type", "UInt64"}});
+    xml.open("UnstructuredGrid");
+    xml.open("Piece", {{"NumberOfPoints", std::to_string(xyz.size() / 3)},
+                       {"NumberOfCells", std::to_string(cells.types.size())}});
+    auto writeData = [&](const std::vector<VtkPointArray>& arrays, const char* element) {
+      if (arrays.empty()) return;
+      XmlAttributes attributes;
+      for (const auto& a : arrays)
+        if (a.components == 3) {
+          attributes.emplace_back("Vectors", a.name);
+          break;
+        }
+      xml.open(element, attributes);
+      for (const auto& a : arrays)
+        writeArray(xml, "Float64", a.name, a.components, a.values, binary);
+      xml.close();
+    };
+    writeData(point_data, "PointData");
+    writeData(cell_data, "CellData");
+    xml.open("Points");
+    writeArray(xml, "Float64", "Points", 3, xyz, binary);
+    xml.close();
+    xml.open("Cells");
+    writeArray(xml, "Int64", "connectivity", 1, cells.connectivity, binary);
+    writeArray(xml, "Int64", "offsets", 1, cells.offsets, binary);
+    writeArray(xml, "UInt8", "types", 1, cells.types, binary);
+    xml.close();  // Cells
+    xml.close();  // Piece
+    xml.close();  // UnstructuredGrid
+    xml.close();  // VTKFile
+  }
   out.close();
   return static_cast<bool>(out);
 }
@@ -133,15 +126,21 @@ bool writeVtuFile(const std::string& path, const std::string& comment,
 bool writePvdFile(const std::string& path,
                   const std::vector<std::pair<double, std::string>>& series) {
   std::ostringstream text;
-  // 12 digits: times summed from dt read as written (0.04, not 0.039999999999999994).
-  text << std::setprecision(12);
-  text << "<?xml version=\"1.0\"?>\n"
-       << "<VTKFile type=\"Collection\" version=\"0.1\" byte_order=\"LittleEndian\">\n"
-       << "  <Collection>\n";
-  for (const auto& [time, file] : series)
-    text << "    <DataSet timestep=\"" << time << "\" group=\"\" part=\"0\" file=\""
-         << xmlEscape(file) << "\"/>\n";
-  text << "  </Collection>\n</VTKFile>\n";
+  {
+    XmlWriter xml(text);
+    xml.open("VTKFile",
+             {{"type", "Collection"}, {"version", "0.1"}, {"byte_order", "LittleEndian"}});
+    xml.open("Collection");
+    for (const auto& [time, file] : series) {
+      // 12 digits: times summed from dt read as written (0.04, not 0.039999999999999994).
+      std::ostringstream timestep;
+      timestep << std::setprecision(12) << time;
+      xml.element("DataSet",
+                  {{"timestep", timestep.str()}, {"group", ""}, {"part", "0"}, {"file", file}});
+    }
+    xml.close();
+    xml.close();
+  }
   std::ofstream out(path);
   out << text.str();
   out.close();

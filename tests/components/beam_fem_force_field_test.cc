@@ -26,6 +26,12 @@
 namespace haystack {
 namespace {
 
+// Until this file builds its scenes with SceneGraphBuilder.
+const char* const kDirectSolverXml = "<SparseLDLSolver name=\"solver\"/>";
+const char* const kConvergedCGXml =
+    "<CGLinearSolver name=\"solver\" iterations=\"2000\" tolerance=\"1e-14\" "
+    "threshold=\"1e-300\"/>";
+
 using components::BeamFEMForceField;
 using components::Mat12;
 
@@ -534,10 +540,10 @@ TEST_F(BeamFemTest, ImplicitSolverReachesTheStaticLargeDeflection) {
     double dt;
     const char* solver;
   };
-  for (const Run run : {Run{"corotated", 0.05, testing::kDirectSolver},
-                        Run{"corotated", 0.01, testing::kDirectSolver},
-                        Run{"symmetric", 0.01, testing::kDirectSolver},
-                        Run{"corotated", 0.05, testing::kConvergedCG}}) {
+  for (const Run run : {Run{"corotated", 0.05, kDirectSolverXml},
+                        Run{"corotated", 0.01, kDirectSolverXml},
+                        Run{"symmetric", 0.01, kDirectSolverXml},
+                        Run{"corotated", 0.05, kConvergedCGXml}}) {
     Needle s = spec;
     s.tangent = run.tangent;
     s.dt = run.dt;

@@ -5,7 +5,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
-#include <sstream>
+#include <vector>
 
 #include "components/linearsolver/cg_linear_solver.h"
 #include "components/linearsolver/sparse_ldl_solver.h"
@@ -34,25 +34,32 @@ class EulerImplicitTest : public testing::DiagnosticsTest {
   }
 
   /// Simulated displacement u(T) with step dt.
-  double simulate(double dt, double duration, const std::string& solver) {
-    std::ostringstream xml;
-    xml.precision(17);
-    xml << "<Node name=\"root\" dt=\"" << dt << "\" gravity=\"0 0 0\">\n"
-        << "  <EulerImplicitSolver/>\n  " << solver << "\n"
-        << "  <MechanicalObject name=\"dofs\" position=\"0 0 0  " << kRest + kAmplitude
-        << " 0 0\"/>\n"
-        << "  <UniformMass vertexMass=\"" << kMass << "\"/>\n"
-        << "  <FixedConstraint indices=\"0\"/>\n"
-        << "  <StiffSpringForceField spring=\"0 1 " << kStiffness << " " << kDamping << " " << kRest
-        << "\"/>\n"
-        << "</Node>\n";
-    auto scene = loadText(xml.str(), "oscillator.scn");
+  double simulate(double dt, double duration, const testing::LinearSolverCase& solver) {
+    SceneGraphBuilder xml;
+    SceneNodeBuilder& root = xml.root();
+    root.set("dt", dt).set("gravity", Vec3(0, 0, 0));
+    root.add("EulerImplicitSolver");
+    solver.add(root);
+    root.add("MechanicalObject", "dofs")
+        .set("position", std::vector<Vec3>{Vec3(0, 0, 0), Vec3(kRest + kAmplitude, 0, 0)});
+    root.add("UniformMass").set("vertexMass", kMass);
+    root.add("FixedConstraint").set("indices", 0);
+    // One spring: the two nodes, stiffness, damping, rest length.
+    root.add("StiffSpringForceField")
+        .set("spring", std::vector<double>{0, 1, kStiffness, kDamping, kRest});
+    auto scene = load(xml, "oscillator.scn");
     const int steps = static_cast<int>(std::lround(duration / dt));
     scene->step(steps);
     auto* dofs = dynamic_cast<Vec3State*>(scene->root().findComponent("dofs"));
-    EXPECT_EQ(dofs->x()[0], Vec3::Zero()) << "the fixed node does not move";
+    EXPECT_EQ(dofs->x()[0], Vec3(0, 0, 0)) << "the fixed node does not move";
     EXPECT_DOUBLE_EQ(dofs->x()[1].y(), 0.0);
     return dofs->x()[1].x() - kRest;
+  }
+  /// A CGLinearSolver "solver" with threshold 1e-30 and `attributes`.
+  static testing::NodeContent cgSolver(const SceneAttributes& attributes) {
+    return [attributes](SceneNodeBuilder& node) {
+      node.add("CGLinearSolver", "solver").set(attributes).set("threshold", 1e-30);
+    };
   }
 };
 
@@ -77,8 +84,8 @@ TEST_F(EulerImplicitTest, IsDissipativeAndStableAtLargeSteps) {
 }
 
 TEST_F(EulerImplicitTest, ConjugateGradientAndSparseLdlAgree) {
-  auto direct = loadText(testing::springBlockScene(5, testing::kDirectSolver), "direct.scn");
-  auto iterative = loadText(testing::springBlockScene(5, testing::kConvergedCG), "cg.scn");
+  auto direct = load(testing::springBlockScene(5, testing::kDirectSolver.add), "direct.scn");
+  auto iterative = load(testing::springBlockScene(5, testing::kConvergedCG.add), "cg.scn");
   for (int step = 0; step < 10; ++step) {
     direct->step();
     iterative->step();
@@ -101,9 +108,7 @@ TEST_F(EulerImplicitTest, ConjugateGradientAndSparseLdlAgree) {
 
 TEST_F(EulerImplicitTest, UnconvergedCgFollowsSofasStoppingRules) {
   auto scene =
-      loadText(testing::springBlockScene(5,
-                                         "<CGLinearSolver name=\"solver\" iterations=\"7\" "
-                                         "tolerance=\"1e-30\" threshold=\"1e-30\"/>"));
+      load(testing::springBlockScene(5, cgSolver({{"iterations", 7}, {"tolerance", 1e-30}})));
   scene->step();
   auto* cg =
       dynamic_cast<components::CGLinearSolver*>(scene->root().findComponent("/Block/solver"));
@@ -111,9 +116,7 @@ TEST_F(EulerImplicitTest, UnconvergedCgFollowsSofasStoppingRules) {
   EXPECT_EQ(cg->lastIterations(), 7);
   EXPECT_GT(cg->lastResidualRatio(), 1e-10) << "7 iterations cannot converge this system";
   auto loose =
-      loadText(testing::springBlockScene(5,
-                                         "<CGLinearSolver name=\"solver\" iterations=\"1000\" "
-                                         "tolerance=\"1e-3\" threshold=\"1e-30\"/>"));
+      load(testing::springBlockScene(5, cgSolver({{"iterations", 1000}, {"tolerance", 1e-3}})));
   loose->step();
   loose->step();  // SOFA does not stop on the tolerance at the very first iteration ever
   auto* cg2 =
@@ -123,16 +126,20 @@ TEST_F(EulerImplicitTest, UnconvergedCgFollowsSofasStoppingRules) {
 }
 
 /// A 2 kg point on a 50 N/m spring to the origin (RestShapeSpringsForceField), from x0, v0.
-std::string pointOnSpring(const std::string& solver_attributes, double x0, double v0, double dt) {
-  std::ostringstream xml;
-  xml.precision(17);
-  xml << "<Node name=\"root\" dt=\"" << dt << "\" gravity=\"0 0 0\">\n"
-      << "  <EulerImplicitSolver " << solver_attributes << "/>\n  <SparseLDLSolver/>\n"
-      << "  <MechanicalObject name=\"dofs\" position=\"" << x0 << " 0 0\" velocity=\"" << v0
-      << " 0 0\" rest_position=\"0 0 0\"/>\n"
-      << "  <UniformMass vertexMass=\"2\"/>\n"
-      << "  <RestShapeSpringsForceField stiffness=\"50\"/>\n</Node>\n";
-  return xml.str();
+/// `solver` is set on the EulerImplicitSolver; x0 (m), v0 (m/s), dt (s).
+SceneGraphBuilder pointOnSpring(const SceneAttributes& solver, double x0, double v0, double dt) {
+  SceneGraphBuilder xml;
+  SceneNodeBuilder& root = xml.root();
+  root.set("dt", dt).set("gravity", Vec3(0, 0, 0));
+  root.add("EulerImplicitSolver").set(solver);
+  root.add("SparseLDLSolver");
+  root.add("MechanicalObject", "dofs")
+      .set("position", Vec3(x0, 0, 0))
+      .set("velocity", Vec3(v0, 0, 0))
+      .set("rest_position", Vec3(0, 0, 0));
+  root.add("UniformMass").set("vertexMass", 2.0);                 // kg
+  root.add("RestShapeSpringsForceField").set("stiffness", 50.0);  // N/m
+  return xml;
 }
 
 TEST_F(EulerImplicitTest, TrapezoidalSchemeTakesSofasStep) {
@@ -140,8 +147,9 @@ TEST_F(EulerImplicitTest, TrapezoidalSchemeTakesSofasStep) {
   constexpr double m = 2, k = 50, h = 0.05, x0 = 0.3, v0 = -0.7;
   for (const bool trapezoidal : {false, true}) {
     const double tau = trapezoidal ? 0.5 : 1.0;
-    auto scene =
-        loadText(pointOnSpring(trapezoidal ? "trapezoidalScheme=\"true\"" : "", x0, v0, h));
+    auto scene = load(pointOnSpring(
+        trapezoidal ? SceneAttributes{{"trapezoidalScheme", "true"}} : SceneAttributes{}, x0, v0,
+        h));
     scene->step();
     const auto& dofs =
         *dynamic_cast<MechanicalState<Vec3Types>*>(scene->root().findComponent("dofs"));
@@ -151,8 +159,9 @@ TEST_F(EulerImplicitTest, TrapezoidalSchemeTakesSofasStep) {
   }
   // Over a period, the trapezoidal rule keeps more of the energy than backward Euler.
   auto energy = [&](bool trapezoidal) {
-    auto scene =
-        loadText(pointOnSpring(trapezoidal ? "trapezoidalScheme=\"1\"" : "", 0.1, 0, 0.01));
+    auto scene = load(
+        pointOnSpring(trapezoidal ? SceneAttributes{{"trapezoidalScheme", "1"}} : SceneAttributes{},
+                      0.1, 0, 0.01));
     scene->step(126);  // 2π sqrt(m/k) = 1.257 s
     const auto& d = *dynamic_cast<MechanicalState<Vec3Types>*>(scene->root().findComponent("dofs"));
     return 0.5 * m * d.v()[0].squaredNorm() + 0.5 * k * d.x()[0].squaredNorm();
@@ -168,7 +177,7 @@ TEST_F(EulerImplicitTest, FirstOrderIsBackwardEulerOnPositions) {
   // m dx/dt = −k x: backward Euler gives x_n = x0 / (1 + h k / m)^n (the velocity is the
   // step's rate, not integrated from a force).
   constexpr double m = 2, k = 50, h = 0.01, x0 = 0.4;
-  auto scene = loadText(pointOnSpring("firstOrder=\"true\"", x0, 5.0, h));
+  auto scene = load(pointOnSpring({{"firstOrder", "true"}}, x0, 5.0, h));
   const int steps = 30;
   scene->step(steps);
   const auto& dofs =
@@ -178,7 +187,7 @@ TEST_F(EulerImplicitTest, FirstOrderIsBackwardEulerOnPositions) {
   EXPECT_NEAR(dofs.v()[0].x(), -k / m * expected, 1e-10) << "v = f(x_n+1) / m";
   // Halving h halves the error against exp(−k t / m): first order.
   auto error = [&](double dt, int n) {
-    auto s2 = loadText(pointOnSpring("firstOrder=\"1\"", x0, 0, dt));
+    auto s2 = load(pointOnSpring({{"firstOrder", "1"}}, x0, 0, dt));
     s2->step(n);
     const auto& d = *dynamic_cast<MechanicalState<Vec3Types>*>(s2->root().findComponent("dofs"));
     return std::abs(d.x()[0].x() - x0 * std::exp(-k / m * dt * n));
@@ -188,7 +197,7 @@ TEST_F(EulerImplicitTest, FirstOrderIsBackwardEulerOnPositions) {
 }
 
 TEST_F(EulerImplicitTest, SolveConstraintIsRefusedWithTheWayOut) {
-  EXPECT_NE(loadError(pointOnSpring("solveConstraint=\"1\"", 0, 0, 0.01))
+  EXPECT_NE(loadError(pointOnSpring({{"solveConstraint", "1"}}, 0, 0, 0.01))
                 .find("attribute 'solveConstraint': not supported: constraints are solved by a "
                       "FreeMotionAnimationLoop here"),
             std::string::npos);

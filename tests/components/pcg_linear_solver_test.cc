@@ -15,18 +15,26 @@ namespace {
 
 class PcgLinearSolverTest : public testing::DiagnosticsTest {
  protected:
-  std::unique_ptr<Scene> sagging(const std::string& solvers) {
-    return loadText(
-        testing::saggingBeamScene(testing::BoxMesh(12, 3, 3, 0.12, 0.03, 0.03), solvers),
-        "sag.scn");
+  std::unique_ptr<Scene> sagging(const testing::NodeContent& solvers) {
+    return load(testing::saggingBeamScene(testing::BoxMesh(12, 3, 3, 0.12, 0.03, 0.03), solvers),
+                "sag.scn");
+  }
+  /// PCG "pcg" (100 iterations, relative tolerance 1e-9) preconditioned by the factor of
+  /// SparseLDLSolver "ldl", refreshed every `update_step` solves; more PCG attributes in `extra`.
+  static testing::NodeContent pcgOverLdl(int update_step, const SceneAttributes& extra = {}) {
+    return [=](SceneNodeBuilder& node) {
+      node.add("PCGLinearSolver", "pcg")
+          .set({{"iterations", 100}, {"tolerance", 1e-9}, {"update_step", update_step}})
+          .set(extra)
+          .set("preconditioner", "@ldl");
+      node.add("SparseLDLSolver", "ldl");
+    };
   }
 };
 
 TEST_F(PcgLinearSolverTest, MatchesTheDirectSolverWithAnOccasionalFactorisation) {
-  auto direct = sagging("<SparseLDLSolver/>");
-  auto pcg = sagging(
-      "<PCGLinearSolver name=\"pcg\" iterations=\"100\" tolerance=\"1e-9\" update_step=\"5\" "
-      "preconditioner=\"@ldl\"/><SparseLDLSolver name=\"ldl\"/>");
+  auto direct = sagging(testing::component("SparseLDLSolver"));
+  auto pcg = sagging(pcgOverLdl(5));
   int max_iterations = 0;
   auto* solver = dynamic_cast<components::PCGLinearSolver*>(pcg->root().findComponent("/body/pcg"));
   ASSERT_NE(solver, nullptr);
@@ -51,10 +59,7 @@ TEST_F(PcgLinearSolverTest, MatchesTheDirectSolverWithAnOccasionalFactorisation)
 }
 
 TEST_F(PcgLinearSolverTest, RefreshesAfterASolveThatTookTooManyIterations) {
-  auto pcg = sagging(
-      "<PCGLinearSolver name=\"pcg\" iterations=\"100\" tolerance=\"1e-9\" "
-      "update_step=\"1000\" refresh_iterations=\"4\" preconditioner=\"@ldl\"/>"
-      "<SparseLDLSolver name=\"ldl\"/>");
+  auto pcg = sagging(pcgOverLdl(1000, {{"refresh_iterations", 4}}));
   auto* solver = dynamic_cast<components::PCGLinearSolver*>(pcg->root().findComponent("/body/pcg"));
   ASSERT_NE(solver, nullptr);
   int expected_refreshes = 1;  // the first system
@@ -74,10 +79,7 @@ TEST_F(PcgLinearSolverTest, RefreshesAfterASolveThatTookTooManyIterations) {
 }
 
 TEST_F(PcgLinearSolverTest, ARightHandSideUnderTheAbsoluteToleranceCostsNoIteration) {
-  auto pcg = sagging(
-      "<PCGLinearSolver name=\"pcg\" iterations=\"100\" tolerance=\"1e-9\" "
-      "absoluteTolerance=\"1e-12\" update_step=\"1000\" preconditioner=\"@ldl\"/>"
-      "<SparseLDLSolver name=\"ldl\"/>");
+  auto pcg = sagging(pcgOverLdl(1000, {{"absoluteTolerance", 1e-12}}));
   auto* solver = dynamic_cast<components::PCGLinearSolver*>(pcg->root().findComponent("/body/pcg"));
   ASSERT_NE(solver, nullptr);
   pcg->step(3);  // the factor is of the first step's matrix: iterations are needed now
@@ -97,9 +99,7 @@ TEST_F(PcgLinearSolverTest, ARightHandSideUnderTheAbsoluteToleranceCostsNoIterat
 TEST_F(PcgLinearSolverTest, SolvesColumnsSideBySideAsOneByOne) {
   // A stale factor (of the first step's matrix) and a corotational beam: several iterations,
   // a different number per column; a zero column costs none.
-  auto pcg = sagging(
-      "<PCGLinearSolver name=\"pcg\" iterations=\"100\" tolerance=\"1e-9\" "
-      "update_step=\"1000\" preconditioner=\"@ldl\"/><SparseLDLSolver name=\"ldl\"/>");
+  auto pcg = sagging(pcgOverLdl(1000));
   auto* solver = dynamic_cast<components::PCGLinearSolver*>(pcg->root().findComponent("/body/pcg"));
   ASSERT_NE(solver, nullptr);
   pcg->step(5);

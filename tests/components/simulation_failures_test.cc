@@ -6,6 +6,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <fstream>
 #include <limits>
@@ -36,17 +37,17 @@ class SimulationFailuresTest : public testing::DiagnosticsTest {
     }
     return {0, ""};
   }
-  static std::string withDt(std::string xml, const std::string& dt) {
-    const std::string from = "dt=\"0.02\"";
-    xml.replace(xml.find(from), from.size(), "dt=\"" + dt + "\"");
-    return xml;
+  static testing::NodeContent ldl() { return testing::component("SparseLDLSolver"); }
+  /// The soft beam 24 cm long with 1,000 s steps.
+  SceneGraphBuilder hugeStep() const {
+    return testing::saggingBeamScene(long_, ldl(), {}, {}, /*dt=*/1000);
   }
   BoxMesh mesh_{6, 1, 1, 0.12, 0.02, 0.02};
   BoxMesh long_{12, 1, 1, 0.24, 0.02, 0.02};
 };
 
 TEST_F(SimulationFailuresTest, AStateThatIsNotFiniteStopsTheStepNamingTheNode) {
-  auto scene = loadText(testing::saggingBeamScene(mesh_, "<SparseLDLSolver/>"));
+  auto scene = load(testing::saggingBeamScene(mesh_, ldl()));
   scene->step();
   auto& dofs = scene->component<components::Vec3MechanicalObject>("/body/dofs");
   dofs.x()[mesh_.node(6, 1, 1)].x() = std::numeric_limits<double>::quiet_NaN();
@@ -62,7 +63,7 @@ TEST_F(SimulationFailuresTest, AStateThatIsNotFiniteStopsTheStepNamingTheNode) {
 TEST_F(SimulationFailuresTest, AHugeTimeStepIsReportedAtItsFirstStep) {
   // 1,000 s steps of a soft cantilever 24 cm long: the implicit step lands on the linearised
   // sag, metres for this beam, its elements sheared through themselves.
-  auto scene = loadText(withDt(testing::saggingBeamScene(long_, "<SparseLDLSolver/>"), "1000"));
+  auto scene = load(hugeStep());
   expectDiagnostic(
       "MechanicalObject 'dofs': the state explodes: in one step node [0-9]+ moved [0-9.e+]+ m "
       "relative to the state's mean motion, more than the state's size of 0.242 m");
@@ -73,14 +74,12 @@ TEST_F(SimulationFailuresTest, AHugeTimeStepIsReportedAtItsFirstStep) {
 TEST_F(SimulationFailuresTest, InvertedTetrahedraStopTheStep) {
   // A load that crushes the free end's elements within a few 20 ms steps, less than the
   // beam's size: not an explosion, but tetrahedra turned inside out.
-  auto loaded = [&](const std::string& fem_attributes) {
-    std::string xml = testing::saggingBeamScene(mesh_, "<SparseLDLSolver/>", "", fem_attributes);
-    xml.insert(
-        xml.rfind("</Node></Node>"),
-        "<ConstantForceField indices=\"" + mesh_.faceText(mesh_.nx) + "\" totalForce=\"-8 0 0\"/>");
-    return loadText(xml);
-  };
-  auto scene = loaded("");
+  auto scene =
+      load(testing::saggingBeamScene(mesh_, ldl(), {}, {}, 0.02, [&](SceneNodeBuilder& body) {
+        body.add("ConstantForceField")
+            .set("indices", mesh_.face(mesh_.nx))
+            .set("totalForce", Vec3(-8, 0, 0));  // N
+      }));
   expectDiagnostic(
       "TetrahedronFEMForceField.*[0-9]+ tetrahedr(on is|a are) inverted after the "
       "step \\(turned inside out against the rest shape; first tetrahedron [0-9]+ "
@@ -131,7 +130,7 @@ TEST_F(SimulationFailuresTest, ConstraintsThatContradictEachOtherStopTheStep) {
 }
 
 TEST_F(SimulationFailuresTest, ANegativeYoungsModulusSetFromCodeIsRefusedAtReinit) {
-  auto scene = loadText(testing::saggingBeamScene(mesh_, "<SparseLDLSolver/>", "", "name=\"fem\""));
+  auto scene = load(testing::saggingBeamScene(mesh_, ldl(), {}, {{"name", "fem"}}));
   scene->field<std::vector<double>>("/body/fem.youngModulus").set({-30000});
   expectDiagnostic(
       "TetrahedronFEMForceField 'fem': attribute 'youngModulus': expected positive "
@@ -146,11 +145,17 @@ TEST_F(SimulationFailuresTest, ANegativeYoungsModulusSetFromCodeIsRefusedAtReini
 
 TEST_F(SimulationFailuresTest, HaystackRunStopsWithExitStatusOneAndTheMessage) {
   const std::string file = testing::scratchDir("simulation_failures") + "/huge_dt.scn";
-  std::ofstream(file) << withDt(testing::saggingBeamScene(long_, "<SparseLDLSolver/>"), "1000");
+  const std::string xml = hugeStep().xml();
+  std::ofstream(file) << xml;
+  // The error names the state's line.
+  const std::size_t state = xml.find("<MechanicalObject");
+  ASSERT_NE(state, std::string::npos);
+  const auto state_line = 1 + std::count(xml.begin(), xml.begin() + state, '\n');
   const auto r =
       testing::runCommand(testing::haystackBinary() + " run '" + file + "' --steps 5 --quiet");
   EXPECT_EQ(r.exit_code, 1) << r.output;
-  EXPECT_NE(r.output.find(file + ":1: error: "), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find(file + ":" + std::to_string(state_line) + ": error: "), std::string::npos)
+      << r.output;
   EXPECT_NE(r.output.find("the state explodes"), std::string::npos) << r.output;
   EXPECT_NE(r.output.find("haystack run: stopped at step 1 (t = 1000 s) after errors"),
             std::string::npos)

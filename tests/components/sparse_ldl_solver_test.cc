@@ -13,10 +13,13 @@ namespace {
 
 class SparseLdlSolverTest : public testing::DiagnosticsTest {
  protected:
-  std::unique_ptr<Scene> sagging(const std::string& solvers, const std::string& method) {
-    return loadText(testing::saggingBeamScene(testing::BoxMesh(12, 3, 3, 0.12, 0.03, 0.03), solvers,
-                                              "", "method=\"" + method + "\""),
-                    "sag.scn");
+  std::unique_ptr<Scene> sagging(const testing::NodeContent& solvers, const std::string& method) {
+    return load(testing::saggingBeamScene(testing::BoxMesh(12, 3, 3, 0.12, 0.03, 0.03), solvers, {},
+                                          {{"method", method}}),
+                "sag.scn");
+  }
+  static testing::NodeContent ldl() {
+    return [](SceneNodeBuilder& node) { node.add("SparseLDLSolver", "ldl"); };
   }
   static double largestDifference(Scene& a, Scene& b, double* motion) {
     auto* x = dynamic_cast<Vec3State*>(a.root().findComponent("/body/dofs"));
@@ -32,9 +35,12 @@ class SparseLdlSolverTest : public testing::DiagnosticsTest {
 };
 
 TEST_F(SparseLdlSolverTest, FactorisesALinearBodysConstantSystemOnce) {
-  auto direct = sagging("<SparseLDLSolver name=\"ldl\"/>", "small");
+  auto direct = sagging(ldl(), "small");
   auto cg = sagging(
-      "<CGLinearSolver name=\"cg\" iterations=\"2000\" tolerance=\"1e-24\" threshold=\"1e-30\"/>",
+      [](SceneNodeBuilder& node) {
+        node.add("CGLinearSolver", "cg")
+            .set({{"iterations", 2000}, {"tolerance", 1e-24}, {"threshold", 1e-30}});
+      },
       "small");
   const int steps = 20;
   direct->step(steps);
@@ -51,7 +57,7 @@ TEST_F(SparseLdlSolverTest, FactorisesALinearBodysConstantSystemOnce) {
 
 TEST_F(SparseLdlSolverTest, FactorisesAgainWhenTheMatrixChanges) {
   // Corotational: the element rotations, and with them the matrix, change as the beam sags.
-  auto direct = sagging("<SparseLDLSolver name=\"ldl\"/>", "large");
+  auto direct = sagging(ldl(), "large");
   const int steps = 10;
   direct->step(steps);
   auto* ldl = dynamic_cast<components::SparseLDLSolver*>(direct->root().findComponent("/body/ldl"));
@@ -62,7 +68,7 @@ TEST_F(SparseLdlSolverTest, FactorisesAgainWhenTheMatrixChanges) {
 }
 
 TEST_F(SparseLdlSolverTest, SolvesColumnsAtOnceAsOneByOne) {
-  auto direct = sagging("<SparseLDLSolver name=\"ldl\"/>", "large");
+  auto direct = sagging(ldl(), "large");
   direct->step(3);
   auto* ldl = dynamic_cast<components::SparseLDLSolver*>(direct->root().findComponent("/body/ldl"));
   ASSERT_NE(ldl, nullptr);
@@ -85,9 +91,8 @@ TEST_F(SparseLdlSolverTest, SolvesColumnsAtOnceAsOneByOne) {
 TEST_F(SparseLdlSolverTest, ComplianceOfAFewRowsVisitsPartOfTheFactorAndAgrees) {
   // A block large enough for a supernodal factor; rows on a few nodes at one end, the other end
   // clamped.
-  auto direct = loadText(testing::saggingBeamScene(testing::BoxMesh(24, 6, 6, 0.24, 0.06, 0.06),
-                                                   "<SparseLDLSolver name=\"ldl\"/>"),
-                         "block.scn");
+  auto direct = load(testing::saggingBeamScene(testing::BoxMesh(24, 6, 6, 0.24, 0.06, 0.06), ldl()),
+                     "block.scn");
   direct->step();
   auto* ldl = dynamic_cast<components::SparseLDLSolver*>(direct->root().findComponent("/body/ldl"));
   ASSERT_NE(ldl, nullptr);

@@ -33,7 +33,7 @@ void expectExactSpringDerivatives(BaseForceField& springs, double min_force, dou
 TEST_F(SpringForceFieldTest, Derivatives_StiffSpringForceField_Vec3d) {
   // The jittered block is not at the springs' rest lengths only after it moves: step it so
   // springs are stretched, compressed and turned, then check at several states and directions.
-  auto scene = loadText(testing::springBlockScene(4, testing::kDirectSolver, 0.05));
+  auto scene = load(testing::springBlockScene(4, testing::kDirectSolver.add, 0.05));
   auto* springs = dynamic_cast<BaseForceField*>(scene->root().findComponent("/Block/springs"));
   ASSERT_NE(springs, nullptr);
   for (int round = 0; round < 4; ++round) {

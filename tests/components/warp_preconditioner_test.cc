@@ -3,8 +3,6 @@
 
 #include <gtest/gtest.h>
 
-#include <sstream>
-
 #include "components/forcefield/tetrahedron_fem_force_field.h"
 #include "components/linearsolver/pcg_linear_solver.h"
 #include "components/linearsolver/warp_preconditioner.h"
@@ -16,14 +14,15 @@ namespace haystack {
 namespace {
 
 using testing::BoxMesh;
+using testing::NodeContent;
 
 class WarpPreconditionerTest : public testing::DiagnosticsTest {
  protected:
   /// A beam clamped at x = 0 under gravity, with the given solvers and FEM method.
-  std::unique_ptr<Scene> beam(const std::string& solvers, const std::string& method = "large") {
-    return loadText(
-        testing::saggingBeamScene(BoxMesh(12, 3, 3, 0.12, 0.03, 0.03), solvers, "lumping=\"1\"",
-                                  "name=\"fem\" method=\"" + method + "\""),
+  std::unique_ptr<Scene> beam(const NodeContent& solvers, const std::string& method = "large") {
+    return load(
+        testing::saggingBeamScene(BoxMesh(12, 3, 3, 0.12, 0.03, 0.03), solvers, {{"lumping", true}},
+                                  {{"name", "fem"}, {"method", method}}),
         "beam.scn");
   }
   static Vec3State& dofs(Scene& s) {
@@ -32,18 +31,30 @@ class WarpPreconditionerTest : public testing::DiagnosticsTest {
   static components::PCGLinearSolver& pcg(Scene& s) {
     return *dynamic_cast<components::PCGLinearSolver*>(s.root().findComponent("/body/pcg"));
   }
-  static std::string warped(int update_step, const char* tolerance = "1e-9") {
-    return std::string("<PCGLinearSolver name=\"pcg\" iterations=\"200\" tolerance=\"") +
-           tolerance + "\" update_step=\"" + std::to_string(update_step) +
-           "\" preconditioner=\"@warp\"/><WarpPreconditioner name=\"warp\"/>"
-           "<SparseLDLSolver name=\"ldl\"/>";
+  /// PCG (200 iterations, relative tolerance `tolerance`) preconditioned by a factor of
+  /// `preconditioner`
+  /// ("warp": a WarpPreconditioner over it, "ldl": the factor itself), refreshed every
+  /// `update_step` solves; more PCG attributes in `extra`.
+  static NodeContent pcgOver(const std::string& preconditioner, int update_step,
+                             const SceneAttributes& extra = {}, double tolerance = 1e-9) {
+    return [=](SceneNodeBuilder& node) {
+      node.add("PCGLinearSolver", "pcg")
+          .set({{"iterations", 200},
+                {"tolerance", tolerance},
+                {"update_step", update_step},
+                {"preconditioner", "@" + preconditioner}})
+          .set(extra);
+      if (preconditioner == "warp") node.add("WarpPreconditioner", "warp");
+      node.add("SparseLDLSolver", "ldl");
+    };
   }
+  static NodeContent warped(int update_step) { return pcgOver("warp", update_step); }
 };
 
 TEST_F(WarpPreconditionerTest, NodeRotationsOfARigidlyRotatedBodyAreItsRotation) {
   const Mat3 rotation = Eigen::AngleAxisd(1.1, Vec3(1, 2, -0.5).normalized()).toRotationMatrix();
   for (const char* method : {"large", "polar", "svd"}) {
-    auto scene = beam("<SparseLDLSolver/>", method);
+    auto scene = beam(testing::component("SparseLDLSolver"), method);
     for (auto& p : dofs(*scene).x()) p = rotation * p + Vec3(0.3, -0.2, 0.1);
     auto* fem = dynamic_cast<components::TetrahedronFEMForceField*>(
         scene->root().findComponent("/body/fem"));
@@ -62,7 +73,7 @@ TEST_F(WarpPreconditionerTest, OneFactorisationStaysExactWhenTheBodyTurnsRigidly
   // Factorised at rest; then the whole body (clamp included) is put back in its rest shape turned
   // by 90 degrees. The system
   // is exactly Q A Qᵀ, so the warped factor solves it in one iteration, the unwarped one does not.
-  auto run = [&](const std::string& solvers) {
+  auto run = [&](const NodeContent& solvers) {
     auto scene = beam(solvers);
     scene->step();  // the factorisation, at rest
     const Mat3 q = Eigen::AngleAxisd(EIGEN_PI / 2, Vec3::UnitX()).toRotationMatrix();
@@ -76,16 +87,14 @@ TEST_F(WarpPreconditionerTest, OneFactorisationStaysExactWhenTheBodyTurnsRigidly
   EXPECT_EQ(warped_iterations, 1);
   EXPECT_LE(warped_ratio, 1e-9);
   // The same factor unwarped: 200 iterations do not reach the tolerance.
-  const auto [plain_iterations, plain_ratio] =
-      run("<PCGLinearSolver name=\"pcg\" iterations=\"200\" tolerance=\"1e-9\" "
-          "update_step=\"1000\" preconditioner=\"@ldl\"/><SparseLDLSolver name=\"ldl\"/>");
+  const auto [plain_iterations, plain_ratio] = run(pcgOver("ldl", 1000));
   EXPECT_EQ(plain_iterations, 200);
   EXPECT_GT(plain_ratio, 1e-6);
 }
 
 TEST_F(WarpPreconditionerTest, PcgWithAWarpedFactorMatchesTheDirectSolver) {
   for (int update_step : {1000, 5}) {
-    auto direct = beam("<SparseLDLSolver/>");
+    auto direct = beam(testing::component("SparseLDLSolver"));
     auto iterative = beam(warped(update_step));
     auto* warp = dynamic_cast<components::WarpPreconditioner*>(
         iterative->root().findComponent("/body/warp"));
@@ -110,14 +119,8 @@ TEST_F(WarpPreconditionerTest, PcgWithAWarpedFactorMatchesTheDirectSolver) {
 }
 
 TEST_F(WarpPreconditionerTest, WarmStartGivesTheSameMotionInFewerIterations) {
-  const char* cold =
-      "<PCGLinearSolver name=\"pcg\" iterations=\"200\" tolerance=\"1e-8\" update_step=\"10\" "
-      "preconditioner=\"@ldl\"/><SparseLDLSolver name=\"ldl\"/>";
-  const char* warm =
-      "<PCGLinearSolver name=\"pcg\" iterations=\"200\" tolerance=\"1e-8\" update_step=\"10\" "
-      "warmStart=\"1\" preconditioner=\"@ldl\"/><SparseLDLSolver name=\"ldl\"/>";
-  auto a = beam(cold);
-  auto b = beam(warm);
+  auto a = beam(pcgOver("ldl", 10, {}, 1e-8));
+  auto b = beam(pcgOver("ldl", 10, {{"warmStart", true}}, 1e-8));
   int cold_total = 0, warm_total = 0;
   for (int step = 0; step < 20; ++step) {
     a->step();

@@ -19,9 +19,9 @@ using testing::BoxMesh;
 
 class ConstraintComplianceTest : public testing::DiagnosticsTest {
  protected:
-  std::unique_ptr<Scene> beam(const std::string& solvers) {
-    return loadText(
-        testing::saggingBeamScene(BoxMesh(8, 2, 2, 0.16, 0.04, 0.04), solvers, "lumping=\"1\""),
+  std::unique_ptr<Scene> beam(const testing::NodeContent& solvers) {
+    return load(
+        testing::saggingBeamScene(BoxMesh(8, 2, 2, 0.16, 0.04, 0.04), solvers, {{"lumping", true}}),
         "beam.scn");
   }
   /// A few sparse rows on random free and fixed DoFs (fixed seed).
@@ -39,11 +39,17 @@ class ConstraintComplianceTest : public testing::DiagnosticsTest {
 };
 
 TEST_F(ConstraintComplianceTest, ForwardSolvesOnAllRowsEqualOneSolvePerRow) {
-  for (const char* solvers :
-       {"<SparseLDLSolver name=\"solver\"/>",
-        "<PCGLinearSolver name=\"pcg\" update_step=\"1000\" preconditioner=\"@solver\"/>"
-        "<WarpPreconditioner name=\"solver\"/><SparseLDLSolver/>"}) {
-    auto scene = beam(solvers);
+  const std::pair<const char*, testing::NodeContent> cases[] = {
+      {"direct", [](SceneNodeBuilder& node) { node.add("SparseLDLSolver", "solver"); }},
+      {"warped PCG", [](SceneNodeBuilder& node) {
+         node.add("PCGLinearSolver", "pcg")
+             .set("update_step", 1000)
+             .set("preconditioner", "@solver");
+         node.add("WarpPreconditioner", "solver");
+         node.add("SparseLDLSolver");
+       }}};
+  for (const auto& [solvers, content] : cases) {
+    auto scene = beam(content);
     scene->step(5);  // the warp's rotations are not the identity any more
     auto* solver = dynamic_cast<BaseLinearSolver*>(scene->root().findComponent("/body/solver"));
     ASSERT_NE(solver, nullptr);

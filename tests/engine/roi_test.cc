@@ -100,19 +100,18 @@ TEST_F(RoiTest, PointsDefaultToTheStateOfTheNode) {
   EXPECT_EQ(find<SphereROI>(*scene, "roi")->indices(), (std::vector<Index>{1, 2}));
 }
 
-// The spring block of spring_scenes.h with its bottom face (y = 0) fixed through a BoxROI.
-std::string blockFixedByRoi(const std::string& box) {
-  std::string xml = testing::springBlockScene(4, testing::kDirectSolver);
-  const std::size_t start = xml.find("<FixedConstraint");
-  const std::size_t end = xml.find("/>", start) + 2;
-  xml.replace(start, end - start,
-              "<BoxROI name=\"roi\" box=\"" + box +
-                  "\"/>\n    <FixedConstraint name=\"fix\" indices=\"@roi.indices\"/>");
-  return xml;
+// The spring block of spring_scenes.h with its bottom face (y = 0) fixed through a BoxROI of
+// `box` (xmin ymin zmin xmax ymax zmax, m).
+SceneGraphBuilder blockFixedByRoi(const std::vector<double>& box) {
+  return testing::springBlockScene(
+      4, testing::kDirectSolver.add, 0.01, [&box](SceneNodeBuilder& block) {
+        block.add("BoxROI", "roi").set("box", box);
+        block.add("FixedConstraint", "fix").set("indices", "@roi.indices");
+      });
 }
 
 TEST_F(RoiTest, FixedConstraintTakesTheIndicesAndTheFixedNodesDoNotMove) {
-  auto scene = loadText(blockFixedByRoi("-1 -0.001 -1  1 0.001 1"));
+  auto scene = load(blockFixedByRoi({-1, -0.001, -1, 1, 0.001, 1}));
   auto* roi = find<BoxROI>(*scene, "/Block/roi");
   auto* fix = find<FixedConstraint<Vec3Types>>(*scene, "/Block/fix");
   auto* dofs = find<Vec3State>(*scene, "/Block/dofs");
@@ -137,7 +136,7 @@ TEST_F(RoiTest, FixedConstraintTakesTheIndicesAndTheFixedNodesDoNotMove) {
 }
 
 TEST_F(RoiTest, EditingTheBoxThenReinitMovesTheFixedRegion) {
-  auto scene = loadText(blockFixedByRoi("-1 -0.001 -1  1 0.001 1"));
+  auto scene = load(blockFixedByRoi({-1, -0.001, -1, 1, 0.001, 1}));
   auto* roi = find<BoxROI>(*scene, "/Block/roi");
   auto* fix = find<FixedConstraint<Vec3Types>>(*scene, "/Block/fix");
   auto* dofs = find<Vec3State>(*scene, "/Block/dofs");

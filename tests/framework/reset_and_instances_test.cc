@@ -36,10 +36,10 @@ std::vector<std::vector<double>> trajectory(Scene& scene, int steps) {
 }
 
 class ResetAndInstancesTest : public testing::DiagnosticsTest,
-                              public ::testing::WithParamInterface<const char*> {};
+                              public ::testing::WithParamInterface<testing::LinearSolverCase> {};
 
 TEST_P(ResetAndInstancesTest, ResetGivesBitIdenticalReruns) {
-  auto scene = loadText(testing::springBlockScene(4, GetParam()));
+  auto scene = load(testing::springBlockScene(4, GetParam().add));
   const auto initial = snapshot(*scene);
   const auto first = trajectory(*scene, 30);
   ASSERT_NE(first.back(), initial) << "the scene must move";
@@ -51,7 +51,7 @@ TEST_P(ResetAndInstancesTest, ResetGivesBitIdenticalReruns) {
 
 TEST_P(ResetAndInstancesTest, TwoInstancesOnTwoThreadsMatchOneThread) {
   const SceneDescription description =
-      parseSceneText(testing::springBlockScene(4, GetParam()), "block.scn");
+      testing::springBlockScene(4, GetParam().add).description("block.scn");
   SceneOptions options;
   options.resources = std::make_shared<ResourceCache>();
   auto reference_scene = instantiateScene(description, testing::testFactory(), options);
@@ -70,7 +70,7 @@ TEST_P(ResetAndInstancesTest, TwoInstancesOnTwoThreadsMatchOneThread) {
 
 TEST_P(ResetAndInstancesTest, InstancesDoNotShareMutableState) {
   const SceneDescription description =
-      parseSceneText(testing::springBlockScene(3, GetParam()), "block.scn");
+      testing::springBlockScene(3, GetParam().add).description("block.scn");
   auto a = instantiateScene(description, testing::testFactory());
   auto b = instantiateScene(description, testing::testFactory());
   const auto initial = snapshot(*b);
@@ -79,7 +79,8 @@ TEST_P(ResetAndInstancesTest, InstancesDoNotShareMutableState) {
 }
 
 INSTANTIATE_TEST_SUITE_P(Solvers, ResetAndInstancesTest,
-                         ::testing::Values(testing::kDirectSolver, testing::kConvergedCG));
+                         ::testing::Values(testing::kDirectSolver, testing::kConvergedCG),
+                         [](const auto& solver) { return std::string(solver.param.label); });
 
 }  // namespace
 }  // namespace haystack

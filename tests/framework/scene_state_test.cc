@@ -323,7 +323,7 @@ TEST(SceneStateDeathTest, AStateOfAnotherSceneIsRefused) {
   GTEST_FLAG_SET(death_test_style, "threadsafe");
   auto block = [](int n) {
     return instantiateScene(
-        parseSceneText(testing::springBlockScene(n, testing::kDirectSolver), "block.scn"),
+        testing::springBlockScene(n, testing::kDirectSolver.add).description("block.scn"),
         testing::testFactory());
   };
   auto three = block(3);

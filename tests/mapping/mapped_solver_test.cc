@@ -19,6 +19,12 @@
 namespace haystack {
 namespace {
 
+// Until this file builds its scenes with SceneGraphBuilder.
+const char* const kDirectSolverXml = "<SparseLDLSolver name=\"solver\"/>";
+const char* const kConvergedCGXml =
+    "<CGLinearSolver name=\"solver\" iterations=\"2000\" tolerance=\"1e-14\" "
+    "threshold=\"1e-300\"/>";
+
 using components::BarycentricMapping;
 
 class MappedSolverTest : public testing::DiagnosticsTest {};
@@ -76,7 +82,7 @@ const Vec3 kTip(0.3, 0.2, 0.2);
 
 TEST_F(MappedSolverTest, MappedPointsFollowTheSaggingBlock) {
   const std::vector<Vec3> points = {Vec3(0.25, 0.1, 0.1), Vec3(0.15, 0.05, 0.17), kTip};
-  auto scene = loadText(cantilever(testing::kDirectSolver, points, ""));
+  auto scene = loadText(cantilever(kDirectSolverXml, points, ""));
   auto* dofs = find<Vec3State>(*scene, "/Block/dofs");
   auto* out = find<Vec3State>(*scene, "/Block/Points/points");
   auto* map = find<BarycentricMapping>(*scene, "/Block/Points/map");
@@ -97,14 +103,14 @@ TEST_F(MappedSolverTest, MappedPointsFollowTheSaggingBlock) {
 
 TEST_F(MappedSolverTest, ForceOnAMappedPointActsLikeTheForceOnItsNode) {
   const std::string force = "force=\"0.2 -0.5 0.3\"";
-  auto direct = loadText(cantilever(testing::kDirectSolver, {Vec3(0.25, 0.1, 0.1)}, "",
+  auto direct = loadText(cantilever(kDirectSolverXml, {Vec3(0.25, 0.1, 0.1)}, "",
                                     "<ConstantForceField name=\"push\" indices=\"" +
                                         std::to_string(kTipNode) + "\" " + force + "/>"));
   auto mapped =
-      loadText(cantilever(testing::kDirectSolver, {Vec3(0.25, 0.1, 0.1), kTip},
+      loadText(cantilever(kDirectSolverXml, {Vec3(0.25, 0.1, 0.1), kTip},
                           "<ConstantForceField name=\"push\" indices=\"1\" " + force + "/>"));
   // The same, one mapping further down: Points → Copy (identity).
-  auto chained = loadText(cantilever(testing::kDirectSolver, {Vec3(0.25, 0.1, 0.1), kTip},
+  auto chained = loadText(cantilever(kDirectSolverXml, {Vec3(0.25, 0.1, 0.1), kTip},
                                      "<Node name=\"Copy\"><MechanicalObject name=\"copy\" "
                                      "position=\"0.25 0.1 0.1  0.3 0.2 0.2\"/>"
                                      "<IdentityMapping name=\"same\"/>"
@@ -125,7 +131,7 @@ const char* kMappedSpringAndMass =
 const std::vector<Vec3> kSpringEnds = {Vec3(0.28, 0.03, 0.05), Vec3(0.12, 0.17, 0.18)};
 
 TEST_F(MappedSolverTest, AssembledJtKJMatchesTheMatrixFreeProducts) {
-  auto scene = loadText(cantilever(testing::kDirectSolver, kSpringEnds, kMappedSpringAndMass));
+  auto scene = loadText(cantilever(kDirectSolverXml, kSpringEnds, kMappedSpringAndMass));
   scene->step(5);  // a deformed state, with velocities
   Node* block = scene->root().findNode("Block");
   MechanicalSystem system;
@@ -150,9 +156,9 @@ TEST_F(MappedSolverTest, AssembledJtKJMatchesTheMatrixFreeProducts) {
 }
 
 TEST_F(MappedSolverTest, DirectAndIterativeSolversAgreeWithAForceFieldOnAMappedState) {
-  auto ldl = loadText(cantilever(testing::kDirectSolver, kSpringEnds, kMappedSpringAndMass));
-  auto cg = loadText(cantilever(testing::kConvergedCG, kSpringEnds, kMappedSpringAndMass));
-  auto free_ends = loadText(cantilever(testing::kDirectSolver, kSpringEnds, ""));
+  auto ldl = loadText(cantilever(kDirectSolverXml, kSpringEnds, kMappedSpringAndMass));
+  auto cg = loadText(cantilever(kConvergedCGXml, kSpringEnds, kMappedSpringAndMass));
+  auto free_ends = loadText(cantilever(kDirectSolverXml, kSpringEnds, ""));
   for (auto* s : {ldl.get(), cg.get(), free_ends.get()}) s->step(15);
   const auto& x = find<Vec3State>(*ldl, "/Block/dofs")->x();
   EXPECT_LT(maxDifference(find<Vec3State>(*cg, "/Block/dofs")->x(), x), 1e-9);
@@ -161,7 +167,7 @@ TEST_F(MappedSolverTest, DirectAndIterativeSolversAgreeWithAForceFieldOnAMappedS
 }
 
 TEST_F(MappedSolverTest, ResetReplaysTheRunExactly) {
-  auto scene = loadText(cantilever(testing::kDirectSolver, kSpringEnds, kMappedSpringAndMass));
+  auto scene = loadText(cantilever(kDirectSolverXml, kSpringEnds, kMappedSpringAndMass));
   auto* points = find<Vec3State>(*scene, "/Block/Points/points");
   scene->step(10);
   const std::vector<Vec3> first = points->x();
@@ -177,7 +183,7 @@ TEST_F(MappedSolverTest, ResetReplaysTheRunExactly) {
 }
 
 TEST_F(MappedSolverTest, SofaTemplateSpellingIsAccepted) {
-  std::string xml = cantilever(testing::kDirectSolver, kSpringEnds, "");
+  std::string xml = cantilever(kDirectSolverXml, kSpringEnds, "");
   const std::string tag = "<BarycentricMapping";
   xml.replace(xml.find(tag), tag.size(), tag + " template=\"Vec3d,Vec3d\"");
   auto scene = loadText(xml);

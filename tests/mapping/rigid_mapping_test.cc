@@ -20,6 +20,12 @@
 namespace haystack {
 namespace {
 
+// Until this file builds its scenes with SceneGraphBuilder.
+const char* const kDirectSolverXml = "<SparseLDLSolver name=\"solver\"/>";
+const char* const kConvergedCGXml =
+    "<CGLinearSolver name=\"solver\" iterations=\"2000\" tolerance=\"1e-14\" "
+    "threshold=\"1e-300\"/>";
+
 using components::RigidMapping;
 
 class RigidMappingTest : public testing::DiagnosticsTest {};
@@ -160,7 +166,7 @@ TEST_F(RigidMappingTest, ForceOnACarriedPointPushesAndTurnsTheBody) {
   // One step of backward Euler from rest with a constant force F on the point at r = R p:
   // ((1 + h rm) M) dv = h [F; r × F] (no stiffness), so v = h/(1 + h rm) M⁻¹ [F; r × F].
   const Vec3 offset(0.3, -0.1, 0.2), force(1.0, -2.0, 0.5);
-  for (const char* solver : {testing::kDirectSolver, testing::kConvergedCG}) {
+  for (const char* solver : {kDirectSolverXml, kConvergedCGXml}) {
     auto scene = loadText(
         body(solver, offset, "<ConstantForceField name=\"push\" force=\"" + text(force) + "\"/>"));
     auto* frame = find<Rigid3State>(*scene, "/body/frame");
@@ -195,7 +201,7 @@ TEST_F(RigidMappingTest, BodyHungByASpringSettlesBelowTheAnchor) {
       "<StiffSpringForceField name=\"spring\" object1=\"@../anchor/anchor\" object2=\"@point\" "
       "spring=\"0 0 1000 0 0\"/>";
   auto scene =
-      loadText(body(testing::kDirectSolver, Vec3(0.2, 0, 0), spring, anchor_node, "0 -9.81 0"));
+      loadText(body(kDirectSolverXml, Vec3(0.2, 0, 0), spring, anchor_node, "0 -9.81 0"));
   auto* frame = find<Rigid3State>(*scene, "/body/frame");
   auto* point = find<Vec3State>(*scene, "/body/handle/point");
   scene->step(2000);

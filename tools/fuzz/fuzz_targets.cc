@@ -7,9 +7,7 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
-#include <limits>
 #include <memory>
-#include <sstream>
 #include <stdexcept>
 #include <string_view>
 #include <system_error>
@@ -30,6 +28,7 @@
 #include "framework/factory.h"
 #include "framework/resource_cache.h"
 #include "framework/scene.h"
+#include "framework/scene_graph_builder.h"
 #include "framework/scene_loader.h"
 #include "haystack_msgs/needle_state_t.hpp"
 #include "haystack_msgs/plan_progress_t.hpp"
@@ -210,15 +209,8 @@ bool runDescription(const SceneDescription& description) {
 }
 
 /// A scene written here (the mesh and URDF targets' second stage).
-void runSceneText(const std::string& xml) {
-  SceneDescription description;
-  try {
-    description = parseSceneText(xml, (folders().fixtures / "fuzz.scn").string());
-  } catch (const std::runtime_error& e) {
-    // A scene of ours that does not parse is a bug of the target.
-    abortWithMessage(__FILE__, __LINE__, "parseSceneText", e.what());
-  }
-  runDescription(description);
+void runScene(const SceneGraphBuilder& scene) {
+  runDescription(scene.description((folders().fixtures / "fuzz.scn").string()));
 }
 
 /// Meshes larger than this are not loaded into a scene (its time would be the FEM's).
@@ -233,27 +225,26 @@ bool smallEnough(const MeshData& mesh) {
 /// A body made of the mesh at `path`, read by `loader` with its post-processing on, with a mass
 /// and, for a volume, corotational tetrahedral FEM, else springs along its edges; stepped.
 void runMeshScene(const std::string& loader, const std::string& path, const MeshData& mesh,
-                  const std::string& loader_attributes = "") {
+                  const SceneAttributes& loader_attributes = {}) {
   if (!smallEnough(mesh)) return;
-  const bool volume = !mesh.tetrahedra.empty();
-  std::ostringstream xml;
-  xml << "<Node name=\"root\" dt=\"0.01\" gravity=\"0 -9.81 0\">\n"
-      << " <Node name=\"body\">\n"
-      << "  <EulerImplicitSolver rayleighMass=\"0.1\" rayleighStiffness=\"0.1\"/>\n"
-      << "  <CGLinearSolver iterations=\"25\" tolerance=\"1e-9\" threshold=\"1e-12\"/>\n"
-      << "  <" << loader << " name=\"loader\" filename=\"" << path
-      << "\" createSubelements=\"true\" onlyAttachedPoints=\"true\" " << loader_attributes << "/>\n"
-      << "  <MeshTopology name=\"topology\" src=\"@loader\"/>\n"
-      << "  <MechanicalObject name=\"dofs\"/>\n"
-      << "  <UniformMass totalMass=\"1\"/>\n"
-      << "  <FixedConstraint indices=\"0\"/>\n";
-  if (volume)
-    xml << "  <TetrahedronFEMForceField youngModulus=\"1000\" poissonRatio=\"0.3\" "
-           "method=\"large\"/>\n";
+  SceneGraphBuilder scene;
+  scene.root().set("dt", 0.01).set("gravity", Vec3(0, -9.81, 0));
+  SceneNodeBuilder& body = scene.root().child("body");
+  body.add("EulerImplicitSolver").set({{"rayleighMass", 0.1}, {"rayleighStiffness", 0.1}});
+  body.add("CGLinearSolver").set({{"iterations", 25}, {"tolerance", 1e-9}, {"threshold", 1e-12}});
+  body.add(loader, "loader")
+      .set({{"filename", path}, {"createSubelements", true}, {"onlyAttachedPoints", true}})
+      .set(loader_attributes);
+  body.add("MeshTopology", "topology").set("src", "@loader");
+  body.add("MechanicalObject", "dofs");
+  body.add("UniformMass").set("totalMass", 1.0);
+  body.add("FixedConstraint").set("indices", 0);
+  if (!mesh.tetrahedra.empty())
+    body.add("TetrahedronFEMForceField")
+        .set({{"youngModulus", 1000.0}, {"poissonRatio", 0.3}, {"method", "large"}});
   else
-    xml << "  <MeshSpringForceField stiffness=\"10\" damping=\"0.1\"/>\n";
-  xml << " </Node>\n</Node>\n";
-  runSceneText(xml.str());
+    body.add("MeshSpringForceField").set({{"stiffness", 10.0}, {"damping", 0.1}});
+  runScene(scene);
 }
 
 /// readMeshShared: the reader, then the checks every reader's mesh gets (vertices, indices).
@@ -377,7 +368,7 @@ int fuzzObj(const std::uint8_t* data, std::size_t size) {
   std::string supported;
   if (readChecked(path, components::meshReaderFor(path, supported), mesh)) {
     runMeshScene("MeshOBJLoader", path, mesh);
-    runMeshScene("MeshOBJLoader", path, mesh, "handleSeams=\"true\" triangulate=\"true\"");
+    runMeshScene("MeshOBJLoader", path, mesh, {{"handleSeams", true}, {"triangulate", true}});
   }
   return 0;
 }
@@ -431,8 +422,7 @@ int fuzzUrdf(const std::uint8_t* data, std::size_t size) {
     return 0;
   // Joint values within the limits: the middle of a finite range, else 0 clamped into it.
   std::vector<double> q;
-  std::ostringstream names, values;
-  values.precision(std::numeric_limits<double>::max_digits10);
+  std::vector<std::string> names;
   for (const components::GuideJoint* joint : model.movableJoints()) {
     double v = 0;
     if (std::isfinite(joint->lower) && std::isfinite(joint->upper))
@@ -440,22 +430,28 @@ int fuzzUrdf(const std::uint8_t* data, std::size_t size) {
     else
       v = std::clamp(0.0, joint->lower, joint->upper);
     q.push_back(v);
-    names << (q.size() > 1 ? " " : "") << joint->name;
-    values << (q.size() > 1 ? " " : "") << v;
+    names.push_back(joint->name);
   }
   (void)model.cylinderPose(q);
-  // The joints' names come from the file: keep them out of the XML when they would break it.
-  const std::string joint_names = names.str();
-  const bool plain = joint_names.find_first_of("\"<>&") == std::string::npos;
-  std::ostringstream xml;
-  xml << "<Node name=\"root\" dt=\"0.01\" gravity=\"0 0 0\">\n <Node name=\"Needle\">\n"
-      << "  <URDFNeedleGuide name=\"guide\" filename=\"" << path << "\" nbFrames=\"5\"";
-  if (plain && !q.empty())
-    xml << " jointNames=\"" << joint_names << "\" jointValues=\"" << values.str() << "\"";
-  xml << "/>\n"
-      << "  <MechanicalObject name=\"frames\" template=\"Rigid3d\" position=\"@guide.position\"/>\n"
-      << " </Node>\n</Node>\n";
-  runSceneText(xml.str());
+  SceneGraphBuilder scene;
+  scene.root().set("dt", 0.01).set("gravity", Vec3(0, 0, 0));
+  SceneNodeBuilder& needle = scene.root().child("Needle");
+  SceneComponentBuilder& guide =
+      needle.add("URDFNeedleGuide", "guide").set("filename", path).set("nbFrames", 5);
+  // The joints' names come from the file: a name with a space in it would read as two, so
+  // such a file is stepped with its joints at zero.
+  const bool one_word_names = std::none_of(names.begin(), names.end(), [](const std::string& n) {
+    return n.empty() || n.find_first_of(" \t\n\r") != std::string::npos;
+  });
+  if (one_word_names && !q.empty()) {
+    std::string joint_names;
+    for (const std::string& n : names) joint_names += (joint_names.empty() ? "" : " ") + n;
+    guide.set("jointNames", joint_names).set("jointValues", q);
+  }
+  needle.add("MechanicalObject", "frames")
+      .set("template", "Rigid3d")
+      .set("position", "@guide.position");
+  runScene(scene);
   return 0;
 }
 

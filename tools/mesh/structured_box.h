@@ -54,11 +54,17 @@ struct BoxMesh {
     for (const auto& p : points) s << p.x() << ' ' << p.y() << ' ' << p.z() << ' ';
     return s.str();
   }
-  /// The nodes of the face x = lx·i/nx (i = 0: a cantilever's clamp), as an index list.
+  /// The nodes of the face x = lx·i/nx (i = 0: a cantilever's clamp).
+  std::vector<Index> face(int i) const {
+    std::vector<Index> nodes;
+    for (int j = 0; j <= ny; ++j)
+      for (int k = 0; k <= nz; ++k) nodes.push_back(node(i, j, k));
+    return nodes;
+  }
+  /// The same as an index list (text).
   std::string faceText(int i) const {
     std::ostringstream s;
-    for (int j = 0; j <= ny; ++j)
-      for (int k = 0; k <= nz; ++k) s << node(i, j, k) << ' ';
+    for (Index n : face(i)) s << n << ' ';
     return s.str();
   }
   std::string tetrahedraText() const {
