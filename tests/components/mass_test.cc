@@ -3,9 +3,13 @@
 
 #include <gtest/gtest.h>
 
+#include <string>
+#include <vector>
+
 #include "components/mass/diagonal_mass.h"
 #include "components/mass/uniform_mass.h"
 #include "framework/base_mass.h"
+#include "framework/scene_graph_builder.h"
 #include "tests/derivative_checks.h"
 #include "tests/test_support.h"
 
@@ -17,17 +21,28 @@ class MassTest : public testing::DiagnosticsTest {
   const components::DiagonalMass* diagonal(Scene& scene) {
     return dynamic_cast<const components::DiagonalMass*>(scene.root().findComponent("/body/mass"));
   }
-  std::unique_ptr<Scene> body(const std::string& topology, const std::string& mass) {
-    return loadText("<Node name=\"root\"><Node name=\"body\">" + topology +
-                    "<MechanicalObject name=\"dofs\"/>" + mass + "</Node></Node>");
+  /// Node "body": a MeshTopology of `topology`, MechanicalObject "dofs", a mass of class
+  /// `mass_class` named "mass" with `mass`.
+  std::unique_ptr<Scene> body(const SceneAttributes& topology, const std::string& mass_class,
+                              const SceneAttributes& mass) {
+    SceneGraphBuilder scene;
+    SceneNodeBuilder& body = scene.root().child("body");
+    body.add("MeshTopology").set(topology);
+    body.add("MechanicalObject", "dofs");
+    body.add(mass_class, "mass").set(mass);
+    return load(scene);
   }
 };
 
+/// Two tetrahedra of the corner of a cube of edge 2 m, sharing a face.
+SceneAttributes twoTetrahedra() {
+  return {{"position", std::vector<Vec3>{{0, 0, 0}, {2, 0, 0}, {0, 2, 0}, {0, 0, 2}, {2, 2, 2}}},
+          {"tetrahedra", std::vector<Index>{0, 1, 2, 3, 1, 2, 3, 4}}};
+}
+
 TEST_F(MassTest, LumpsOverTetrahedra) {
   // Two tetrahedra of a unit cube corner: volumes 1/6 each (edge 2 m: 8/6).
-  auto scene = body(
-      "<MeshTopology position=\"0 0 0 2 0 0 0 2 0 0 0 2 2 2 2\" tetrahedra=\"0 1 2 3 1 2 3 4\"/>",
-      "<DiagonalMass name=\"mass\" massDensity=\"1000\"/>");
+  auto scene = body(twoTetrahedra(), "DiagonalMass", {{"massDensity", 1000}});
   const auto* mass = diagonal(*scene);
   ASSERT_NE(mass, nullptr);
   const double v1 = 8.0 / 6.0;
@@ -41,12 +56,14 @@ TEST_F(MassTest, LumpsOverTetrahedra) {
 }
 
 TEST_F(MassTest, LumpsOverTrianglesAndEdgesAndTakesATotalMass) {
-  auto triangles = body("<MeshTopology position=\"0 0 0 1 0 0 0 1 0\" triangles=\"0 1 2\"/>",
-                        "<DiagonalMass name=\"mass\" massDensity=\"3\"/>");
+  auto triangles = body({{"position", std::vector<Vec3>{{0, 0, 0}, {1, 0, 0}, {0, 1, 0}}},
+                         {"triangles", std::vector<Index>{0, 1, 2}}},
+                        "DiagonalMass", {{"massDensity", 3}});
   EXPECT_NEAR(diagonal(*triangles)->totalMass(), 3 * 0.5, 1e-12);
   EXPECT_NEAR(diagonal(*triangles)->nodeMasses()[2], 0.5, 1e-12);
-  auto edges = body("<MeshTopology position=\"0 0 0 1 0 0 3 0 0\" lines=\"0 1 1 2\"/>",
-                    "<DiagonalMass name=\"mass\" totalMass=\"6\"/>");
+  auto edges = body({{"position", std::vector<Vec3>{{0, 0, 0}, {1, 0, 0}, {3, 0, 0}}},
+                     {"lines", std::vector<Index>{0, 1, 1, 2}}},
+                    "DiagonalMass", {{"totalMass", 6}});
   // lengths 1 and 2: lumped 0.5, 1.5, 1 -> scaled to a total of 6 kg.
   EXPECT_NEAR(diagonal(*edges)->nodeMasses()[0], 1.0, 1e-12);
   EXPECT_NEAR(diagonal(*edges)->nodeMasses()[1], 3.0, 1e-12);
@@ -92,12 +109,9 @@ void expectConsistent(const testing::MassReport& r, double total) {
   EXPECT_NEAR(r.total_mass, total, 1e-12 * total);
 }
 
-const char* kTwoTetrahedra =
-    "<MeshTopology position=\"0 0 0 2 0 0 0 2 0 0 0 2 2 2 2\" tetrahedra=\"0 1 2 3 1 2 3 4\"/>";
-
 TEST_F(MassTest, Derivatives_UniformMass_Vec3d) {
-  auto scene = body("<MeshTopology position=\"0 0 0 1 0 0 2 0 0 3 0 0\"/>",
-                    "<UniformMass name=\"mass\" totalMass=\"2\"/>");
+  auto scene = body({{"position", std::vector<Vec3>{{0, 0, 0}, {1, 0, 0}, {2, 0, 0}, {3, 0, 0}}}},
+                    "UniformMass", {{"totalMass", 2}});
   auto* mass = dynamic_cast<BaseMass*>(scene->root().findComponent("/body/mass"));
   ASSERT_NE(mass, nullptr);
   expectConsistent(testing::checkMass(*mass, 1), 2.0);
@@ -117,7 +131,7 @@ TEST_F(MassTest, Derivatives_UniformMass_Rigid3d) {
 }
 
 TEST_F(MassTest, Derivatives_DiagonalMass_Vec3d) {
-  auto scene = body(kTwoTetrahedra, "<DiagonalMass name=\"mass\" massDensity=\"1000\"/>");
+  auto scene = body(twoTetrahedra(), "DiagonalMass", {{"massDensity", 1000}});
   auto* mass = dynamic_cast<BaseMass*>(scene->root().findComponent("/body/mass"));
   ASSERT_NE(mass, nullptr);
   expectConsistent(testing::checkMass(*mass, 3), mass->totalMass());
@@ -129,10 +143,8 @@ TEST_F(MassTest, Derivatives_MeshMatrixMass_Vec3d) {
   double totals[2] = {0, 0};
   for (int lumping : {0, 1}) {
     SCOPED_TRACE(lumping);
-    auto scene = body(kTwoTetrahedra,
-                      "<MeshMatrixMass name=\"mass\" massDensity=\"1000\" "
-                      "lumping=\"" +
-                          std::to_string(lumping) + "\"/>");
+    auto scene =
+        body(twoTetrahedra(), "MeshMatrixMass", {{"massDensity", 1000}, {"lumping", lumping}});
     auto* mass = dynamic_cast<BaseMass*>(scene->root().findComponent("/body/mass"));
     ASSERT_NE(mass, nullptr);
     totals[lumping] = mass->totalMass();

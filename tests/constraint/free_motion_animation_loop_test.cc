@@ -5,12 +5,14 @@
 #include <gtest/gtest.h>
 
 #include <cstdio>
-#include <sstream>
+#include <string>
+#include <vector>
 
 #include "components/animationloop/free_motion_animation_loop.h"
 #include "components/constraint/bilateral_lagrangian_constraint.h"
 #include "components/constraintsolver/generic_constraint_solver.h"
 #include "framework/base_mechanical_state.h"
+#include "framework/scene_graph_builder.h"
 #include "framework/scene_loader.h"
 #include "tests/fem_scenes.h"
 #include "tests/test_support.h"
@@ -20,48 +22,71 @@ namespace {
 
 using testing::BoxMesh;
 
+/// The beam's linear solvers: a direct factorisation, or PCG preconditioned by the factor of
+/// the first step, rotated as the elements turn.
+void sparseLdl(SceneNodeBuilder& node) { node.add("SparseLDLSolver"); }
+void warpedPcg(SceneNodeBuilder& node) {
+  node.add("PCGLinearSolver")
+      .set("iterations", 100)
+      .set("tolerance", 1e-10)
+      .set("update_step", 1000)
+      .set("preconditioner", "@warp");
+  node.add("WarpPreconditioner", "warp");
+  node.add("SparseLDLSolver");
+}
+
 class FreeMotionTest : public testing::DiagnosticsTest {
  protected:
   BoxMesh mesh_{8, 2, 2, 0.16, 0.04, 0.04};
 
   Index tip() const { return mesh_.node(8, 2, 2); }
-  std::string clamped() const {
-    std::ostringstream s;
+  /// The nodes of the clamped face x = 0.
+  std::vector<Index> clamped() const {
+    std::vector<Index> nodes;
     for (int j = 0; j <= 2; ++j)
-      for (int k = 0; k <= 2; ++k) s << mesh_.node(0, j, k) << ' ';
-    return s.str();
+      for (int k = 0; k <= 2; ++k) nodes.push_back(mesh_.node(0, j, k));
+    return nodes;
   }
   /// The beam, with its tip either fixed or held by a constraint to an anchor (in a node
-  /// "holder", inactive at first with `hold_later`).
-  std::unique_ptr<Scene> beam(bool constrained, const std::string& solvers,
+  /// "holder", inactive at first with `hold_later`). `solvers` go after the ODE solver;
+  /// `correction`: attributes of the beam's LinearSolverConstraintCorrection.
+  std::unique_ptr<Scene> beam(bool constrained, const testing::NodeContent& solvers,
                               const std::string& method = "small",
-                              const std::string& correction = "", bool hold_later = false) {
-    const Vec3 anchor = mesh_.points[tip()];
-    std::ostringstream xml;
-    xml << "<Node name=\"root\" dt=\"0.02\" gravity=\"0 -9.81 0\">";
-    if (constrained)
-      xml << "<FreeMotionAnimationLoop/><GenericConstraintSolver name=\"gs\" tolerance=\"1e-12\" "
-             "maxIterations=\"50\"/>";
-    xml << "<Node name=\"body\"><EulerImplicitSolver rayleighMass=\"1\" "
-           "rayleighStiffness=\"0.01\"/>"
-        << solvers << "<MeshTopology position=\"" << mesh_.positionsText() << "\" tetrahedra=\""
-        << mesh_.tetrahedraText() << "\"/><MechanicalObject name=\"dofs\"/>"
-        << "<MeshMatrixMass massDensity=\"1000\" lumping=\"1\"/><FixedConstraint indices=\""
-        << clamped() << (constrained ? "" : std::to_string(tip())) << "\"/>"
-        << "<TetrahedronFEMForceField method=\"" << method
-        << "\" youngModulus=\"30000\" poissonRatio=\"0.45\"/>";
-    if (constrained) xml << "<LinearSolverConstraintCorrection " << correction << "/>";
-    xml << "</Node>";
-    if (constrained)
-      xml << "<Node name=\"anchor\"><MechanicalObject name=\"point\" position=\"" << anchor.x()
-          << ' ' << anchor.y() << ' ' << anchor.z()
-          << "\"/><UncoupledConstraintCorrection compliance=\"0\"/></Node>"
-          << "<Node name=\"holder\" activated=\"" << (hold_later ? 0 : 1) << "\">"
-          << "<BilateralLagrangianConstraint name=\"hold\" object1=\"@../body/dofs\" "
-             "object2=\"@../anchor/point\" first_point=\""
-          << tip() << "\" second_point=\"0\"/></Node>";
-    xml << "</Node>";
-    return loadText(xml.str(), "held.scn");
+                              const SceneAttributes& correction = {}, bool hold_later = false) {
+    SceneGraphBuilder scene;
+    SceneNodeBuilder& root = scene.root();
+    root.set("dt", 0.02).set("gravity", Vec3(0, -9.81, 0));
+    if (constrained) {
+      root.add("FreeMotionAnimationLoop");
+      root.add("GenericConstraintSolver", "gs").set("tolerance", 1e-12).set("maxIterations", 50);
+    }
+    SceneNodeBuilder& body = root.child("body");
+    body.add("EulerImplicitSolver").set("rayleighMass", 1).set("rayleighStiffness", 0.01);
+    solvers(body);
+    body.add("MeshTopology").set("position", mesh_.points).set("tetrahedra", mesh_.tetrahedra);
+    body.add("MechanicalObject", "dofs");
+    body.add("MeshMatrixMass").set("massDensity", 1000).set("lumping", true);
+    std::vector<Index> fixed = clamped();
+    if (!constrained) fixed.push_back(tip());
+    body.add("FixedConstraint").set("indices", fixed);
+    body.add("TetrahedronFEMForceField")
+        .set("method", method)
+        .set("youngModulus", 30000)
+        .set("poissonRatio", 0.45);
+    if (constrained) {
+      body.add("LinearSolverConstraintCorrection").set(correction);
+      SceneNodeBuilder& anchor = root.child("anchor");
+      anchor.add("MechanicalObject", "point").set("position", mesh_.points[tip()]);
+      anchor.add("UncoupledConstraintCorrection").set("compliance", 0);
+      SceneNodeBuilder& holder = root.child("holder");
+      holder.set("activated", !hold_later);
+      holder.add("BilateralLagrangianConstraint", "hold")
+          .set("object1", "@../body/dofs")
+          .set("object2", "@../anchor/point")
+          .set("first_point", tip())
+          .set("second_point", 0);
+    }
+    return load(scene, "held.scn");
   }
   static const std::vector<Vec3>& x(Scene& s) {
     return dynamic_cast<Vec3State*>(s.root().findComponent("/body/dofs"))->x();
@@ -69,8 +94,8 @@ class FreeMotionTest : public testing::DiagnosticsTest {
 };
 
 TEST_F(FreeMotionTest, AHeldTipMovesAsAFixedOne) {
-  auto fixed = beam(false, "<SparseLDLSolver/>");
-  auto held = beam(true, "<SparseLDLSolver/>");
+  auto fixed = beam(false, sparseLdl);
+  auto held = beam(true, sparseLdl);
   auto* gs = dynamic_cast<components::GenericConstraintSolver*>(held->root().findComponent("gs"));
   ASSERT_NE(gs, nullptr);
   for (int step = 0; step < 30; ++step) {
@@ -93,10 +118,6 @@ TEST_F(FreeMotionTest, AHeldTipMovesAsAFixedOne) {
   EXPECT_LT(hold->forces()[0].y(), 0.0) << "object2 (the anchor) is pulled down, the beam up";
 }
 
-const char* kWarpedPcg =
-    "<PCGLinearSolver iterations=\"100\" tolerance=\"1e-10\" update_step=\"1000\" "
-    "preconditioner=\"@warp\"/><WarpPreconditioner name=\"warp\"/><SparseLDLSolver/>";
-
 components::FreeMotionAnimationLoop* animationLoop(Scene& s) {
   return dynamic_cast<components::FreeMotionAnimationLoop*>(s.root().get<BaseAnimationLoop>());
 }
@@ -104,8 +125,8 @@ components::FreeMotionAnimationLoop* animationLoop(Scene& s) {
 TEST_F(FreeMotionTest, AWarpedFactorIsRefinedToTheDirectAnswer) {
   // W from the rotated factor of the first step, the motion from PCG: the rows do not move by
   // exactly W λ, and the refinement passes close the gap (solverRows="0": no solve per row).
-  auto direct = beam(true, "<SparseLDLSolver/>", "large");
-  auto iterative = beam(true, kWarpedPcg, "large", "solverRows=\"0\"");
+  auto direct = beam(true, sparseLdl, "large");
+  auto iterative = beam(true, warpedPcg, "large", {{"solverRows", 0}});
   auto loop = animationLoop;
   int refinements = 0;
   for (int step = 0; step < 20; ++step) {
@@ -130,9 +151,9 @@ TEST_F(FreeMotionTest, SolvingPerRowGivesTheDirectAnswerWithoutRefinement) {
   // In the first step that happens after the correction (one refinement pass at most), then,
   // the rows having carried a force, before the constraint solve: no pass at all. The answer is
   // the direct one to PCG's tolerance.
-  auto direct = beam(true, "<SparseLDLSolver/>", "large");
-  auto iterative = beam(true, kWarpedPcg, "large");
-  auto refined = beam(true, kWarpedPcg, "large", "solverRows=\"0\"");
+  auto direct = beam(true, sparseLdl, "large");
+  auto iterative = beam(true, warpedPcg, "large");
+  auto refined = beam(true, warpedPcg, "large", {{"solverRows", 0}});
   int refined_passes = 0;
   for (int step = 0; step < 20; ++step) {
     direct->step();
@@ -164,7 +185,7 @@ TEST_F(FreeMotionTest, RowsThatStartCarryingAForceAreSolvedPerRowAfterTheCorrect
   // The beam sags freely for 5 steps, then its tip is held: in that step the rows had no force
   // before, W comes from the stale warped factor, the correction solves per row and W is
   // replaced (improveCompliance) for one refinement pass that ends exact.
-  auto iterative = beam(true, kWarpedPcg, "large", "", true);
+  auto iterative = beam(true, warpedPcg, "large", {}, true);
   iterative->step(5);
   static_cast<Data<bool>*>(iterative->root().findNode("holder")->findField("activated"))
       ->setValue(true);
@@ -192,13 +213,18 @@ TEST_F(FreeMotionTest, ObjectsWithoutForceOnTheirRowsSolveNothing) {
 }
 
 TEST_F(FreeMotionTest, ResetAndRerunAreBitIdentical) {
-  for (const char* solvers : {"<SparseLDLSolver/>", kWarpedPcg}) {
-    auto held = beam(true, solvers, "large");
+  struct Solvers {
+    const char* name;
+    testing::NodeContent add;
+  };
+  for (const Solvers& solvers :
+       {Solvers{"SparseLDLSolver", sparseLdl}, {"warped PCG", warpedPcg}}) {
+    auto held = beam(true, solvers.add, "large");
     held->step(15);
     const std::vector<Vec3> first = x(*held);
     held->reset();
     held->step(15);
-    for (std::size_t i = 0; i < first.size(); ++i) EXPECT_EQ(x(*held)[i], first[i]) << solvers;
+    for (std::size_t i = 0; i < first.size(); ++i) EXPECT_EQ(x(*held)[i], first[i]) << solvers.name;
   }
 }
 

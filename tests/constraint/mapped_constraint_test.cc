@@ -9,11 +9,13 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
-#include <sstream>
+#include <string>
+#include <vector>
 
 #include "components/animationloop/free_motion_animation_loop.h"
 #include "components/constraint/bilateral_lagrangian_constraint.h"
 #include "framework/base_mechanical_state.h"
+#include "framework/scene_graph_builder.h"
 #include "framework/scene_loader.h"
 #include "tests/derivative_checks.h"
 #include "tests/fem_scenes.h"
@@ -23,12 +25,26 @@ namespace haystack {
 namespace {
 
 using testing::BoxMesh;
+using testing::NodeContent;
 
-std::string text(const Vec3& v) {
-  std::ostringstream s;
-  s.precision(17);
-  s << v.x() << ' ' << v.y() << ' ' << v.z();
-  return s.str();
+/// A child node `node` holding one point `object` at `at` (m), carried by a BarycentricMapping.
+NodeContent mappedPoint(const std::string& node, const std::string& object, const Vec3& at) {
+  return [=](SceneNodeBuilder& parent) {
+    SceneNodeBuilder& carried = parent.child(node);
+    carried.add("MechanicalObject", object).set("position", at);
+    carried.add("BarycentricMapping");
+  };
+}
+
+/// A child node "copy" holding a copy "q" of `points`, carried by an IdentityMapping; `inside`
+/// goes into it after the mapping.
+NodeContent identityCopy(const std::vector<Vec3>& points, const NodeContent& inside = {}) {
+  return [=](SceneNodeBuilder& parent) {
+    SceneNodeBuilder& copy = parent.child("copy");
+    copy.add("MechanicalObject", "q").set("position", points);
+    copy.add("IdentityMapping");
+    if (inside) inside(copy);
+  };
 }
 
 class MappedConstraintTest : public testing::DiagnosticsTest {
@@ -38,29 +54,38 @@ class MappedConstraintTest : public testing::DiagnosticsTest {
   Index tip() const { return mesh_.node(8, 2, 2); }
 
   /// The clamped beam sagging under gravity, one point held at `held` by a constraint to a
-  /// point of node "anchor" (`anchor` elements: a bare MechanicalObject, or one with a
-  /// correction). `carried` is put inside the body node (mapped nodes); the constraint's
+  /// point of node "anchor" (`anchor_extra` goes into it: nothing for a bare MechanicalObject,
+  /// or a correction). `carried` is put inside the body node (mapped nodes); the constraint's
   /// object1 is `object1`, its index `index`.
-  std::unique_ptr<Scene> beam(const std::string& carried, const std::string& object1, Index index,
-                              const Vec3& held, const std::string& anchor_extra = "") {
-    std::ostringstream xml;
-    xml << "<Node name=\"root\" dt=\"0.02\" gravity=\"0 -9.81 0\">"
-        << "<FreeMotionAnimationLoop/><GenericConstraintSolver tolerance=\"1e-12\" "
-           "maxIterations=\"50\"/>"
-        << "<Node name=\"body\"><EulerImplicitSolver rayleighMass=\"1\" "
-           "rayleighStiffness=\"0.01\"/><SparseLDLSolver/>"
-        << "<MeshTopology position=\"" << mesh_.positionsText() << "\" tetrahedra=\""
-        << mesh_.tetrahedraText() << "\"/><MechanicalObject name=\"dofs\"/>"
-        << "<MeshMatrixMass massDensity=\"1000\" lumping=\"1\"/><FixedConstraint indices=\""
-        << mesh_.faceText(0) << "\"/>"
-        << "<TetrahedronFEMForceField youngModulus=\"30000\" poissonRatio=\"0.45\"/>"
-        << "<LinearSolverConstraintCorrection/>" << carried << "</Node>"
-        << "<Node name=\"anchor\"><MechanicalObject name=\"point\" position=\"" << text(held)
-        << "\"/>" << anchor_extra << "</Node>"
-        << "<BilateralLagrangianConstraint name=\"hold\" object1=\"" << object1
-        << "\" object2=\"@anchor/point\" first_point=\"" << index << "\" second_point=\"0\"/>"
-        << "</Node>";
-    return loadText(xml.str(), "held.scn");
+  std::unique_ptr<Scene> beam(const NodeContent& carried, const std::string& object1, Index index,
+                              const Vec3& held, const NodeContent& anchor_extra = {}) {
+    SceneGraphBuilder scene;
+    SceneNodeBuilder& root = scene.root();
+    root.set("dt", 0.02).set("gravity", Vec3(0, -9.81, 0));
+    root.add("FreeMotionAnimationLoop");
+    root.add("GenericConstraintSolver").set("tolerance", 1e-12).set("maxIterations", 50);
+    SceneNodeBuilder& body = root.child("body");
+    body.add("EulerImplicitSolver").set("rayleighMass", 1).set("rayleighStiffness", 0.01);
+    body.add("SparseLDLSolver");
+    body.add("MeshTopology").set("position", mesh_.points).set("tetrahedra", mesh_.tetrahedra);
+    body.add("MechanicalObject", "dofs");
+    body.add("MeshMatrixMass").set("massDensity", 1000).set("lumping", true);
+    std::vector<Index> clamped;  // the face x = 0
+    for (int j = 0; j <= mesh_.ny; ++j)
+      for (int k = 0; k <= mesh_.nz; ++k) clamped.push_back(mesh_.node(0, j, k));
+    body.add("FixedConstraint").set("indices", clamped);
+    body.add("TetrahedronFEMForceField").set("youngModulus", 30000).set("poissonRatio", 0.45);
+    body.add("LinearSolverConstraintCorrection");
+    if (carried) carried(body);
+    SceneNodeBuilder& anchor = root.child("anchor");
+    anchor.add("MechanicalObject", "point").set("position", held);
+    if (anchor_extra) anchor_extra(anchor);
+    root.add("BilateralLagrangianConstraint", "hold")
+        .set("object1", object1)
+        .set("object2", "@anchor/point")
+        .set("first_point", index)
+        .set("second_point", 0);
+    return load(scene, "held.scn");
   }
   static const std::vector<Vec3>& x(Scene& s, const char* path = "/body/dofs") {
     return dynamic_cast<Vec3State*>(s.root().findComponent(path))->x();
@@ -79,10 +104,8 @@ class MappedConstraintTest : public testing::DiagnosticsTest {
 TEST_F(MappedConstraintTest, Derivatives_BilateralLagrangianConstraint_Vec3d) {
   // Rows on the beam's tip and on a point mapped inside an element: H = ∂(x2 − x1)/∂x, exact
   // (the violation is linear in the positions). Checked per DoF and along random directions.
-  auto s = beam(
-      "<Node name=\"carried\"><MechanicalObject name=\"points\" position=\"0.05 0.013 "
-      "0.021\"/><BarycentricMapping/></Node>",
-      "@body/carried/points", 0, Vec3(0.05, 0.01, 0.02));
+  auto s = beam(mappedPoint("carried", "points", Vec3(0.05, 0.013, 0.021)), "@body/carried/points",
+                0, Vec3(0.05, 0.01, 0.02));
   s->step(3);  // away from the rest shape
   dynamic_cast<Vec3State*>(s->root().findComponent("/anchor/point"))->x()[0] +=
       Vec3(0.01, -0.02, 0.005);  // and the rows violated
@@ -104,19 +127,12 @@ TEST_F(MappedConstraintTest, Derivatives_BilateralLagrangianConstraint_Vec3d) {
 
 TEST_F(MappedConstraintTest, APointMappedOntoANodeIsHeldAsTheNodeItself) {
   const Vec3 at = mesh_.points[tip()];
-  auto direct = beam("", "@body/dofs", tip(), at);
-  auto barycentric = beam("<Node name=\"point\"><MechanicalObject name=\"p\" position=\"" +
-                              text(at) + "\"/><BarycentricMapping/></Node>",
-                          "@body/point/p", 0, at);
-  auto identity = beam("<Node name=\"copy\"><MechanicalObject name=\"q\" position=\"" +
-                           mesh_.positionsText() + "\"/><IdentityMapping/></Node>",
-                       "@body/copy/q", tip(), at);
+  auto direct = beam({}, "@body/dofs", tip(), at);
+  auto barycentric = beam(mappedPoint("point", "p", at), "@body/point/p", 0, at);
+  auto identity = beam(identityCopy(mesh_.points), "@body/copy/q", tip(), at);
   // Two mappings down: a point on the node, carried by the identity copy.
-  auto chain = beam(
-      "<Node name=\"copy\"><MechanicalObject name=\"q\" position=\"" + mesh_.positionsText() +
-          "\"/><IdentityMapping/><Node name=\"point\"><MechanicalObject name=\"p\" position=\"" +
-          text(at) + "\"/><BarycentricMapping/></Node></Node>",
-      "@body/copy/point/p", 0, at);
+  auto chain =
+      beam(identityCopy(mesh_.points, mappedPoint("point", "p", at)), "@body/copy/point/p", 0, at);
   for (int step = 0; step < 30; ++step) {
     direct->step();
     barycentric->step();
@@ -137,9 +153,7 @@ TEST_F(MappedConstraintTest, APointMappedOntoANodeIsHeldAsTheNodeItself) {
 TEST_F(MappedConstraintTest, APointInsideAnElementStaysWhereItIsHeld) {
   // Not a node: the force is shared by the element's four nodes with the barycentric weights.
   const Vec3 at(0.151, 0.013, 0.027);
-  auto held = beam("<Node name=\"point\"><MechanicalObject name=\"p\" position=\"" + text(at) +
-                       "\"/><BarycentricMapping/></Node>",
-                   "@body/point/p", 0, at);
+  auto held = beam(mappedPoint("point", "p", at), "@body/point/p", 0, at);
   for (int step = 0; step < 30; ++step) {
     held->step();
     EXPECT_LT((x(*held, "/body/point/p")[0] - at).norm(), 1e-9) << "step " << step;
@@ -156,9 +170,10 @@ TEST_F(MappedConstraintTest, APointInsideAnElementStaysWhereItIsHeld) {
 
 TEST_F(MappedConstraintTest, ABareObjectIsAFixedAnchorAsAnObjectOfZeroCompliance) {
   const Vec3 at = mesh_.points[tip()];
-  auto bare = beam("", "@body/dofs", tip(), at);
-  auto rigid =
-      beam("", "@body/dofs", tip(), at, "<UncoupledConstraintCorrection compliance=\"0\"/>");
+  auto bare = beam({}, "@body/dofs", tip(), at);
+  auto rigid = beam({}, "@body/dofs", tip(), at, [](SceneNodeBuilder& anchor) {
+    anchor.add("UncoupledConstraintCorrection").set("compliance", 0);
+  });
   for (int step = 0; step < 10; ++step) {
     bare->step();
     rigid->step();
@@ -193,25 +208,36 @@ TEST_F(MappedConstraintTest, RowsOnAnIntegratedObjectWithoutACorrectionAreAnErro
 /// A rigid body (mass 1 kg, inertia per unit mass k² m²) hung from the origin by a point of a
 /// RigidMapping at distance `length` from its centre, released at `angle` rad from the vertical
 /// in the x-y plane. `correction`: the rigid node's constraint correction.
-std::string pendulum(double length, double angle, double k2, double dt,
-                     const std::string& correction) {
+SceneGraphBuilder pendulum(double length, double angle, double k2, double dt,
+                           const NodeContent& correction) {
   const Vec3 centre(length * std::sin(angle), -length * std::cos(angle), 0);
-  std::ostringstream xml;
-  xml.precision(17);
-  xml << "<Node name=\"root\" dt=\"" << dt << "\" gravity=\"0 -9.81 0\">"
-      << "<FreeMotionAnimationLoop/><GenericConstraintSolver tolerance=\"1e-14\" "
-         "maxIterations=\"20\"/>"
-      << "<Node name=\"body\"><EulerImplicitSolver rayleighMass=\"0\" rayleighStiffness=\"0\"/>"
-      << "<SparseLDLSolver template=\"CompressedRowSparseMatrixd\"/>"
-      << "<MechanicalObject name=\"frame\" template=\"Rigid3d\" position=\"" << text(centre)
-      << " 0 0 0 1\"/><UniformMass template=\"Rigid3d\" vertexMass=\"1 1 " << k2 << " 0 0 0 " << k2
-      << " 0 0 0 " << k2 << "\"/>" << correction
-      << "<Node name=\"hook\"><MechanicalObject name=\"point\" template=\"Vec3d\" position=\""
-      << text(-centre) << "\"/><RigidMapping/></Node></Node>"
-      << "<Node name=\"pivot\"><MechanicalObject name=\"origin\" position=\"0 0 0\"/></Node>"
-      << "<BilateralLagrangianConstraint object1=\"@body/hook/point\" object2=\"@pivot/origin\" "
-         "first_point=\"0\" second_point=\"0\"/></Node>";
-  return xml.str();
+  SceneGraphBuilder scene;
+  SceneNodeBuilder& root = scene.root();
+  root.set("dt", dt).set("gravity", Vec3(0, -9.81, 0));
+  root.add("FreeMotionAnimationLoop");
+  root.add("GenericConstraintSolver").set("tolerance", 1e-14).set("maxIterations", 20);
+  SceneNodeBuilder& body = root.child("body");
+  body.add("EulerImplicitSolver").set("rayleighMass", 0).set("rayleighStiffness", 0);
+  body.add("SparseLDLSolver").set("template", "CompressedRowSparseMatrixd");
+  // Centre, then the identity quaternion (x y z w).
+  body.add("MechanicalObject", "frame")
+      .set("template", "Rigid3d")
+      .set("position", std::vector<double>{centre.x(), centre.y(), centre.z(), 0, 0, 0, 1});
+  // SOFA's "mass volume I11 ... I33": the inertia per unit mass (m²), row by row.
+  body.add("UniformMass")
+      .set("template", "Rigid3d")
+      .set("vertexMass", std::vector<double>{1, 1, k2, 0, 0, 0, k2, 0, 0, 0, k2});
+  correction(body);
+  SceneNodeBuilder& hook = body.child("hook");
+  hook.add("MechanicalObject", "point").set("template", "Vec3d").set("position", Vec3(-centre));
+  hook.add("RigidMapping");
+  root.child("pivot").add("MechanicalObject", "origin").set("position", Vec3(0, 0, 0));
+  root.add("BilateralLagrangianConstraint")
+      .set("object1", "@body/hook/point")
+      .set("object2", "@pivot/origin")
+      .set("first_point", 0)
+      .set("second_point", 0);
+  return scene;
 }
 
 TEST_F(MappedConstraintTest, ARigidBodyHungByAMappedPointSwingsAsAPhysicalPendulum) {
@@ -219,8 +245,10 @@ TEST_F(MappedConstraintTest, ARigidBodyHungByAMappedPointSwingsAsAPhysicalPendul
   // (here 0.90841 s against 0.90829 s).
   const double length = 0.2, k2 = 1e-3, dt = 1e-3, g = 9.81;
   const double period = 2 * M_PI / std::sqrt(g * length / (length * length + k2));
-  auto scene = loadText(pendulum(length, 0.05, k2, dt, "<LinearSolverConstraintCorrection/>"),
-                        "pendulum.scn");
+  auto scene =
+      load(pendulum(length, 0.05, k2, dt,
+                    [](SceneNodeBuilder& body) { body.add("LinearSolverConstraintCorrection"); }),
+           "pendulum.scn");
   auto* frame = dynamic_cast<Rigid3State*>(scene->root().findComponent("/body/frame"));
   auto* hook = dynamic_cast<Vec3State*>(scene->root().findComponent("/body/hook/point"));
   ASSERT_NE(frame, nullptr);
@@ -250,10 +278,13 @@ TEST_F(MappedConstraintTest, ARigidBodyHungByAMappedPointSwingsAsAPhysicalPendul
 TEST_F(MappedConstraintTest, AnUncoupledCorrectionOfARigidBodyMovesItsMappedPoints) {
   // SOFA's usual set-up: a rigid object with an UncoupledConstraintCorrection; its carried
   // points are mapped again after the correction.
-  auto scene = loadText(pendulum(0.2, 0.3, 1e-3, 0.01,
-                                 "<UncoupledConstraintCorrection compliance=\"0.01 0.05 0 0 0.05 0 "
-                                 "0.05\"/>"),
-                        "uncoupled.scn");
+  auto scene =
+      load(pendulum(0.2, 0.3, 1e-3, 0.01,
+                    [](SceneNodeBuilder& body) {
+                      body.add("UncoupledConstraintCorrection")
+                          .set("compliance", std::vector<double>{0.01, 0.05, 0, 0, 0.05, 0, 0.05});
+                    }),
+           "uncoupled.scn");
   auto* frame = dynamic_cast<Rigid3State*>(scene->root().findComponent("/body/frame"));
   auto* hook = dynamic_cast<Vec3State*>(scene->root().findComponent("/body/hook/point"));
   const Vec3 offset = hook->x()[0] - frame->x()[0].center;  // body frame = world at rest

@@ -6,11 +6,13 @@
 
 #include <cmath>
 #include <limits>
-#include <sstream>
+#include <string>
+#include <vector>
 
 #include "components/constraint/needle_insertion_constraint.h"
 #include "framework/base_mechanical_state.h"
 #include "framework/constraint_set.h"
+#include "framework/scene_graph_builder.h"
 #include "tests/derivative_checks.h"
 #include "tests/fem_scenes.h"
 #include "tests/test_support.h"
@@ -50,49 +52,74 @@ class NeedleInsertionTest : public testing::DiagnosticsTest {
 
   std::unique_ptr<Scene> scene(const Forces& f, double y = 0.01, double z = 0.01,
                                const Block& block = {}) {
-    std::ostringstream far, xml, frames, lines, points, moduli;
-    points.precision(17);
     const Eigen::Matrix3d turn = Eigen::AngleAxisd(block.tilt, Vec3::UnitZ()).toRotationMatrix();
     const Vec3 entry(0, y, z);
-    for (const Vec3& p : mesh_.points) {
-      const Vec3 q = entry + turn * (p - entry);
-      points << q.x() << ' ' << q.y() << ' ' << q.z() << ' ';
-    }
+    std::vector<Vec3> points;
+    for (const Vec3& p : mesh_.points) points.push_back(entry + turn * (p - entry));
+    std::vector<double> moduli;  // Pa, per tetrahedron
     for (const auto& t : mesh_.tetrahedra) {
       const double x =
           0.25 *
           (mesh_.points[t[0]] + mesh_.points[t[1]] + mesh_.points[t[2]] + mesh_.points[t[3]]).x();
-      moduli << (x < block.layer_depth ? block.layer_modulus : 2e4) << ' ';
+      moduli.push_back(x < block.layer_depth ? block.layer_modulus : 2e4);
     }
+    std::vector<Index> far;  // the face x = 0.02
     for (int j = 0; j <= mesh_.ny; ++j)
-      for (int k = 0; k <= mesh_.nz; ++k) far << mesh_.node(mesh_.nx, j, k) << ' ';
-    frames.precision(17);
+      for (int k = 0; k <= mesh_.nz; ++k) far.push_back(mesh_.node(mesh_.nx, j, k));
+    std::vector<double> frames;  // centre, then the identity quaternion (x y z w)
     for (int i = 0; i < kNodes; ++i)
-      frames << -kGap - (kNodes - 1 - i) * kSegment << ' ' << y << ' ' << z << " 0 0 0 1 ";
-    for (int i = 0; i + 1 < kNodes; ++i) lines << i << ' ' << i + 1 << ' ';
-    xml << "<Node name=\"root\" dt=\"0.01\" gravity=\"0 0 0\">"
-        << "<FreeMotionAnimationLoop/><GenericConstraintSolver name=\"gs\" tolerance=\"1e-12\" "
-           "maxIterations=\"2000\"/>"
-        << "<Node name=\"tissue\"><EulerImplicitSolver rayleighMass=\"0.1\" "
-           "rayleighStiffness=\"0\"/><SparseLDLSolver/>"
-        << "<MeshTopology name=\"topo\" position=\"" << points.str() << "\" tetrahedra=\""
-        << mesh_.tetrahedraText() << "\"/><MechanicalObject name=\"dofs\"/>"
-        << "<MeshMatrixMass massDensity=\"1000\" lumping=\"1\"/><FixedConstraint indices=\""
-        << far.str() << "\"/><TetrahedronFEMForceField method=\"small\" youngModulus=\""
-        << moduli.str() << "\" poissonRatio=\"0.45\"/><LinearSolverConstraintCorrection/></Node>"
-        << "<Node name=\"needle\"><EulerImplicitSolver rayleighMass=\"1\"/><SparseLDLSolver/>"
-        << "<MechanicalObject name=\"frames\" template=\"Rigid3d\" position=\"" << frames.str()
-        << "\"/><MeshTopology lines=\"" << lines.str() << "\"/>"
-        << "<UniformMass totalMass=\"0.0002\" vertexMass=\"1 1 2.016e-07 0 0 0 2.18e-06 0 0 0 "
-           "2.18e-06\"/><FixedConstraint indices=\"0\"/>"
-        << "<BeamFEMForceField radius=\"0.000635\" youngModulus=\"" << block.needle_modulus
-        << "\" poissonRatio=\"0.3\"/>"
-        << "<LinearSolverConstraintCorrection/></Node>"
-        << "<NeedleInsertionConstraint name=\"insertion\" needle=\"@needle/frames\" "
-           "tissue=\"@tissue/dofs\" punctureForce=\""
-        << f.puncture << "\" cuttingForce=\"" << f.cutting << "\" frictionForce=\"" << f.friction
-        << "\" pointSpacing=\"" << f.spacing << "\" spreadRadius=\"" << f.spread << "\"/></Node>";
-    return loadText(xml.str(), "needle.scn");
+      frames.insert(frames.end(), {-kGap - (kNodes - 1 - i) * kSegment, y, z, 0, 0, 0, 1});
+    std::vector<Index> lines;
+    for (Index i = 0; i + 1 < kNodes; ++i) {
+      lines.push_back(i);
+      lines.push_back(i + 1);
+    }
+
+    SceneGraphBuilder built;
+    SceneNodeBuilder& root = built.root();
+    root.set("dt", 0.01).set("gravity", Vec3(0, 0, 0));
+    root.add("FreeMotionAnimationLoop");
+    root.add("GenericConstraintSolver", "gs").set("tolerance", 1e-12).set("maxIterations", 2000);
+    SceneNodeBuilder& tissue_node = root.child("tissue");
+    tissue_node.add("EulerImplicitSolver").set("rayleighMass", 0.1).set("rayleighStiffness", 0);
+    tissue_node.add("SparseLDLSolver");
+    tissue_node.add("MeshTopology", "topo")
+        .set("position", points)
+        .set("tetrahedra", mesh_.tetrahedra);
+    tissue_node.add("MechanicalObject", "dofs");
+    tissue_node.add("MeshMatrixMass").set("massDensity", 1000).set("lumping", true);
+    tissue_node.add("FixedConstraint").set("indices", far);
+    tissue_node.add("TetrahedronFEMForceField")
+        .set("method", "small")
+        .set("youngModulus", moduli)
+        .set("poissonRatio", 0.45);
+    tissue_node.add("LinearSolverConstraintCorrection");
+    SceneNodeBuilder& needle_node = root.child("needle");
+    needle_node.add("EulerImplicitSolver").set("rayleighMass", 1);
+    needle_node.add("SparseLDLSolver");
+    needle_node.add("MechanicalObject", "frames")
+        .set("template", "Rigid3d")
+        .set("position", frames);
+    needle_node.add("MeshTopology").set("lines", lines);
+    // SOFA's "mass volume I11 ... I33": the inertia per unit mass (m²), row by row.
+    needle_node.add("UniformMass")
+        .set("totalMass", 0.0002)
+        .set("vertexMass", std::vector<double>{1, 1, 2.016e-7, 0, 0, 0, 2.18e-6, 0, 0, 0, 2.18e-6});
+    needle_node.add("FixedConstraint").set("indices", 0);
+    needle_node.add("BeamFEMForceField")
+        .set("radius", 0.000635)
+        .set("youngModulus", block.needle_modulus)
+        .set("poissonRatio", 0.3);
+    needle_node.add("LinearSolverConstraintCorrection");
+    root.add("NeedleInsertionConstraint", "insertion")
+        .set("needle", "@needle/frames")
+        .set("tissue", "@tissue/dofs")
+        .set("punctureForce", f.puncture)
+        .set("cuttingForce", f.cutting)
+        .set("frictionForce", f.friction)
+        .set("pointSpacing", f.spacing)
+        .set("spreadRadius", f.spread);
+    return load(built, "needle.scn");
   }
   static Rigid3State& needle(Scene& s) {
     return *dynamic_cast<Rigid3State*>(s.root().findComponent("/needle/frames"));

@@ -4,10 +4,12 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
-#include <sstream>
+#include <string>
+#include <vector>
 
 #include "components/controller/needle_insertion_controller.h"
 #include "framework/base_mechanical_state.h"
+#include "framework/scene_graph_builder.h"
 #include "tests/test_support.h"
 
 namespace haystack {
@@ -20,41 +22,54 @@ class NeedleInsertionControllerTest : public testing::DiagnosticsTest {
  protected:
   static constexpr double kLength = 0.08;  // m, 4 beams along x
 
-  /// A free needle (no gravity), its base driven; `extra` goes into the root node. The needle
-  /// lies along +x from the origin, or with `vertical`, along -z with its tip at `tip`.
-  std::unique_ptr<Scene> needle(const std::string& controller, const std::string& extra = "",
+  /// A free needle (no gravity), its base driven by a NeedleInsertionController of
+  /// `controller`; `extra` goes into the root node. The needle lies along +x from the origin, or
+  /// with `vertical`, along -z with its tip at `tip`.
+  std::unique_ptr<Scene> needle(const SceneAttributes& controller,
+                                const testing::NodeContent& extra = {},
                                 const Vec3* vertical = nullptr) {
-    std::ostringstream xml;
-    xml.precision(17);
-    xml << "<Node name=\"root\" dt=\"0.01\" gravity=\"0 0 0\"><Node name=\"needle\">"
-        << "<EulerImplicitSolver rayleighMass=\"5\"/><SparseLDLSolver/>"
-        << "<MechanicalObject name=\"frames\" template=\"Rigid3d\" position=\"";
+    std::vector<double> positions;  // per frame: centre (m), then quaternion (x y z w)
     for (int i = 0; i <= 4; ++i) {
       if (vertical)  // frames turned by 90 degrees about y: their x axis along -z
-        xml << vertical->x() << ' ' << vertical->y() << ' ' << vertical->z() + kLength * (4 - i) / 4
-            << " 0 0.70710678118654752 0 "
-            << "0.70710678118654752 ";
+        positions.insert(positions.end(),
+                         {vertical->x(), vertical->y(), vertical->z() + kLength * (4 - i) / 4, 0,
+                          0.70710678118654752, 0, 0.70710678118654752});
       else
-        xml << kLength * i / 4 << " 0 0 0 0 0 1 ";
+        positions.insert(positions.end(), {kLength * i / 4, 0, 0, 0, 0, 0, 1});
     }
-    xml << "\"/><MeshTopology lines=\"0 1 1 2 2 3 3 4\"/>"
-        << "<UniformMass totalMass=\"0.001\" vertexMass=\"1 1 2e-7 0 0 0 6e-5 0 0 0 6e-5\"/>"
-        << "<FixedConstraint indices=\"0\"/>"
-        << "<BeamFEMForceField radius=\"0.000635\" youngModulus=\"7.5e10\" poissonRatio=\"0.3\"/>"
-        << controller << "</Node>" << extra << "</Node>";
-    return loadText(xml.str(), "needle.scn");
+    SceneGraphBuilder scene;
+    scene.root().set("dt", 0.01).set("gravity", Vec3(0, 0, 0));
+    SceneNodeBuilder& node = scene.root().child("needle");
+    node.add("EulerImplicitSolver").set("rayleighMass", 5);
+    node.add("SparseLDLSolver");
+    node.add("MechanicalObject", "frames").set("template", "Rigid3d").set("position", positions);
+    node.add("MeshTopology").set("lines", std::vector<Index>{0, 1, 1, 2, 2, 3, 3, 4});
+    // SOFA's "mass volume I11 ... I33": the inertia per unit mass (m²), row by row.
+    node.add("UniformMass")
+        .set("totalMass", 0.001)
+        .set("vertexMass", std::vector<double>{1, 1, 2e-7, 0, 0, 0, 6e-5, 0, 0, 0, 6e-5});
+    node.add("FixedConstraint").set("indices", 0);
+    node.add("BeamFEMForceField")
+        .set("radius", 0.000635)
+        .set("youngModulus", 7.5e10)
+        .set("poissonRatio", 0.3);
+    node.add("NeedleInsertionController").set(controller);
+    if (extra) extra(scene.root());
+    return load(scene, "needle.scn");
   }
   /// A node `name` holding the closed surface of the box [lo, hi] (12 triangles, outward).
-  static std::string box(const std::string& name, const Vec3& lo, const Vec3& hi) {
-    std::ostringstream xml;
-    xml.precision(17);
-    xml << "<Node name=\"" << name << "\"><MechanicalObject name=\"surface\" position=\"";
-    for (int c = 0; c < 8; ++c)
-      xml << (c & 4 ? hi : lo).x() << ' ' << (c & 2 ? hi : lo).y() << ' ' << (c & 1 ? hi : lo).z()
-          << ' ';
-    xml << "\"/><MeshTopology triangles=\"0 1 3 0 3 2 4 6 7 4 7 5 0 4 5 0 5 1 2 3 7 2 7 6 "
-           "0 2 6 0 6 4 1 5 7 1 7 3\"/></Node>";
-    return xml.str();
+  static testing::NodeContent box(const std::string& name, const Vec3& lo, const Vec3& hi) {
+    return [=](SceneNodeBuilder& root) {
+      std::vector<Vec3> corners;
+      for (int c = 0; c < 8; ++c)
+        corners.emplace_back((c & 4 ? hi : lo).x(), (c & 2 ? hi : lo).y(), (c & 1 ? hi : lo).z());
+      SceneNodeBuilder& node = root.child(name);
+      node.add("MechanicalObject", "surface").set("position", corners);
+      node.add("MeshTopology").set("triangles", std::vector<Index>{0, 1, 3, 0, 3, 2, 4, 6, 7,
+                                                                   4, 7, 5, 0, 4, 5, 0, 5, 1,
+                                                                   2, 3, 7, 2, 7, 6, 0, 2, 6,
+                                                                   0, 6, 4, 1, 5, 7, 1, 7, 3});
+    };
   }
   /// Steps until the insertion ends (at most `max_steps`); the tip's position before the last
   /// step goes to `tip_before`.
@@ -76,7 +91,7 @@ class NeedleInsertionControllerTest : public testing::DiagnosticsTest {
 };
 
 TEST_F(NeedleInsertionControllerTest, PushesAtItsSpeedAndStopsAtTheMaximalDepth) {
-  auto scene = needle("<NeedleInsertionController speed=\"0.04\" maxDepth=\"0.02\"/>");
+  auto scene = needle({{"speed", 0.04}, {"maxDepth", 0.02}});
   scene->step(10);
   EXPECT_NEAR(frames(*scene)[0].center.x(), 0.004, 1e-12) << "4 cm/s for 0.1 s";
   EXPECT_EQ(controller(*scene).status(), InsertionStatus::kInserting);
@@ -96,9 +111,8 @@ TEST_F(NeedleInsertionControllerTest, PushesAtItsSpeedAndStopsAtTheMaximalDepth)
 TEST_F(NeedleInsertionControllerTest, StopsWhenTheTipHasGoneThroughTheTarget) {
   // A 1 cm cube ahead of the tip, from 5 mm to 15 mm beyond it.
   const double a = kLength + 0.005, b = kLength + 0.015;
-  auto scene = needle(
-      "<NeedleInsertionController speed=\"0.04\" maxDepth=\"0.05\" target=\"@/tumour/surface\"/>",
-      box("tumour", Vec3(a, -0.005, -0.005), Vec3(b, 0.005, 0.005)));
+  auto scene = needle({{"speed", 0.04}, {"maxDepth", 0.05}, {"target", "@/tumour/surface"}},
+                      box("tumour", Vec3(a, -0.005, -0.005), Vec3(b, 0.005, 0.005)));
   int steps = 0;
   while (controller(*scene).status() == InsertionStatus::kInserting && steps < 200) {
     scene->step();
@@ -139,9 +153,8 @@ TEST_F(NeedleInsertionControllerTest, RejectsWhatCannotBeDriven) {
 // obstacle" at the step during which the tip reaches the block's face, and the base stays put.
 TEST_F(NeedleInsertionControllerTest, StopsWhereTheTipReachesAnObstacle) {
   const double face = kLength + 0.01;  // m
-  auto scene = needle(
-      "<NeedleInsertionController speed=\"0.04\" maxDepth=\"0.05\" obstacles=\"@/rib/surface\"/>",
-      box("rib", Vec3(face, -0.005, -0.005), Vec3(face + 0.01, 0.005, 0.005)));
+  auto scene = needle({{"speed", 0.04}, {"maxDepth", 0.05}, {"obstacles", "@/rib/surface"}},
+                      box("rib", Vec3(face, -0.005, -0.005), Vec3(face + 0.01, 0.005, 0.005)));
   Vec3 tip_before;
   insert(*scene, 200, &tip_before);
   const auto& c = controller(*scene);
@@ -178,9 +191,9 @@ TEST_F(NeedleInsertionControllerTest, StopsWhereTheTipReachesAnObstacle) {
 }
 
 TEST_F(NeedleInsertionControllerTest, ResetClearsTheHitAndTheInsertionHitsAgain) {
-  auto scene = needle(
-      "<NeedleInsertionController speed=\"0.04\" maxDepth=\"0.05\" obstacles=\"@/rib/surface\"/>",
-      box("rib", Vec3(kLength + 0.01, -0.005, -0.005), Vec3(kLength + 0.02, 0.005, 0.005)));
+  auto scene =
+      needle({{"speed", 0.04}, {"maxDepth", 0.05}, {"obstacles", "@/rib/surface"}},
+             box("rib", Vec3(kLength + 0.01, -0.005, -0.005), Vec3(kLength + 0.02, 0.005, 0.005)));
   const int steps = insert(*scene, 200);
   ASSERT_EQ(controller(*scene).status(), InsertionStatus::kHitObstacle);
   const auto first = *controller(*scene).obstacleHit();
@@ -197,20 +210,19 @@ TEST_F(NeedleInsertionControllerTest, ResetClearsTheHitAndTheInsertionHitsAgain)
 // A block 1.5 mm beside the needle's axis: missed, unless the margin (the needle's radius, say)
 // reaches it.
 TEST_F(NeedleInsertionControllerTest, MissesAnObstacleBesideItsPathUnlessWithinTheMargin) {
-  const std::string beside =
+  const testing::NodeContent beside =
       box("rib", Vec3(kLength + 0.005, 0.0015, -0.005), Vec3(kLength + 0.015, 0.0115, 0.005));
-  auto miss = needle(
-      "<NeedleInsertionController speed=\"0.04\" maxDepth=\"0.03\" obstacles=\"@/rib/surface\"/>",
-      beside);
+  auto miss = needle({{"speed", 0.04}, {"maxDepth", 0.03}, {"obstacles", "@/rib/surface"}}, beside);
   insert(*miss, 200);
   EXPECT_EQ(controller(*miss).status(), InsertionStatus::kMaximalDepth);
   EXPECT_FALSE(controller(*miss).obstacleHit());
   EXPECT_GT(frames(*miss).back().center.x(), kLength + 0.015) << "the tip went past the block";
 
-  auto touch = needle(
-      "<NeedleInsertionController speed=\"0.04\" maxDepth=\"0.03\" obstacles=\"@/rib/surface\" "
-      "obstacleMargin=\"0.002\"/>",
-      beside);
+  auto touch = needle({{"speed", 0.04},
+                       {"maxDepth", 0.03},
+                       {"obstacles", "@/rib/surface"},
+                       {"obstacleMargin", 0.002}},
+                      beside);
   insert(*touch, 200);
   ASSERT_EQ(controller(*touch).status(), InsertionStatus::kHitObstacle);
   const auto& hit = *controller(*touch).obstacleHit();
@@ -223,11 +235,16 @@ TEST_F(NeedleInsertionControllerTest, MissesAnObstacleBesideItsPathUnlessWithinT
 }
 
 TEST_F(NeedleInsertionControllerTest, NamesTheObstacleItMetAmongSeveral) {
-  auto scene = needle(
-      "<NeedleInsertionController speed=\"0.04\" maxDepth=\"0.05\" "
-      "obstacles=\"@/beside/surface  @/ahead\"/>",
-      box("beside", Vec3(kLength, 0.01, -0.005), Vec3(kLength + 0.05, 0.02, 0.005)) +
-          box("ahead", Vec3(kLength + 0.01, -0.005, -0.005), Vec3(kLength + 0.02, 0.005, 0.005)));
+  const testing::NodeContent beside =
+      box("beside", Vec3(kLength, 0.01, -0.005), Vec3(kLength + 0.05, 0.02, 0.005));
+  const testing::NodeContent ahead =
+      box("ahead", Vec3(kLength + 0.01, -0.005, -0.005), Vec3(kLength + 0.02, 0.005, 0.005));
+  auto scene =
+      needle({{"speed", 0.04}, {"maxDepth", 0.05}, {"obstacles", "@/beside/surface  @/ahead"}},
+             [&](SceneNodeBuilder& root) {
+               beside(root);
+               ahead(root);
+             });
   const auto& c = controller(*scene);
   ASSERT_EQ(c.obstacles().size(), 2u);
   EXPECT_EQ(c.obstacles()[0]->path(), "/beside/surface") << "in the attribute's order";
@@ -248,12 +265,14 @@ class ShippedRibsTest : public NeedleInsertionControllerTest {
   std::unique_ptr<Scene> ribsScene(double x, double y) {
     const Vec3 tip(x, y, 0.005);
     return needle(
-        "<NeedleInsertionController speed=\"0.04\" maxDepth=\"0.08\" "
-        "obstacles=\"@/Ribs/surface\"/>",
-        "<Node name=\"Ribs\"><MeshGmshLoader name=\"loader\" filename=\"" +
-            std::string(HAYSTACK_SCENES_DIR) +
-            "/meshes/ribs.msh\"/><MeshTopology src=\"@loader\"/>"
-            "<MechanicalObject name=\"surface\" src=\"@loader\"/></Node>",
+        {{"speed", 0.04}, {"maxDepth", 0.08}, {"obstacles", "@/Ribs/surface"}},
+        [](SceneNodeBuilder& root) {
+          SceneNodeBuilder& ribs = root.child("Ribs");
+          ribs.add("MeshGmshLoader", "loader")
+              .set("filename", std::string(HAYSTACK_SCENES_DIR) + "/meshes/ribs.msh");
+          ribs.add("MeshTopology").set("src", "@loader");
+          ribs.add("MechanicalObject", "surface").set("src", "@loader");
+        },
         &tip);
   }
 };
