@@ -40,13 +40,6 @@ class FreeMotionTest : public testing::DiagnosticsTest {
   BoxMesh mesh_{8, 2, 2, 0.16, 0.04, 0.04};
 
   Index tip() const { return mesh_.node(8, 2, 2); }
-  /// The nodes of the clamped face x = 0.
-  std::vector<Index> clamped() const {
-    std::vector<Index> nodes;
-    for (int j = 0; j <= 2; ++j)
-      for (int k = 0; k <= 2; ++k) nodes.push_back(mesh_.node(0, j, k));
-    return nodes;
-  }
   /// The beam, with its tip either fixed or held by a constraint to an anchor (in a node
   /// "holder", inactive at first with `hold_later`). `solvers` go after the ODE solver;
   /// `correction`: attributes of the beam's LinearSolverConstraintCorrection.
@@ -66,7 +59,7 @@ class FreeMotionTest : public testing::DiagnosticsTest {
     body.add("MeshTopology").set("position", mesh_.points).set("tetrahedra", mesh_.tetrahedra);
     body.add("MechanicalObject", "dofs");
     body.add("MeshMatrixMass").set("massDensity", 1000).set("lumping", true);
-    std::vector<Index> fixed = clamped();
+    std::vector<Index> fixed = mesh_.face(0);  // the clamp
     if (!constrained) fixed.push_back(tip());
     body.add("FixedConstraint").set("indices", fixed);
     body.add("TetrahedronFEMForceField")

@@ -70,10 +70,7 @@ class MappedConstraintTest : public testing::DiagnosticsTest {
     body.add("MeshTopology").set("position", mesh_.points).set("tetrahedra", mesh_.tetrahedra);
     body.add("MechanicalObject", "dofs");
     body.add("MeshMatrixMass").set("massDensity", 1000).set("lumping", true);
-    std::vector<Index> clamped;  // the face x = 0
-    for (int j = 0; j <= mesh_.ny; ++j)
-      for (int k = 0; k <= mesh_.nz; ++k) clamped.push_back(mesh_.node(0, j, k));
-    body.add("FixedConstraint").set("indices", clamped);
+    body.add("FixedConstraint").set("indices", mesh_.face(0));
     body.add("TetrahedronFEMForceField").set("youngModulus", 30000).set("poissonRatio", 0.45);
     body.add("LinearSolverConstraintCorrection");
     if (carried) carried(body);
