@@ -10,7 +10,6 @@
 #include <cmath>
 #include <cstdio>
 #include <random>
-#include <sstream>
 #include <string>
 
 #include <Eigen/SparseLU>
@@ -20,7 +19,6 @@
 #include "framework/matrix_accumulator.h"
 #include "framework/mechanical_system.h"
 #include "tests/derivative_checks.h"
-#include "tests/spring_scenes.h"
 #include "tests/test_support.h"
 
 namespace haystack {
@@ -40,25 +38,30 @@ struct Needle {
   double poisson = 0.3;
   std::string tangent = "exact";
   bool fixed = true;
-  std::string extra;  // more components in the needle's node
-  std::string gravity = "0 0 0";
-  double dt = 0.01;  // s
+  testing::NodeContent extra;    // more components in the needle's node
+  Vec3 gravity = Vec3(0, 0, 0);  // m/s²
+  double dt = 0.01;              // s
 
-  std::string scene() const {
-    std::ostringstream pos, lines, xml;
-    pos.precision(17);
-    for (int i = 0; i <= elements; ++i) pos << length * i / elements << " 0 0 0 0 0 1  ";
-    for (int i = 0; i < elements; ++i) lines << i << ' ' << i + 1 << ' ';
-    xml.precision(17);
-    xml << "<Node name=\"root\" dt=\"" << dt << "\" gravity=\"" << gravity
-        << "\"><Node name=\"needle\">"
-        << "<MechanicalObject name=\"dofs\" template=\"Rigid3d\" position=\"" << pos.str() << "\"/>"
-        << "<MeshTopology name=\"lines\" lines=\"" << lines.str() << "\"/>"
-        << (fixed ? "<FixedConstraint name=\"fix\" indices=\"0\"/>" : "")
-        << "<BeamFEMForceField name=\"beam\" radius=\"" << radius << "\" radiusInner=\"" << inner
-        << "\" youngModulus=\"" << young << "\" poissonRatio=\"" << poisson << "\" tangent=\""
-        << tangent << "\"/>" << extra << "</Node></Node>";
-    return xml.str();
+  SceneGraphBuilder scene() const {
+    std::vector<double> position;  // frames: centre, then the identity quaternion
+    for (int i = 0; i <= elements; ++i)
+      position.insert(position.end(), {length * i / elements, 0, 0, 0, 0, 0, 1});
+    std::vector<Index> lines;
+    for (int i = 0; i < elements; ++i) lines.insert(lines.end(), {Index(i), Index(i + 1)});
+    SceneGraphBuilder builder;
+    builder.root().set("dt", dt).set("gravity", gravity);
+    SceneNodeBuilder& needle = builder.root().child("needle");
+    needle.add("MechanicalObject", "dofs").set("template", "Rigid3d").set("position", position);
+    needle.add("MeshTopology", "lines").set("lines", lines);
+    if (fixed) needle.add("FixedConstraint", "fix").set("indices", 0);
+    needle.add("BeamFEMForceField", "beam")
+        .set("radius", radius)
+        .set("radiusInner", inner)
+        .set("youngModulus", young)
+        .set("poissonRatio", poisson)
+        .set("tangent", tangent);
+    if (extra) extra(needle);
+    return builder;
   }
   double momentOfArea() const { return EIGEN_PI * (std::pow(radius, 4) - std::pow(inner, 4)) / 4; }
   double area() const { return EIGEN_PI * (radius * radius - inner * inner); }
@@ -76,6 +79,8 @@ struct Needle {
 
 class BeamFemTest : public testing::DiagnosticsTest {
  protected:
+  using testing::DiagnosticsTest::load;  // a scene; load() below is a nodal load
+
   static Rigid3State& dofs(Scene& s) {
     return *dynamic_cast<Rigid3State*>(s.root().findComponent("/needle/dofs"));
   }
@@ -142,7 +147,7 @@ TEST_F(BeamFemTest, SectionAndElementMatrixAreTimoshenkos) {
   spec.radius = 0.02;
   spec.young = 1e9;
   spec.poisson = 0.3;
-  auto scene = loadText(spec.scene());
+  auto scene = load(spec.scene());
   const auto& ff = beam(*scene);
   const double e = spec.young, g = spec.shearModulus(), i = spec.momentOfArea(), l = spec.length;
   EXPECT_NEAR(ff.area(), EIGEN_PI * 4e-4, 1e-18);
@@ -184,14 +189,19 @@ TEST_F(BeamFemTest, TangentAtRestIsTheRotatedElementMatrixForEveryForm) {
   const Quat qa(Eigen::AngleAxisd(0.7, Vec3(1, 2, 3).normalized()));
   const Quat qb(Eigen::AngleAxisd(-1.1, Vec3(0, 1, -1).normalized()));
   for (const char* form : {"corotated", "symmetric", "exact"}) {
-    std::ostringstream xml;
-    xml.precision(17);
-    xml << "<Node name=\"root\"><Node name=\"needle\"><MechanicalObject name=\"dofs\" "
-        << "template=\"Rigid3d\" position=\"" << xa.transpose() << ' ' << qa.coeffs().transpose()
-        << ' ' << xb.transpose() << ' ' << qb.coeffs().transpose() << "\"/>"
-        << "<MeshTopology lines=\"0 1\"/><BeamFEMForceField name=\"beam\" radius=\"0.01\" "
-        << "youngModulus=\"2e8\" poissonRatio=\"0.35\" tangent=\"" << form << "\"/></Node></Node>";
-    auto scene = loadText(xml.str());
+    // The two frames: centre, then quaternion (x y z w, as Eigen's coeffs()).
+    const std::vector<double> position = {xa.x(), xa.y(), xa.z(), qa.x(), qa.y(), qa.z(), qa.w(),
+                                          xb.x(), xb.y(), xb.z(), qb.x(), qb.y(), qb.z(), qb.w()};
+    SceneGraphBuilder builder;
+    SceneNodeBuilder& needle = builder.root().child("needle");
+    needle.add("MechanicalObject", "dofs").set("template", "Rigid3d").set("position", position);
+    needle.add("MeshTopology").set("lines", std::vector<Index>{0, 1});
+    needle.add("BeamFEMForceField", "beam")
+        .set("radius", 0.01)
+        .set("youngModulus", 2e8)
+        .set("poissonRatio", 0.35)
+        .set("tangent", form);
+    auto scene = load(builder);
     auto& ff = beam(*scene);
     TripletAccumulator acc({{&dofs(*scene), 0}});
     ff.addForce();
@@ -222,7 +232,7 @@ TEST_F(BeamFemTest, CantileverNeedleMatchesTimoshenkoForAnyMesh) {
       Needle spec;
       spec.elements = n;
       spec.inner = inner;
-      auto scene = loadText(spec.scene());
+      auto scene = load(spec.scene());
       const double p = 0.01;
       const auto result = solveStatics(*scene, nodeLoad(*scene, n, load(Vec3(0, -p, 0))));
       ASSERT_TRUE(result.converged) << n;
@@ -249,7 +259,7 @@ TEST_F(BeamFemTest, ShearTermOfAStubbyBeam) {
       spec.radius = 0.02;
       spec.inner = inner;
       spec.young = 1e9;
-      auto scene = loadText(spec.scene());
+      auto scene = load(spec.scene());
       const double p = 1e-3 * spec.young * spec.momentOfArea() / std::pow(spec.length, 2);
       ASSERT_TRUE(solveStatics(*scene, nodeLoad(*scene, n, load(Vec3(0, 0, p)))).converged);
       const double tip = dofs(*scene).x()[n].center.z();
@@ -265,7 +275,7 @@ TEST_F(BeamFemTest, PureBendingHasExactCurvature) {
   // Each element turns by exactly M L_e / EI; the nodes lie on a circle whose chords are L_e.
   Needle spec;
   spec.elements = 20;
-  auto scene = loadText(spec.scene());
+  auto scene = load(spec.scene());
   const double ei = spec.young * spec.momentOfArea();
   const double curvature = EIGEN_PI / 2 / spec.length, moment = curvature * ei;
   const auto result =
@@ -290,13 +300,13 @@ TEST_F(BeamFemTest, TensionAndTorsionAreExact) {
   for (int n : {1, 7}) {
     Needle spec;
     spec.elements = n;
-    auto scene = loadText(spec.scene());
+    auto scene = load(spec.scene());
     const double p = 20.0;  // N: strain 2e-4
     ASSERT_TRUE(solveStatics(*scene, nodeLoad(*scene, n, load(Vec3(p, 0, 0)))).converged);
     const double stretch = dofs(*scene).x()[n].center.x() - spec.length;
     EXPECT_NEAR(stretch, p * spec.length / (spec.young * spec.area()), 1e-12 * stretch) << n;
 
-    auto twisted = loadText(spec.scene());
+    auto twisted = load(spec.scene());
     const double gj = spec.shearModulus() * 2 * spec.momentOfArea();
     const double torque = 1.0 * gj / spec.length;  // one radian at the tip
     ASSERT_TRUE(
@@ -319,7 +329,7 @@ TEST_F(BeamFemTest, LargeDeflectionMatchesTheElastica) {
   for (const Case c : {Case{1.0, 0.301721, 0.056433}, Case{2.0, 0.493457, 0.160642}}) {
     Needle spec;
     spec.elements = 40;
-    auto scene = loadText(spec.scene());
+    auto scene = load(spec.scene());
     const double p = c.alpha * spec.young * spec.momentOfArea() / (spec.length * spec.length);
     const auto result = solveStatics(*scene, nodeLoad(*scene, 40, load(Vec3(0, -p, 0))), 5);
     ASSERT_TRUE(result.converged) << c.alpha;
@@ -356,7 +366,7 @@ class BeamDerivativeTest : public BeamFemTest,
     spec.poisson = 0.35;
     spec.fixed = false;
     spec.tangent = tangent;
-    auto scene = loadText(spec.scene());
+    auto scene = load(spec.scene());
     auto& x = dofs(*scene).x();
     std::mt19937 rng(seed);
     std::uniform_real_distribution<double> noise(-1, 1);
@@ -433,7 +443,7 @@ TEST_F(BeamFemTest, SymmetricTangentIsExactAtEquilibriumWithoutAppliedTorques) {
   // τ the net torque the beams put on the node: zero at equilibrium where no torque is applied.
   Needle spec;
   spec.elements = 10;
-  auto scene = loadText(spec.scene());
+  auto scene = load(spec.scene());
   const double p = spec.young * spec.momentOfArea() / (spec.length * spec.length);
   ASSERT_TRUE(solveStatics(*scene, nodeLoad(*scene, 10, load(Vec3(0, -p, 0.3 * p))), 4).converged);
   auto matrix = [&](const char* form) {
@@ -466,7 +476,7 @@ TEST_F(BeamFemTest, RigidMotionGivesNoForceAndForcesTurnWithTheBeam) {
   Needle spec;
   spec.elements = 6;
   spec.fixed = false;
-  auto scene = loadText(spec.scene());
+  auto scene = load(spec.scene());
   auto& x = dofs(*scene).x();
   const Quat g(Eigen::AngleAxisd(2.5, Vec3(0.3, -1, 2).normalized()));
   const Vec3 shift(0.4, -0.7, 1.1);
@@ -507,15 +517,23 @@ TEST_F(BeamFemTest, RigidMotionGivesNoForceAndForcesTurnWithTheBeam) {
 
 /// The needle's frames: UniformMass with the total mass of a nitinol needle (6450 kg/m³) and,
 /// per unit mass, the inertia of a segment of length L/n about its centre.
-std::string needleMass(const Needle& spec) {
+void addNeedleMass(SceneNodeBuilder& node, const Needle& spec) {
   const double total = 6450 * spec.area() * spec.length;
   const double l = spec.length / spec.elements, r2 = spec.radius * spec.radius;
   const double axial = r2 / 2, transverse = l * l / 12 + r2 / 4;
-  std::ostringstream xml;
-  xml.precision(17);
-  xml << "<UniformMass name=\"mass\" totalMass=\"" << total << "\" vertexMass=\"1 1 " << axial
-      << " 0 0 0 " << transverse << " 0 0 0 " << transverse << "\"/>";
-  return xml.str();
+  node.add("UniformMass", "mass")
+      .set("totalMass", total)
+      .set("vertexMass",
+           std::vector<double>{1, 1, axial, 0, 0, 0, transverse, 0, 0, 0, transverse});
+}
+
+/// The linear solvers of spring_scenes.h's kDirectSolver and kConvergedCG, built.
+void addDirectSolver(SceneNodeBuilder& node) { node.add("SparseLDLSolver", "solver"); }
+void addConvergedCG(SceneNodeBuilder& node) {
+  node.add("CGLinearSolver", "solver")
+      .set("iterations", 2000)
+      .set("tolerance", 1e-14)
+      .set("threshold", 1e-300);
 }
 
 TEST_F(BeamFemTest, ImplicitSolverReachesTheStaticLargeDeflection) {
@@ -526,27 +544,31 @@ TEST_F(BeamFemTest, ImplicitSolverReachesTheStaticLargeDeflection) {
   Needle spec;
   spec.elements = 40;
   const double p = spec.young * spec.momentOfArea() / (spec.length * spec.length);
-  auto newton = loadText(spec.scene());
+  auto newton = load(spec.scene());
   ASSERT_TRUE(solveStatics(*newton, nodeLoad(*newton, 40, load(Vec3(0, -p, 0))), 5).converged);
   const Vec3 expected = dofs(*newton).x()[40].center;
   struct Run {
     const char* tangent;
     double dt;
-    const char* solver;
+    const char* solver;  // its class, for the table
+    testing::NodeContent add_solver;
   };
-  for (const Run run : {Run{"corotated", 0.05, testing::kDirectSolver},
-                        Run{"corotated", 0.01, testing::kDirectSolver},
-                        Run{"symmetric", 0.01, testing::kDirectSolver},
-                        Run{"corotated", 0.05, testing::kConvergedCG}}) {
+  for (const Run& run : {Run{"corotated", 0.05, "SparseLDLSolver", addDirectSolver},
+                         Run{"corotated", 0.01, "SparseLDLSolver", addDirectSolver},
+                         Run{"symmetric", 0.01, "SparseLDLSolver", addDirectSolver},
+                         Run{"corotated", 0.05, "CGLinearSolver", addConvergedCG}}) {
     Needle s = spec;
     s.tangent = run.tangent;
     s.dt = run.dt;
-    std::ostringstream extra;
-    extra.precision(17);
-    extra << "<EulerImplicitSolver/>" << run.solver << needleMass(s)
-          << "<ConstantForceField indices=\"40\" force=\"0 " << -p << " 0 0 0 0\"/>";
-    s.extra = extra.str();
-    auto scene = loadText(s.scene());
+    s.extra = [&](SceneNodeBuilder& node) {
+      node.add("EulerImplicitSolver");
+      run.add_solver(node);
+      addNeedleMass(node, s);
+      node.add("ConstantForceField")
+          .set("indices", 40)
+          .set("force", std::vector<double>{0, -p, 0, 0, 0, 0});  // N, N·m
+    };
+    auto scene = load(s.scene());
     int steps = 0;
     double move = 1;
     for (; steps < 100 && move > 1e-12; ++steps) {
@@ -556,8 +578,7 @@ TEST_F(BeamFemTest, ImplicitSolverReachesTheStaticLargeDeflection) {
     }
     const Vec3 tip = dofs(*scene).x()[40].center;
     std::printf("  %-9s dt %.2f %-15s: %3d steps to a still tip, off Newton's by %.1e m\n",
-                run.tangent, run.dt, run.solver[1] == 'S' ? "SparseLDLSolver" : "CGLinearSolver",
-                steps, (tip - expected).norm());
+                run.tangent, run.dt, run.solver, steps, (tip - expected).norm());
     EXPECT_LT(steps, 100) << run.tangent << " " << run.dt;
     EXPECT_LT((tip - expected).norm(), 1e-8 * spec.length) << run.tangent << " " << run.dt;
   }
@@ -569,9 +590,12 @@ TEST_F(BeamFemTest, UniformMassSharesATotalMassOverTheFramesWithTheGivenInertia)
   Needle spec;
   spec.elements = 4;
   spec.fixed = false;
-  spec.extra =
-      "<UniformMass name=\"mass\" totalMass=\"0.5\" vertexMass=\"7 1 0.2 0 0 0 0.3 0 0 0 0.4\"/>";
-  auto scene = loadText(spec.scene());
+  spec.extra = [](SceneNodeBuilder& node) {
+    node.add("UniformMass", "mass")
+        .set("totalMass", 0.5)
+        .set("vertexMass", std::vector<double>{7, 1, 0.2, 0, 0, 0, 0.3, 0, 0, 0, 0.4});
+  };
+  auto scene = load(spec.scene());
   auto* mass = dynamic_cast<BaseMass*>(scene->root().findComponent("/needle/mass"));
   ASSERT_NE(mass, nullptr);
   EXPECT_DOUBLE_EQ(mass->totalMass(), 0.5);
@@ -599,10 +623,14 @@ TEST_F(BeamFemTest, NeedleSagsUnderItsOwnWeight) {
   Needle spec;
   spec.elements = 20;
   spec.dt = 0.005;
-  spec.gravity = "0 -9.81 0";
+  spec.gravity = Vec3(0, -9.81, 0);
   spec.tangent = "corotated";
-  spec.extra = "<EulerImplicitSolver rayleighMass=\"5\"/><SparseLDLSolver/>" + needleMass(spec);
-  auto scene = loadText(spec.scene());
+  spec.extra = [&spec](SceneNodeBuilder& node) {
+    node.add("EulerImplicitSolver").set("rayleighMass", 5);
+    node.add("SparseLDLSolver");
+    addNeedleMass(node, spec);
+  };
+  auto scene = load(spec.scene());
   scene->step(200);
   const double node_mass = 6450 * spec.area() * spec.length / 21,
                ei = spec.young * spec.momentOfArea();
@@ -628,30 +656,37 @@ TEST_F(BeamFemTest, NeedleSagsUnderItsOwnWeight) {
 TEST_F(BeamFemTest, BadInputGetsAClearError) {
   // (The scene files under tests/data/malformed/ cover radiusInner >= radius, a negative Young's
   // modulus, an edge out of range, no topology, and points instead of frames.)
-  auto scene = [](const std::string& lines, const std::string& beam_attributes,
-                  const std::string& positions = "0 0 0 0 0 0 1  0.1 0 0 0 0 0 1") {
-    return "<Node name=\"root\"><MechanicalObject name=\"dofs\" template=\"Rigid3d\" position=\"" +
-           positions + "\"/><MeshTopology name=\"topo\" " + lines +
-           "/><BeamFEMForceField name=\"beam\" " + beam_attributes + "/></Node>";
-  };
-  EXPECT_NE(loadError(scene("lines=\"0 1 1 1\"", ""))
+  auto scene =
+      [](const SceneAttributes& topology, const SceneAttributes& beam_attributes,
+         const std::vector<double>& positions = {0, 0, 0, 0, 0, 0, 1, 0.1, 0, 0, 0, 0, 0, 1}) {
+        SceneGraphBuilder builder;
+        builder.root()
+            .add("MechanicalObject", "dofs")
+            .set("template", "Rigid3d")
+            .set("position", positions);
+        builder.root().add("MeshTopology", "topo").set(topology);
+        builder.root().add("BeamFEMForceField", "beam").set(beam_attributes);
+        return builder;
+      };
+  const SceneAttributes one_edge = {{"lines", std::vector<Index>{0, 1}}};
+  EXPECT_NE(loadError(scene({{"lines", std::vector<Index>{0, 1, 1, 1}}}, {}))
                 .find("BeamFEMForceField 'beam': edge 1 (1, 1) joins a node to itself"),
             std::string::npos);
-  EXPECT_NE(loadError(scene("lines=\"0 1\"", "", "0 0 0 0 0 0 1  0 0 0 0 0 0 1"))
+  EXPECT_NE(loadError(scene(one_edge, {}, {0, 0, 0, 0, 0, 0, 1, 0, 0, 0, 0, 0, 0, 1}))
                 .find("BeamFEMForceField 'beam': edge 0 (0, 1) has zero length: its nodes are at "
                       "the same rest position"),
             std::string::npos);
-  EXPECT_NE(loadError(scene("lines=\"0 1\"", "radius=\"0\""))
+  EXPECT_NE(loadError(scene(one_edge, {{"radius", 0}}))
                 .find("attribute 'radius': expected a positive number, got \"0\""),
             std::string::npos);
-  EXPECT_NE(loadError(scene("lines=\"0 1\"", "radius=\"0.001\" radiusInner=\"0.001\""))
+  EXPECT_NE(loadError(scene(one_edge, {{"radius", 0.001}, {"radiusInner", 0.001}}))
                 .find("attribute 'radiusInner': must be smaller than radius (0.001 m), got 0.001"),
             std::string::npos);
-  EXPECT_NE(loadError(scene("lines=\"0 1\"", "poissonRatio=\"0.5\"")).find("poissonRatio"),
+  EXPECT_NE(loadError(scene(one_edge, {{"poissonRatio", 0.5}})).find("poissonRatio"),
             std::string::npos);
-  EXPECT_NE(loadError(scene("lines=\"0 1\"", "tangent=\"exactly\"")).find("attribute 'tangent'"),
+  EXPECT_NE(loadError(scene(one_edge, {{"tangent", "exactly"}})).find("attribute 'tangent'"),
             std::string::npos);
-  EXPECT_NE(loadError(scene("position=\"0 0 0  0.1 0 0\"", ""))
+  EXPECT_NE(loadError(scene({{"position", std::vector<double>{0, 0, 0, 0.1, 0, 0}}}, {}))
                 .find("BeamFEMForceField 'beam': the topology /topo has no edges: the beams are "
                       "its lines"),
             std::string::npos);

@@ -33,16 +33,20 @@ TEST_F(ConstantForceFieldTest, Derivatives_ConstantForceField_Vec3d) {
 TEST_F(ConstantForceFieldTest, Derivatives_ConstantForceField_Rigid3d) {
   // A force and a torque on a turned frame. The torque has no potential here (E = −f·x only),
   // so the energy is checked with the force alone.
-  for (const char* wrench : {"1 -2 0.5 0 0 0", "1 -2 0.5 0.3 0 -0.2"}) {
-    SCOPED_TRACE(wrench);
-    auto scene = loadText(std::string(R"(<Node name="root" gravity="0 0 0">
-  <MechanicalObject name="frame" template="Rigid3d" position="0.1 0.2 0.3  0 0.3826834 0 0.9238795"/>
-  <ConstantForceField name="push" force=")") +
-                          wrench + R"("/>
-</Node>)");
+  for (const std::vector<double>& wrench :
+       {std::vector<double>{1, -2, 0.5, 0, 0, 0}, std::vector<double>{1, -2, 0.5, 0.3, 0, -0.2}}) {
+    SCOPED_TRACE(SceneValue(wrench).text());
+    SceneGraphBuilder builder;
+    builder.root().set("gravity", Vec3(0, 0, 0));
+    builder.root()
+        .add("MechanicalObject", "frame")
+        .set("template", "Rigid3d")
+        .set("position", std::vector<double>{0.1, 0.2, 0.3, 0, 0.3826834, 0, 0.9238795});
+    builder.root().add("ConstantForceField", "push").set("force", wrench);  // N, then N·m
+    auto scene = load(builder);
     auto* push = dynamic_cast<BaseForceField*>(scene->root().findComponent("push"));
     ASSERT_NE(push, nullptr);
-    const bool torque = std::string(wrench) != "1 -2 0.5 0 0 0";
+    const bool torque = wrench[3] != 0 || wrench[4] != 0 || wrench[5] != 0;
     const auto r = testing::checkDerivatives(*push, 4, 1e-6, !torque);
     EXPECT_GT(r.force_norm, 1.0);
     if (!torque) {

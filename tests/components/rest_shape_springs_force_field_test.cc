@@ -48,21 +48,26 @@ TEST_F(RestShapeSpringsForceFieldTest, Derivatives_RestShapeSpringsForceField_Ve
 TEST_F(RestShapeSpringsForceFieldTest, APushedNodeSettlesWhereTheSpringBalancesTheForce) {
   // 2 N on each of two nodes held by 100 N/m and 400 N/m (one stiffness per point), and one
   // stiffness for all: F / k = 20 mm, 5 mm; 10 mm each.
-  for (const char* stiffness : {"100 400", "200"}) {
-    SCOPED_TRACE(stiffness);
-    auto scene = loadText(std::string(R"(<Node name="root" dt="0.1" gravity="0 0 0">
-  <EulerImplicitSolver rayleighMass="0.5" rayleighStiffness="0"/>
-  <CGLinearSolver iterations="50" tolerance="1e-30" threshold="1e-30"/>
-  <MechanicalObject name="dofs" position="0 0 0  0.05 0 0"/>
-  <UniformMass totalMass="0.02"/>
-  <ConstantForceField force="0 0 2"/>
-  <RestShapeSpringsForceField stiffness=")") +
-                          stiffness + R"("/>
-</Node>)");
+  for (const std::vector<double>& stiffness : {std::vector<double>{100, 400}, {200}}) {
+    SCOPED_TRACE(SceneValue(stiffness).text());
+    SceneGraphBuilder builder;
+    SceneNodeBuilder& root = builder.root();
+    root.set("dt", 0.1).set("gravity", Vec3(0, 0, 0));
+    root.add("EulerImplicitSolver").set("rayleighMass", 0.5).set("rayleighStiffness", 0);
+    root.add("CGLinearSolver")
+        .set("iterations", 50)
+        .set("tolerance", 1e-30)
+        .set("threshold", 1e-30);
+    root.add("MechanicalObject", "dofs")
+        .set("position", std::vector<Vec3>{{0, 0, 0}, {0.05, 0, 0}});
+    root.add("UniformMass").set("totalMass", 0.02);
+    root.add("ConstantForceField").set("force", Vec3(0, 0, 2));
+    root.add("RestShapeSpringsForceField").set("stiffness", stiffness);
+    auto scene = load(builder);
     auto* dofs = dynamic_cast<Vec3State*>(scene->root().findComponent("dofs"));
     ASSERT_NE(dofs, nullptr);
     scene->step(300);
-    const bool per_point = std::string(stiffness) == "100 400";
+    const bool per_point = stiffness.size() == 2;
     EXPECT_NEAR(dofs->x()[0].z(), per_point ? 0.02 : 0.01, 1e-10);
     EXPECT_NEAR(dofs->x()[1].z(), per_point ? 0.005 : 0.01, 1e-10);
     EXPECT_NEAR(dofs->x()[1].x(), 0.05, 1e-15) << "no force across the push";

@@ -8,7 +8,6 @@
 #include <cmath>
 #include <cstdio>
 #include <random>
-#include <sstream>
 
 #include <Eigen/IterativeLinearSolvers>
 #include <Eigen/SparseCholesky>
@@ -29,18 +28,23 @@ using testing::BoxMesh;
 
 class TetrahedronFemTest : public testing::DiagnosticsTest {
  protected:
-  /// A scene with one FEM body on a box mesh, no solver (tests drive the force field).
+  /// A scene with one FEM body on a box mesh, no solver (tests drive the force field): Young's
+  /// modulus in Pa, `extra` more attributes of the force field.
   std::unique_ptr<Scene> body(const BoxMesh& mesh, const std::string& method, double young = 1000,
-                              double poisson = 0.3, const std::string& extra = "") {
-    std::ostringstream xml;
-    xml << "<Node name=\"root\" gravity=\"0 0 0\"><Node name=\"body\">"
-        << "<MeshTopology name=\"topology\" position=\"" << mesh.positionsText()
-        << "\" tetrahedra=\"" << mesh.tetrahedraText() << "\"/>"
-        << "<MechanicalObject name=\"dofs\"/>"
-        << "<TetrahedronFEMForceField name=\"fem\" method=\"" << method << "\" youngModulus=\""
-        << young << "\" poissonRatio=\"" << poisson << "\" " << extra << "/>"
-        << "</Node></Node>";
-    return loadText(xml.str(), "fem.scn");
+                              double poisson = 0.3, const SceneAttributes& extra = {}) {
+    SceneGraphBuilder scene;
+    scene.root().set("gravity", Vec3(0, 0, 0));
+    SceneNodeBuilder& node = scene.root().child("body");
+    node.add("MeshTopology", "topology")
+        .set("position", mesh.points)
+        .set("tetrahedra", mesh.tetrahedra);
+    node.add("MechanicalObject", "dofs");
+    node.add("TetrahedronFEMForceField", "fem")
+        .set("method", method)
+        .set("youngModulus", young)
+        .set("poissonRatio", poisson)
+        .set(extra);
+    return load(scene, "fem.scn");
   }
   static Vec3State& dofs(Scene& s) {
     return *dynamic_cast<Vec3State*>(s.root().findComponent("/body/dofs"));
@@ -141,7 +145,7 @@ class FemDerivativeTest : public TetrahedronFemTest,
 TEST_P(FemDerivativeTest, Derivatives_TetrahedronFEMForceField_Vec3d) {
   const auto [method, state] = GetParam();
   BoxMesh mesh(2, 2, 3, 0.1, 0.1, 0.15);
-  auto scene = body(mesh, method, 1000, 0.3, "tangent=\"exact\"");
+  auto scene = body(mesh, method, 1000, 0.3, {{"tangent", "exact"}});
   auto& x = dofs(*scene).x();
   std::mt19937 rng(2024);
   std::uniform_real_distribution<double> noise(-0.01, 0.01);  // m: 10% of an element
@@ -235,12 +239,15 @@ TEST_F(TetrahedronFemTest, PolarRotationIsSofasPolarOfTheEdges) {
   const Mat3 turn = Eigen::AngleAxisd(0.7, Vec3(1, -2, 0.5).normalized()).toRotationMatrix();
   for (const char* method : {"polar", "svd"}) {
     for (const bool rigid : {false, true}) {
-      std::ostringstream xml;
-      xml << "<Node name=\"root\" gravity=\"0 0 0\"><Node name=\"body\">"
-          << "<MeshTopology position=\"0 0 0  1 0 0  0.7 1 0  0.2 0.3 1\" tetrahedra=\"0 1 2 3\"/>"
-          << "<MechanicalObject name=\"dofs\"/><TetrahedronFEMForceField name=\"fem\" method=\""
-          << method << "\"/></Node></Node>";
-      auto scene = loadText(xml.str(), "one.scn");
+      SceneGraphBuilder builder;
+      builder.root().set("gravity", Vec3(0, 0, 0));
+      SceneNodeBuilder& node = builder.root().child("body");
+      node.add("MeshTopology")
+          .set("position", rest)
+          .set("tetrahedra", std::vector<Index>{0, 1, 2, 3});
+      node.add("MechanicalObject", "dofs");
+      node.add("TetrahedronFEMForceField", "fem").set("method", method);
+      auto scene = load(builder, "one.scn");
       std::vector<Vec3> now(4);
       for (int i = 0; i < 4; ++i) now[i] = turn * ((rigid ? Mat3::Identity() : stretch) * rest[i]);
       dofs(*scene).x() = now;
@@ -458,20 +465,25 @@ TEST_F(TetrahedronFemTest, LargeDeformationStaysStableAndCorotationConservesVolu
   // ones mistake the rotation for stretching and swell.
   auto run = [&](const char* method, double& tip_drop) {
     BoxMesh mesh(20, 4, 4, 0.1, 0.02, 0.02);
-    std::ostringstream clamped;
+    std::vector<Index> clamped;
     for (int j = 0; j <= 4; ++j)
-      for (int k = 0; k <= 4; ++k) clamped << mesh.node(0, j, k) << ' ';
-    std::ostringstream xml;
-    xml << "<Node name=\"root\" dt=\"0.02\" gravity=\"0 -9.81 0\"><Node name=\"body\">"
-        << "<EulerImplicitSolver rayleighMass=\"5\"/><SparseLDLSolver/>"
-        << "<MeshTopology name=\"topology\" position=\"" << mesh.positionsText()
-        << "\" tetrahedra=\"" << mesh.tetrahedraText() << "\"/>"
-        << "<MechanicalObject name=\"dofs\"/>"
-        << "<MeshMatrixMass massDensity=\"1000\"/>"
-        << "<FixedConstraint indices=\"" << clamped.str() << "\"/>"
-        << "<TetrahedronFEMForceField name=\"fem\" method=\"" << method
-        << "\" youngModulus=\"20000\" poissonRatio=\"0.45\"/></Node></Node>";
-    auto scene = loadText(xml.str(), "sag.scn");
+      for (int k = 0; k <= 4; ++k) clamped.push_back(mesh.node(0, j, k));
+    SceneGraphBuilder builder;
+    builder.root().set("dt", 0.02).set("gravity", Vec3(0, -9.81, 0));
+    SceneNodeBuilder& node = builder.root().child("body");
+    node.add("EulerImplicitSolver").set("rayleighMass", 5);
+    node.add("SparseLDLSolver");
+    node.add("MeshTopology", "topology")
+        .set("position", mesh.points)
+        .set("tetrahedra", mesh.tetrahedra);
+    node.add("MechanicalObject", "dofs");
+    node.add("MeshMatrixMass").set("massDensity", 1000);
+    node.add("FixedConstraint").set("indices", clamped);
+    node.add("TetrahedronFEMForceField", "fem")
+        .set("method", method)
+        .set("youngModulus", 20000)
+        .set("poissonRatio", 0.45);
+    auto scene = load(builder, "sag.scn");
     scene->step(150);
     double volume = 0, rest = 0;
     const auto& x = dofs(*scene).x();
@@ -499,12 +511,16 @@ TEST_F(TetrahedronFemTest, LargeDeformationStaysStableAndCorotationConservesVolu
 
 TEST_F(TetrahedronFemTest, RejectsBadParameters) {
   BoxMesh mesh(1, 1, 1, 0.1, 0.1, 0.1);
-  const std::string error =
-      loadError("<Node name=\"root\"><MeshTopology position=\"" + mesh.positionsText() +
-                "\" tetrahedra=\"" + mesh.tetrahedraText() +
-                "\"/><MechanicalObject/>\n<TetrahedronFEMForceField name=\"FEM\" method=\"lage\" "
-                "youngModulus=\"-3\" poissonRatio=\"0.5\"/></Node>");
-  EXPECT_NE(error.find("bad.scn:2: error: TetrahedronFEMForceField 'FEM': attribute 'method': "
+  SceneGraphBuilder scene;
+  scene.root().add("MeshTopology").set("position", mesh.points).set("tetrahedra", mesh.tetrahedra);
+  scene.root().add("MechanicalObject");
+  scene.root()
+      .add("TetrahedronFEMForceField", "FEM")
+      .set("method", "lage")
+      .set("youngModulus", -3)
+      .set("poissonRatio", 0.5);
+  const std::string error = loadError(scene);
+  EXPECT_NE(error.find("bad.scn:6: error: TetrahedronFEMForceField 'FEM': attribute 'method': "
                        "expected one of small, large, polar, svd, got \"lage\" (did you mean "
                        "\"large\"?)"),
             std::string::npos)

@@ -9,18 +9,27 @@ namespace {
 
 class WriteStateTest : public testing::DiagnosticsTest {};
 
+/// Points (1 kg in all) moving at their velocities (m, m/s; no gravity, dt 0.1 s), recorded by a
+/// WriteState with `write_state`.
+SceneGraphBuilder movingPoints(const std::vector<Vec3>& position, const std::vector<Vec3>& velocity,
+                               const SceneAttributes& write_state) {
+  SceneGraphBuilder scene;
+  scene.root().set("dt", 0.1).set("gravity", Vec3(0, 0, 0));
+  scene.root().add("EulerImplicitSolver");
+  scene.root().add("CGLinearSolver");
+  scene.root().add("MechanicalObject", "dofs").set("position", position).set("velocity", velocity);
+  scene.root().add("UniformMass").set("totalMass", 1);
+  scene.root().add("WriteState").set(write_state);
+  return scene;
+}
+
 TEST_F(WriteStateTest, WritesSofasFormatEveryPeriod) {
   const std::string dir = testing::scratchDir("write_state");
   const std::string file = dir + "/out.txt";
   {
-    auto scene = loadText(R"(<Node name="root" dt="0.1" gravity="0 0 0">
-  <EulerImplicitSolver/>
-  <CGLinearSolver/>
-  <MechanicalObject name="dofs" position="0 0 0  1 2 3" velocity="1 0 0  0 0 0"/>
-  <UniformMass totalMass="1"/>
-  <WriteState filename=")" +
-                          file + R"(" writeV="1" period="0.2"/>
-</Node>)");
+    auto scene = load(movingPoints(std::vector<Vec3>{{0, 0, 0}, {1, 2, 3}},
+                                   std::vector<Vec3>{{1, 0, 0}, {0, 0, 0}},
+                                   {{"filename", file}, {"writeV", 1}, {"period", 0.2}}));
     scene->step(5);
   }
   // Written at the start of steps at t = 0, 0.2, 0.4 (SOFA's AnimateBeginEvent).
@@ -34,14 +43,8 @@ TEST_F(WriteStateTest, WritesSofasFormatEveryPeriod) {
 TEST_F(WriteStateTest, WritesAtListedTimesAndRestartsOnReset) {
   const std::string dir = testing::scratchDir("write_state_times");
   const std::string file = dir + "/out.txt";
-  auto scene = loadText(R"(<Node name="root" dt="0.1" gravity="0 0 0">
-  <EulerImplicitSolver/>
-  <CGLinearSolver/>
-  <MechanicalObject name="dofs" position="0 0 0" velocity="0 1 0"/>
-  <UniformMass totalMass="1"/>
-  <WriteState filename=")" +
-                        file + R"(" time="0.3"/>
-</Node>)");
+  auto scene = load(movingPoints(std::vector<Vec3>{{0, 0, 0}}, std::vector<Vec3>{{0, 1, 0}},
+                                 {{"filename", file}, {"time", 0.3}}));
   scene->step(6);
   EXPECT_EQ(testing::readFile(file), "T= 0.3\n  X= 0 0.3 0\n");
   scene->reset();

@@ -8,7 +8,6 @@
 #include <algorithm>
 #include <cmath>
 #include <fstream>
-#include <sstream>
 
 #include "components/controller/needle_insertion_controller.h"
 #include "components/controller/urdf_needle_guide.h"
@@ -38,33 +37,55 @@ int lineOf(const std::string& text, const std::string& what) {
   return 1 + static_cast<int>(std::count(text.begin(), text.begin() + long(at), '\n'));
 }
 
+/// Adds a URDFNeedleGuide named "guide" reading `file`.
+SceneComponentBuilder& addGuide(SceneNodeBuilder& node, const std::string& file = kGuideFile) {
+  return node.add("URDFNeedleGuide", "guide").set("filename", file);
+}
+
+/// A scene of a node "Needle" with `content` under a bare root.
+SceneGraphBuilder needleScene(const testing::NodeContent& content) {
+  SceneGraphBuilder scene;
+  content(scene.root().child("Needle"));
+  return scene;
+}
+
 class URDFNeedleGuideTest : public testing::DiagnosticsTest {
  protected:
   /// A needle node placed by a guide with `attributes`; with `simulated`, a free needle (no
   /// gravity) with its beams, its base held and driven by an insertion controller at 4 cm/s.
-  std::unique_ptr<Scene> guided(const std::string& attributes, bool simulated = false,
+  std::unique_ptr<Scene> guided(const SceneAttributes& attributes, bool simulated = false,
                                 const std::string& file = kGuideFile) {
-    return loadText(guidedScene(attributes, simulated, file), "guide.scn");
+    return load(guidedScene(attributes, simulated, file), "guide.scn");
   }
-  static std::string guidedScene(const std::string& attributes, bool simulated = false,
-                                 const std::string& file = kGuideFile,
-                                 const std::string& beam_radius = "@guide.radius") {
-    std::ostringstream xml;
-    xml << "<Node name=\"root\" dt=\"0.01\" gravity=\"0 0 0\">\n<Node name=\"Needle\">\n";
-    xml << "<URDFNeedleGuide name=\"guide\" filename=\"" << file << "\" " << attributes << "/>\n"
-        << "<MechanicalObject name=\"frames\" template=\"Rigid3d\" "
-           "position=\"@guide.position\"/>\n";
-    if (simulated)
-      xml << "<MeshTopology name=\"lines\" lines=\"@guide.edges\"/>\n"
-          << "<UniformMass totalMass=\"0.001389\" vertexMass=\"1 1 2.016e-07 0 0 0 6.12e-06 0 0 "
-             "0 6.12e-06\"/>\n"
-          << "<FixedConstraint indices=\"0\"/>\n"
-          << "<BeamFEMForceField name=\"beams\" radius=\"" << beam_radius
-          << "\" youngModulus=\"7.5e10\" poissonRatio=\"0.3\"/>\n"
-          << "<NeedleInsertionController name=\"controller\" speed=\"0.04\" maxDepth=\"0.1\"/>\n"
-          << "<EulerImplicitSolver rayleighMass=\"1\"/><SparseLDLSolver/>\n";
-    xml << "</Node>\n</Node>";
-    return xml.str();
+  static SceneGraphBuilder guidedScene(const SceneAttributes& attributes, bool simulated = false,
+                                       const std::string& file = kGuideFile,
+                                       const SceneValue& beam_radius = "@guide.radius") {
+    SceneGraphBuilder scene;
+    scene.root().set("dt", 0.01).set("gravity", Vec3(0, 0, 0));
+    SceneNodeBuilder& needle = scene.root().child("Needle");
+    // The filename last: a long path wraps onto a line of its own, leaving the other attributes
+    // on the element's line (the line of messages about them) wherever the checkout is.
+    needle.add("URDFNeedleGuide", "guide").set(attributes).set("filename", file);
+    needle.add("MechanicalObject", "frames")
+        .set("template", "Rigid3d")
+        .set("position", "@guide.position");
+    if (simulated) {
+      needle.add("MeshTopology", "lines").set("lines", "@guide.edges");
+      // kg; vertexMass is SOFA's "mass volume I" of a frame, I per unit mass (m²)
+      needle.add("UniformMass")
+          .set("totalMass", 0.001389)
+          .set("vertexMass",
+               std::vector<double>{1, 1, 2.016e-7, 0, 0, 0, 6.12e-6, 0, 0, 0, 6.12e-6});
+      needle.add("FixedConstraint").set("indices", 0);
+      needle.add("BeamFEMForceField", "beams")
+          .set("radius", beam_radius)
+          .set("youngModulus", 7.5e10)
+          .set("poissonRatio", 0.3);
+      needle.add("NeedleInsertionController", "controller").set("speed", 0.04).set("maxDepth", 0.1);
+      needle.add("EulerImplicitSolver").set("rayleighMass", 1);
+      needle.add("SparseLDLSolver");
+    }
+    return scene;
   }
   static URDFNeedleGuide& guide(Scene& s) {
     return *dynamic_cast<URDFNeedleGuide*>(s.root().findComponent("/Needle/guide"));
@@ -108,7 +129,7 @@ class URDFNeedleGuideTest : public testing::DiagnosticsTest {
 };
 
 TEST_F(URDFNeedleGuideTest, ZeroJointsPutTheNeedleAlongMinusZWithItsTipAtTheOrigin) {
-  auto scene = guided("");
+  auto scene = guided({});
   expectNeedle(*scene, Vec3::Zero(), -Vec3::UnitZ());
   const auto& x = frames(*scene).x();
   EXPECT_NEAR(x.front().center.z(), 0.17, 1e-12) << "the base, 17 cm above";
@@ -129,8 +150,8 @@ TEST_F(URDFNeedleGuideTest, ZeroJointsPutTheNeedleAlongMinusZWithItsTipAtTheOrig
 }
 
 TEST_F(URDFNeedleGuideTest, EntryXMovesEveryFrameByItsValue) {
-  auto zero = guided("");
-  auto moved = guided("jointNames=\"entry_x\" jointValues=\"0.03\"");
+  auto zero = guided({});
+  auto moved = guided({{"jointNames", "entry_x"}, {"jointValues", 0.03}});
   for (std::size_t i = 0; i < 21; ++i) {
     const Vec3 d = frames(*moved).x()[i].center - frames(*zero).x()[i].center;
     EXPECT_LT((d - Vec3(0.03, 0, 0)).norm(), 1e-12) << "frame " << i;
@@ -138,7 +159,8 @@ TEST_F(URDFNeedleGuideTest, EntryXMovesEveryFrameByItsValue) {
               frames(*zero).x()[i].orientation.coeffs());
   }
   // y and z likewise: the entry point is where the tip goes.
-  auto entry = guided("jointNames=\"entry_y entry_z entry_x\" jointValues=\"-0.02 0.015 0.01\"");
+  auto entry = guided({{"jointNames", "entry_y entry_z entry_x"},
+                       {"jointValues", std::vector<double>{-0.02, 0.015, 0.01}}});
   expectNeedle(*entry, Vec3(0.01, -0.02, 0.015), -Vec3::UnitZ());
 }
 
@@ -146,40 +168,41 @@ TEST_F(URDFNeedleGuideTest, AzimuthAndTiltTurnTheAxisAboutTheEntryPoint) {
   const Vec3 entry(0.0021, 0.0017, -0.01);
   for (const auto& [azimuth, tilt] : std::vector<std::pair<double, double>>{
            {0, 0.3}, {M_PI / 2, 0.3}, {-2.5, 1.2}, {0.7, -0.4}, {M_PI, 0.2}, {1.0, 0}}) {
-    std::ostringstream attributes;
-    attributes.precision(17);
-    attributes << "jointNames=\"entry_x entry_y entry_z azimuth tilt\" jointValues=\"" << entry.x()
-               << ' ' << entry.y() << ' ' << entry.z() << ' ' << azimuth << ' ' << tilt << "\"";
-    auto scene = guided(attributes.str());
-    SCOPED_TRACE(attributes.str());
+    const std::vector<double> values = {entry.x(), entry.y(), entry.z(), azimuth, tilt};
+    auto scene =
+        guided({{"jointNames", "entry_x entry_y entry_z azimuth tilt"}, {"jointValues", values}});
+    SCOPED_TRACE(SceneValue(values).text());
     expectNeedle(*scene, entry, insertionDirection(azimuth, tilt));
   }
   // A positive tilt at azimuth 0 sends the tip towards +x.
-  auto scene = guided("jointNames=\"tilt\" jointValues=\"0.5\"");
+  auto scene = guided({{"jointNames", "tilt"}, {"jointValues", 0.5}});
   EXPECT_GT(guide(*scene).direction().x(), 0.4);
   EXPECT_LT(frames(*scene).x().front().center.x(), -0.05) << "and the base leans back towards -x";
 }
 
 TEST_F(URDFNeedleGuideTest, DepthMovesTheTipAlongTheAxisAndTheStandoffBack) {
   const Vec3 v = insertionDirection(0.4, 0.25);
-  auto deep = guided("jointNames=\"azimuth tilt depth\" jointValues=\"0.4 0.25 0.03\"");
+  auto deep = guided({{"jointNames", "azimuth tilt depth"},
+                      {"jointValues", std::vector<double>{0.4, 0.25, 0.03}}});
   expectNeedle(*deep, 0.03 * v, v);
-  auto before = guided("jointNames=\"azimuth tilt depth\" jointValues=\"0.4 0.25 -0.01\"");
+  auto before = guided({{"jointNames", "azimuth tilt depth"},
+                        {"jointValues", std::vector<double>{0.4, 0.25, -0.01}}});
   expectNeedle(*before, -0.01 * v, v);
-  auto standoff =
-      guided("jointNames=\"azimuth tilt depth\" jointValues=\"0.4 0.25 0.03\" standoff=\"0.005\"");
+  auto standoff = guided({{"jointNames", "azimuth tilt depth"},
+                          {"jointValues", std::vector<double>{0.4, 0.25, 0.03}},
+                          {"standoff", 0.005}});
   expectNeedle(*standoff, 0.025 * v, v);
   // All six in chain order, without names.
-  auto all = guided("jointValues=\"0.01 0.02 0.03 0.4 0.25 0.03\"");
+  auto all = guided({{"jointValues", std::vector<double>{0.01, 0.02, 0.03, 0.4, 0.25, 0.03}}});
   expectNeedle(*all, Vec3(0.01, 0.02, 0.03) + 0.03 * v, v);
   EXPECT_EQ(guide(*all).jointValue("depth"), 0.03);
 }
 
 TEST_F(URDFNeedleGuideTest, OutputsFeedTheTopologyAndTheBeams) {
-  auto scene = guided("nbFrames=\"11\"", false);
+  auto scene = guided({{"nbFrames", 11}}, false);
   EXPECT_EQ(frames(*scene).x().size(), 11u);
   EXPECT_NEAR((frames(*scene).x()[1].center - frames(*scene).x()[0].center).norm(), 0.017, 1e-12);
-  auto simulated = guided("", true);
+  auto simulated = guided({}, true);
   const auto* beams = simulated->root().findComponent("/Needle/beams");
   ASSERT_NE(beams, nullptr);
   EXPECT_EQ(beams->findField("radius")->print(), "0.000635");
@@ -191,10 +214,10 @@ TEST_F(URDFNeedleGuideTest, OutputsFeedTheTopologyAndTheBeams) {
 // The planner's loop: set joint values, reinit, insert; the controller pushes the base from
 // its new start along the new axis at its speed, and reset returns to the new pose.
 TEST_F(URDFNeedleGuideTest, EditingJointValuesThenReinitMovesTheNeedleAndTheInsertionAxis) {
-  auto scene = guided(
-      "jointNames=\"entry_x entry_y\" jointValues=\"0.0021 0.0017\" "
-      "standoff=\"0.005\"",
-      true);
+  auto scene = guided({{"jointNames", "entry_x entry_y"},
+                       {"jointValues", std::vector<double>{0.0021, 0.0017}},
+                       {"standoff", 0.005}},
+                      true);
   const Vec3 entry(0.0021, 0.0017, 0);
   expectNeedle(*scene, entry + Vec3(0, 0, 0.005), -Vec3::UnitZ());
   scene->step(5);
@@ -221,21 +244,21 @@ TEST_F(URDFNeedleGuideTest, EditingJointValuesThenReinitMovesTheNeedleAndTheInse
   scene->reset();
   expectNeedle(*scene, tip, v);
   // Implicit lists (every joint, chain order) become explicit on the first edit.
-  auto implicit = guided("jointValues=\"0.01 0 0 0 0 0\"");
+  auto implicit = guided({{"jointValues", std::vector<double>{0.01, 0, 0, 0, 0, 0}}});
   guide(*implicit).setJointValue("depth", 0.02);
   implicit->reinit();
   expectNeedle(*implicit, Vec3(0.01, 0, -0.02), -Vec3::UnitZ());
 }
 
 TEST_F(URDFNeedleGuideTest, AnEditOutsideTheLimitsIsAnErrorAtReinit) {
-  auto scene = guided("");
+  auto scene = guided({});
   guide(*scene).setJointValue("tilt", 2.0);
   expectDiagnostic("attribute 'jointValues': joint 'tilt' = 2 rad is outside its limits");
   EXPECT_THROW(scene->reinit(), SceneError);
 }
 
 TEST_F(URDFNeedleGuideTest, InstancesShareTheParsedChain) {
-  const auto description = parseSceneText(guidedScene(""), "guide.scn");
+  const auto description = guidedScene({}).description("guide.scn");
   SceneOptions options;
   options.resources = std::make_shared<ResourceCache>();
   auto a = instantiateScene(description, testing::testFactory(), options);
@@ -263,41 +286,44 @@ TEST_F(URDFNeedleGuideTest, TheExampleSceneInsertsAlongTheGuidesAxis) {
 // what is in the URDF, its file and line.
 TEST_F(URDFNeedleGuideTest, BadJointSettingsAreErrors) {
   const std::string urdf = testing::readFile(kGuideFile);
-  auto error = [&](const std::string& attributes) { return loadError(guidedScene(attributes)); };
+  auto error = [&](const SceneAttributes& attributes) {
+    return loadError(guidedScene(attributes));
+  };
   auto expectIn = [](const std::string& text, const std::string& part) {
     EXPECT_NE(text.find(part), std::string::npos) << "expected: " << part << "\ngot: " << text;
   };
-  const std::string at = "bad.scn:3: error: URDFNeedleGuide 'guide': ";
-  expectIn(error("jointNames=\"entry_q\" jointValues=\"0\""),
+  const std::string at = "bad.scn:4: error: URDFNeedleGuide 'guide': ";
+  expectIn(error({{"jointNames", "entry_q"}, {"jointValues", 0}}),
            at + "attribute 'jointNames': no joint \"entry_q\" in " + kGuideFile +
                " (did you mean \"entry_x\"?)");
-  expectIn(error("jointNames=\"shoulder\" jointValues=\"0\""),
+  expectIn(error({{"jointNames", "shoulder"}, {"jointValues", 0}}),
            at + "attribute 'jointNames': no joint \"shoulder\" in " + kGuideFile +
                " (the movable joints of its chain: entry_x, entry_y, entry_z, azimuth, tilt, "
                "depth)");
-  expectIn(error("jointNames=\"tilt tilt\" jointValues=\"0 0.1\""),
+  expectIn(error({{"jointNames", "tilt tilt"}, {"jointValues", std::vector<double>{0, 0.1}}}),
            at + "attribute 'jointNames': joint 'tilt' is listed twice");
-  expectIn(error("jointNames=\"entry_x entry_y\" jointValues=\"0.1\""),
+  expectIn(error({{"jointNames", "entry_x entry_y"}, {"jointValues", 0.1}}),
            at + "attribute 'jointValues': expected 2 values, one per joint in jointNames, got 1");
-  expectIn(error("jointValues=\"0.1 0 0\""),
+  expectIn(error({{"jointValues", std::vector<double>{0.1, 0, 0}}}),
            at + "attribute 'jointValues': expected 6 values, one per movable joint of the chain "
                 "to link 'needle' (entry_x, entry_y, entry_z, azimuth, tilt, depth), got 3");
-  expectIn(error("jointNames=\"entry_x\" jointValues=\"0.3\""),
+  expectIn(error({{"jointNames", "entry_x"}, {"jointValues", 0.3}}),
            at +
                "attribute 'jointValues': joint 'entry_x' = 0.3 m is outside its limits [-0.25, "
                "0.25] m (" +
                kGuideFile + ":" + std::to_string(lineOf(urdf, "<joint name=\"entry_x\"")) + ")");
-  expectIn(error("jointNames=\"depth\" jointValues=\"-0.06\""),
+  expectIn(error({{"jointNames", "depth"}, {"jointValues", -0.06}}),
            at + "attribute 'jointValues': joint 'depth' = -0.06 m is outside its limits");
-  expectIn(error("needleLink=\"neddle\""), at + "attribute 'needleLink': " + kGuideFile +
-                                               ": no link \"neddle\" (did you mean \"needle\"?)");
-  expectIn(error("needleLink=\"tilt_link\""),
+  expectIn(error({{"needleLink", "neddle"}}),
+           at + "attribute 'needleLink': " + kGuideFile +
+               ": no link \"neddle\" (did you mean \"needle\"?)");
+  expectIn(error({{"needleLink", "tilt_link"}}),
            at + "attribute 'needleLink': " + kGuideFile + ":" +
                std::to_string(lineOf(urdf, "<link name=\"tilt_link\"")) +
                ": link 'tilt_link' has no cylinder geometry");
-  expectIn(error("nbFrames=\"1\""), at + "attribute 'nbFrames': expected at least 2 frames");
-  expectIn(error("standoff=\"-0.01\""), at + "attribute 'standoff': expected a non-negative");
-  expectIn(error("radius=\"0.0005\""),
+  expectIn(error({{"nbFrames", 1}}), at + "attribute 'nbFrames': expected at least 2 frames");
+  expectIn(error({{"standoff", -0.01}}), at + "attribute 'standoff': expected a non-negative");
+  expectIn(error({{"radius", 0.0005}}),
            at + "attribute 'radius': is an output, computed from the URDF: it cannot be given");
   // A joint named in the file but off the chain, and a fixed one on it.
   const std::string branch = editedGuide(
@@ -305,20 +331,21 @@ TEST_F(URDFNeedleGuideTest, BadJointSettingsAreErrors) {
       "<link name=\"camera\"/><joint name=\"camera_mount\" type=\"revolute\"><parent "
       "link=\"patient\"/><child link=\"camera\"/><limit lower=\"0\" upper=\"1\" effort=\"1\" "
       "velocity=\"1\"/></joint>\n</robot>");
-  expectIn(loadError(guidedScene("jointNames=\"camera_mount\" jointValues=\"0\"", false, branch)),
-           at + "attribute 'jointNames': joint 'camera_mount' of " + branch +
-               " does not move link 'needle' (its chain: entry_x, entry_y, entry_z, azimuth, "
-               "tilt, depth)");
+  expectIn(
+      loadError(guidedScene({{"jointNames", "camera_mount"}, {"jointValues", 0}}, false, branch)),
+      at + "attribute 'jointNames': joint 'camera_mount' of " + branch +
+          " does not move link 'needle' (its chain: entry_x, entry_y, entry_z, azimuth, "
+          "tilt, depth)");
   const std::string fixed = editedGuide("fixed", "name=\"entry_z\" type=\"prismatic\"",
                                         "name=\"entry_z\" type=\"fixed\"");
-  expectIn(loadError(guidedScene("jointNames=\"entry_z\" jointValues=\"0\"", false, fixed)),
+  expectIn(loadError(guidedScene({{"jointNames", "entry_z"}, {"jointValues", 0}}, false, fixed)),
            at + "attribute 'jointNames': joint 'entry_z' (" + fixed + ":" +
                std::to_string(lineOf(urdf, "<joint name=\"entry_z\"")) +
                ") is fixed: it takes no value");
   // A joint left out whose limits exclude 0.
   const std::string raised = editedGuide("raised", "lower=\"-0.25\" upper=\"0.25\" effort=\"10\"",
                                          "lower=\"0.05\" upper=\"0.25\" effort=\"10\"");
-  expectIn(loadError(guidedScene("", false, raised)),
+  expectIn(loadError(guidedScene({}, false, raised)),
            at +
                "attribute 'jointNames': joint 'entry_x' is not given a value and its limits "
                "[0.05, 0.25] m (" +
@@ -328,23 +355,23 @@ TEST_F(URDFNeedleGuideTest, BadJointSettingsAreErrors) {
 
 TEST_F(URDFNeedleGuideTest, BadURDFFilesAreErrorsWithTheirLine) {
   const std::string urdf = testing::readFile(kGuideFile);
-  const std::string at = "bad.scn:3: error: URDFNeedleGuide 'guide': attribute 'filename': ";
+  const std::string at = "bad.scn:4: error: URDFNeedleGuide 'guide': attribute 'filename': ";
   auto expectIn = [](const std::string& text, const std::string& part) {
     EXPECT_NE(text.find(part), std::string::npos) << "expected: " << part << "\ngot: " << text;
   };
-  expectIn(loadError(guidedScene("", false, "/nonexistent/guide.urdf")),
+  expectIn(loadError(guidedScene({}, false, "/nonexistent/guide.urdf")),
            at + "cannot find the URDF file \"/nonexistent/guide.urdf\"");
-  expectIn(loadError(guidedScene("", false, "no_such_guide.urdf")),
+  expectIn(loadError(guidedScene({}, false, "no_such_guide.urdf")),
            at + "cannot find the URDF file \"no_such_guide.urdf\" (looked in the working "
                 "directory ");
   const std::string dir = testing::scratchDir("urdf_needle_guide_directory");
-  expectIn(loadError(guidedScene("", false, dir)),
+  expectIn(loadError(guidedScene({}, false, dir)),
            at + "\"" + dir + "\" is a directory, expected a URDF file");
   // urdfdom's own messages, with the line of the joint they name.
   const std::string no_velocity = editedGuide(
       "no_velocity", "<limit lower=\"-0.25\" upper=\"0.25\" effort=\"10\" velocity=\"0.1\"/>",
       "<limit lower=\"-0.25\" upper=\"0.25\" effort=\"10\"/>");
-  expectIn(loadError(guidedScene("", false, no_velocity)),
+  expectIn(loadError(guidedScene({}, false, no_velocity)),
            at + no_velocity + ":" + std::to_string(lineOf(urdf, "<joint name=\"entry_x\"")) +
                ": not a valid URDF: joint limit: no velocity; Could not parse limit element for "
                "joint [entry_x]");
@@ -354,36 +381,36 @@ TEST_F(URDFNeedleGuideTest, BadURDFFilesAreErrorsWithTheirLine) {
                   "<cylinder radius=\"0.000635\" length=\"0.17\"/></geometry>\n"
                   "    </collision>",
                   "<cylinder radius=\"thin\" length=\"0.17\"/></geometry>\n    </collision>");
-  expectIn(loadError(guidedScene("", false, bad_radius)),
+  expectIn(loadError(guidedScene({}, false, bad_radius)),
            at + bad_radius + ":" + std::to_string(lineOf(urdf, "<link name=\"needle\"")) +
                ": not a valid URDF: radius [thin] is not a valid float");
   const std::string unclosed = editedGuide("unclosed", "</robot>", "");
-  expectIn(loadError(guidedScene("", false, unclosed)), at + unclosed + ":");
-  expectIn(loadError(guidedScene("", false, unclosed)), ": not a valid URDF: malformed XML: ");
+  expectIn(loadError(guidedScene({}, false, unclosed)), at + unclosed + ":");
+  expectIn(loadError(guidedScene({}, false, unclosed)), ": not a valid URDF: malformed XML: ");
   const std::string not_robot = testing::scratchDir("urdf_needle_guide_not_robot") + "/sdf.urdf";
   std::ofstream(not_robot) << "<?xml version=\"1.0\"?>\n<sdf version=\"1.6\">\n</sdf>\n";
-  expectIn(loadError(guidedScene("", false, not_robot)),
+  expectIn(loadError(guidedScene({}, false, not_robot)),
            at + not_robot + ":2: not a valid URDF: the root element is <sdf>, expected <robot>");
   const std::string floating = editedGuide("floating", "name=\"azimuth\" type=\"revolute\"",
                                            "name=\"azimuth\" type=\"floating\"");
-  expectIn(loadError(guidedScene("", false, floating)),
+  expectIn(loadError(guidedScene({}, false, floating)),
            at + floating + ":" + std::to_string(lineOf(urdf, "<joint name=\"azimuth\"")) +
                ": joint 'azimuth' is floating: the needle's chain may hold fixed, prismatic, "
                "revolute and continuous joints only");
   const std::string mimic =
       editedGuide("mimic", "<child link=\"entry_y_carriage\"/>",
                   "<child link=\"entry_y_carriage\"/><mimic joint=\"entry_x\"/>");
-  expectIn(loadError(guidedScene("", false, mimic)),
+  expectIn(loadError(guidedScene({}, false, mimic)),
            at + mimic + ":" + std::to_string(lineOf(urdf, "<joint name=\"entry_y\"")) +
                ": joint 'entry_y' mimics joint 'entry_x': mimic joints are not supported");
   const std::string inverted =
       editedGuide("inverted", "lower=\"-0.05\" upper=\"0.17\"", "lower=\"0.17\" upper=\"-0.05\"");
-  expectIn(loadError(guidedScene("", false, inverted)),
+  expectIn(loadError(guidedScene({}, false, inverted)),
            at + inverted + ":" + std::to_string(lineOf(urdf, "<joint name=\"depth\"")) +
                ": joint 'depth' has its lower limit 0.17 above its upper limit -0.05");
   const std::string zero_axis =
       editedGuide("zero_axis", "<axis xyz=\"0 -1 0\"/>", "<axis xyz=\"0 0 0\"/>");
-  expectIn(loadError(guidedScene("", false, zero_axis)),
+  expectIn(loadError(guidedScene({}, false, zero_axis)),
            at + zero_axis + ":" + std::to_string(lineOf(urdf, "<joint name=\"tilt\"")) +
                ": joint 'tilt' has a zero axis");
   const std::string flat =
@@ -393,7 +420,7 @@ TEST_F(URDFNeedleGuideTest, BadURDFFilesAreErrorsWithTheirLine) {
                   "<collision>\n      <origin xyz=\"0 0 -0.085\" rpy=\"0 0 0\"/>\n      "
                   "<geometry><cylinder radius=\"0\" length=\"0.17\"/>");
   expectIn(
-      loadError(guidedScene("", false, flat)),
+      loadError(guidedScene({}, false, flat)),
       "attribute 'needleLink': " + flat + ":" +
           std::to_string(lineOf(
               urdf,
@@ -406,10 +433,10 @@ TEST_F(URDFNeedleGuideTest, TheNeedleMustBeRigidTakeTheGuidesFramesAndHaveItsRad
   auto expectIn = [](const std::string& text, const std::string& part) {
     EXPECT_NE(text.find(part), std::string::npos) << "expected: " << part << "\ngot: " << text;
   };
-  const std::string at = "bad.scn:3: error: URDFNeedleGuide 'guide': ";
+  const std::string at = "bad.scn:4: error: URDFNeedleGuide 'guide': ";
   // The beams' radius differs from the cylinder's.
   expectIn(
-      loadError(guidedScene("", true, kGuideFile, "0.0005")),
+      loadError(guidedScene({}, true, kGuideFile, 0.0005)),
       at +
           "the needle's radius differs: 0.0005 m in BeamFEMForceField /Needle/beams, "
           "0.000635 m in the cylinder of link 'needle' (" +
@@ -419,30 +446,37 @@ TEST_F(URDFNeedleGuideTest, TheNeedleMustBeRigidTakeTheGuidesFramesAndHaveItsRad
               "<cylinder radius=\"0.000635\" length=\"0.17\"/></geometry>\n    </collision>")) +
           "); write radius=\"@guide.radius\" on the force field");
   // The same number is fine.
-  auto same = loadText(guidedScene("", true, kGuideFile, "0.000635"));
+  auto same = load(guidedScene({}, true, kGuideFile, 0.000635));
   EXPECT_EQ(guide(*same).radius(), 0.000635);
 
-  const std::string guide_line =
-      "<URDFNeedleGuide name=\"guide\" filename=\"" + kGuideFile + "\"/>\n";
-  expectIn(
-      loadError("<Node name=\"root\">\n<Node name=\"Needle\">\n" + guide_line +
-                "<MechanicalObject name=\"frames\" template=\"Rigid3d\" position=\"0 0 0 0 0 0 "
-                "1  0 0 1 0 0 0 1\"/>\n</Node></Node>"),
-      at + "attribute 'needle': /Needle/frames does not take its frames from this guide: "
-           "write position=\"@guide.position\" on it");
-  expectIn(
-      loadError("<Node name=\"root\">\n<Node name=\"Needle\">\n" + guide_line +
-                "<MechanicalObject name=\"points\" position=\"0 0 0  0 0 1\"/>\n</Node></Node>"),
-      at + "attribute 'needle': the mechanical state /Needle/points is Vec3d, expected "
-           "Rigid3d (the needle's frames)");
-  expectIn(loadError("<Node name=\"root\">\n<Node name=\"Needle\">\n<MechanicalObject "
-                     "name=\"frames\" template=\"Rigid3d\" position=\"@guide.position\"/>\n" +
-                     guide_line + "</Node></Node>"),
-           "bad.scn:4: error: URDFNeedleGuide 'guide': put this URDFNeedleGuide before "
+  expectIn(loadError(needleScene([](SceneNodeBuilder& needle) {
+             addGuide(needle);
+             needle.add("MechanicalObject", "frames")
+                 .set("template", "Rigid3d")
+                 .set("position", std::vector<double>{0, 0, 0, 0, 0, 0, 1, 0, 0, 1, 0, 0, 0, 1});
+           })),
+           at + "attribute 'needle': /Needle/frames does not take its frames from this guide: "
+                "write position=\"@guide.position\" on it");
+  expectIn(loadError(needleScene([](SceneNodeBuilder& needle) {
+             addGuide(needle);
+             needle.add("MechanicalObject", "points")
+                 .set("position", std::vector<Vec3>{{0, 0, 0}, {0, 0, 1}});
+           })),
+           at + "attribute 'needle': the mechanical state /Needle/points is Vec3d, expected "
+                "Rigid3d (the needle's frames)");
+  expectIn(loadError(needleScene([](SceneNodeBuilder& needle) {
+             needle.add("MechanicalObject", "frames")
+                 .set("template", "Rigid3d")
+                 .set("position", "@guide.position");
+             addGuide(needle);
+           })),
+           "bad.scn:5: error: URDFNeedleGuide 'guide': put this URDFNeedleGuide before "
            "/Needle/frames in the scene: the MechanicalObject copies the guide's frames at its "
            "own init");
   // The guide alone (no needle in its node) just computes the frames.
-  auto alone = loadText("<Node name=\"root\">" + guide_line + "</Node>");
+  SceneGraphBuilder alone_scene;
+  addGuide(alone_scene.root());
+  auto alone = load(alone_scene);
   EXPECT_EQ(alone->root().get<URDFNeedleGuide>()->position()->size(), 21u);
 }
 
