@@ -269,13 +269,14 @@ namespace {
 class SourceLinkTest : public testing::DiagnosticsTest {};
 
 TEST_F(SourceLinkTest, ALoadersTransformIsAppliedOnceThroughSrc) {
-  auto scene = loadText(std::string(R"(<Node name="root">
-  <MeshGmshLoader name="loader" filename=")") +
-                        HAYSTACK_TEST_DATA_DIR +
-                        R"(/meshes/cube_v22.msh" translation="10 0 0"/>
-  <TetrahedronSetTopologyContainer name="topology" src="@loader"/>
-  <MechanicalObject name="dofs" src="@loader"/>
-</Node>)");
+  SceneGraphBuilder builder;
+  builder.root()
+      .add("MeshGmshLoader", "loader")
+      .set("filename", std::string(HAYSTACK_TEST_DATA_DIR) + "/meshes/cube_v22.msh")
+      .set("translation", Vec3(10, 0, 0));
+  builder.root().add("TetrahedronSetTopologyContainer", "topology").set("src", "@loader");
+  builder.root().add("MechanicalObject", "dofs").set("src", "@loader");
+  auto scene = load(builder);
   auto* dofs = dynamic_cast<Vec3State*>(scene->root().findComponent("dofs"));
   ASSERT_NE(dofs, nullptr);
   ASSERT_GT(dofs->size(), 0u);

@@ -145,20 +145,33 @@ TEST_F(SofaAttributesTest, UseTopologyFalseKeepsTheTopologysPointsOut) {
 
 TEST_F(SofaAttributesTest, LinearSolversTakeSofasMatrixTemplates) {
   // SOFA names the assembled matrix type as the template; the same solvers run here.
-  for (
-      const char* solver :
-      {R"(<CGLinearSolver template="CompressedRowSparseMatrixMat3x3d" iterations="50" tolerance="1e-12" threshold="1e-12"/>)",
-       R"(<CGLinearSolver template="CompressedRowSparseMatrixd" iterations="50" tolerance="1e-12" threshold="1e-12"/>)",
-       R"(<SparseLDLSolver template="CompressedRowSparseMatrix"/>)",
-       R"(<SparseLDLSolver template="CompressedRowSparseMatrixMat3x3d"/>)"}) {
-    auto scene = loadText(std::string(R"(<Node name="root" gravity="0 -10 0">
-  <EulerImplicitSolver/>
-  )") + solver + R"(
-  <MechanicalObject name="dofs" position="0 0 0"/>
-  <UniformMass totalMass="1"/>
-</Node>)");
+  struct Solver {
+    const char* class_name;
+    SceneAttributes attributes;
+  };
+  for (const Solver& solver :
+       {Solver{"CGLinearSolver",
+               {{"template", "CompressedRowSparseMatrixMat3x3d"},
+                {"iterations", 50},
+                {"tolerance", 1e-12},
+                {"threshold", 1e-12}}},
+        Solver{"CGLinearSolver",
+               {{"template", "CompressedRowSparseMatrixd"},
+                {"iterations", 50},
+                {"tolerance", 1e-12},
+                {"threshold", 1e-12}}},
+        Solver{"SparseLDLSolver", {{"template", "CompressedRowSparseMatrix"}}},
+        Solver{"SparseLDLSolver", {{"template", "CompressedRowSparseMatrixMat3x3d"}}}}) {
+    SceneGraphBuilder builder;
+    builder.root().set("gravity", Vec3(0, -10, 0));
+    builder.root().add("EulerImplicitSolver");
+    builder.root().add(solver.class_name).set(solver.attributes);
+    builder.root().add("MechanicalObject", "dofs").set("position", Vec3(0, 0, 0));
+    builder.root().add("UniformMass").set("totalMass", 1);
+    auto scene = load(builder);
     scene->step();
-    EXPECT_NEAR(state(*scene, "dofs").v()[0].y(), -0.1, 1e-10) << solver;
+    EXPECT_NEAR(state(*scene, "dofs").v()[0].y(), -0.1, 1e-10)
+        << solver.class_name << " " << solver.attributes.front().second.text();
   }
 }
 

@@ -23,47 +23,70 @@ struct Placement {
 /// A needle placed by the URDF guide above a 4 cm block of tissue (the block example's mesh),
 /// pushed 2 cm in; the block is fixed outside a ball around `centre_x` (as the wall is fixed
 /// far from the entry point).
-std::string blockScene(const Placement& p) {
+SceneGraphBuilder blockScene(const Placement& p) {
   const std::string urdf = std::string(HAYSTACK_SCENES_DIR) + "/needle/needle_guide.urdf";
   const std::string mesh = std::string(HAYSTACK_SCENES_DIR) + "/meshes/block.msh";
-  auto n = [](double v) { return std::to_string(v); };
-  return R"(<Node name="root" dt="0.01" gravity="0 0 0">
-  <FreeMotionAnimationLoop parallelODESolving="true"/>
-  <GenericConstraintSolver name="constraintSolver" maxIterations="500" tolerance="1e-9"/>
-  <Node name="Tissue">
-    <EulerImplicitSolver name="odeSolver" rayleighMass="0.1"/>
-    <SparseLDLSolver name="linearSolver"/>
-    <MeshGmshLoader name="loader" filename=")" +
-         mesh + R"("/>
-    <TetrahedronSetTopologyContainer name="topology" src="@loader"/>
-    <MechanicalObject name="dofs" template="Vec3d" src="@loader"/>
-    <MeshMatrixMass name="mass" massDensity="1000" lumping="true"/>
-    <TetrahedronFEMForceField name="FEM" method="svd" youngModulus="5000" poissonRatio="0.45"/>
-    <SphereROI name="nearEntry" centers=")" +
-         n(p.centre_x) + R"( 0.02 0.04" radii="0.035"/>
-    <ComplementaryROI name="farFromEntry" nbSet="1" setS1="@nearEntry.indices"/>
-    <FixedConstraint name="fixed" indices="@farFromEntry.indices"/>
-    <LinearSolverConstraintCorrection/>
-  </Node>
-  <Node name="Needle">
-    <EulerImplicitSolver name="odeSolver" rayleighMass="1"/>
-    <SparseLDLSolver name="linearSolver"/>
-    <URDFNeedleGuide name="guide" filename=")" +
-         urdf + R"(" nbFrames="11" standoff="0.002"
-        jointNames="entry_x entry_y entry_z azimuth tilt"
-        jointValues=")" +
-         n(p.x) + " " + n(p.y) + " 0.04 " + n(p.azimuth) + " " + n(p.tilt) + R"("/>
-    <MechanicalObject name="frames" template="Rigid3d" position="@guide.position"/>
-    <MeshTopology name="lines" lines="@guide.edges"/>
-    <UniformMass name="mass" totalMass="0.001389" vertexMass="1 1 2.016e-07 0 0 0 2.418e-05 0 0 0 2.418e-05"/>
-    <FixedConstraint name="base" indices="0"/>
-    <BeamFEMForceField name="beams" radius="@guide.radius" youngModulus="7.5e10" poissonRatio="0.3"/>
-    <NeedleInsertionController name="controller" speed="0.04" maxDepth="0.02"/>
-    <LinearSolverConstraintCorrection/>
-  </Node>
-  <NeedleInsertionConstraint name="insertion" needle="@Needle/frames" tissue="@Tissue/dofs"
-      punctureForce="0.3" cuttingForce="0.2" frictionForce="0.02" pointSpacing="0.003"/>
-</Node>)";
+  SceneGraphBuilder scene;
+  scene.root().set("dt", 0.01).set("gravity", Vec3(0, 0, 0));
+  scene.root().add("FreeMotionAnimationLoop").set("parallelODESolving", true);
+  scene.root()
+      .add("GenericConstraintSolver", "constraintSolver")
+      .set("maxIterations", 500)
+      .set("tolerance", 1e-9);
+
+  SceneNodeBuilder& tissue = scene.root().child("Tissue");
+  tissue.add("EulerImplicitSolver", "odeSolver").set("rayleighMass", 0.1);
+  tissue.add("SparseLDLSolver", "linearSolver");
+  tissue.add("MeshGmshLoader", "loader").set("filename", mesh);
+  tissue.add("TetrahedronSetTopologyContainer", "topology").set("src", "@loader");
+  tissue.add("MechanicalObject", "dofs").set("template", "Vec3d").set("src", "@loader");
+  tissue.add("MeshMatrixMass", "mass").set("massDensity", 1000).set("lumping", true);
+  tissue.add("TetrahedronFEMForceField", "FEM")
+      .set("method", "svd")
+      .set("youngModulus", 5000)
+      .set("poissonRatio", 0.45);
+  tissue.add("SphereROI", "nearEntry")
+      .set("centers", Vec3(p.centre_x, 0.02, 0.04))
+      .set("radii", 0.035);
+  tissue.add("ComplementaryROI", "farFromEntry").set("nbSet", 1).set("setS1", "@nearEntry.indices");
+  tissue.add("FixedConstraint", "fixed").set("indices", "@farFromEntry.indices");
+  tissue.add("LinearSolverConstraintCorrection");
+
+  SceneNodeBuilder& needle = scene.root().child("Needle");
+  needle.add("EulerImplicitSolver", "odeSolver").set("rayleighMass", 1);
+  needle.add("SparseLDLSolver", "linearSolver");
+  needle.add("URDFNeedleGuide", "guide")
+      .set("filename", urdf)
+      .set("nbFrames", 11)
+      .set("standoff", 0.002)
+      .set("jointNames", "entry_x entry_y entry_z azimuth tilt")
+      .set("jointValues", std::vector<double>{p.x, p.y, 0.04, p.azimuth, p.tilt});
+  needle.add("MechanicalObject", "frames")
+      .set("template", "Rigid3d")
+      .set("position", "@guide.position");
+  needle.add("MeshTopology", "lines").set("lines", "@guide.edges");
+  // SOFA's rigid mass: the mass (kg), the volume, the inertia matrix per unit mass (row by row).
+  needle.add("UniformMass", "mass")
+      .set("totalMass", 0.001389)
+      .set("vertexMass",
+           std::vector<double>{1, 1, 2.016e-07, 0, 0, 0, 2.418e-05, 0, 0, 0, 2.418e-05});
+  needle.add("FixedConstraint", "base").set("indices", 0);
+  needle.add("BeamFEMForceField", "beams")
+      .set("radius", "@guide.radius")
+      .set("youngModulus", 7.5e10)
+      .set("poissonRatio", 0.3);
+  needle.add("NeedleInsertionController", "controller").set("speed", 0.04).set("maxDepth", 0.02);
+  needle.add("LinearSolverConstraintCorrection");
+
+  scene.root()
+      .add("NeedleInsertionConstraint", "insertion")
+      .set("needle", "@Needle/frames")
+      .set("tissue", "@Tissue/dofs")
+      .set("punctureForce", 0.3)
+      .set("cuttingForce", 0.2)
+      .set("frictionForce", 0.02)
+      .set("pointSpacing", 0.003);
+  return scene;
 }
 
 std::vector<Vec3> points(Scene& scene, const std::string& path) {
@@ -82,10 +105,10 @@ TEST_F(TargetedReinitTest, AnEditedAndReinitialisedInstanceRunsAsAFreshOneBitFor
   moved.azimuth = 0.6;
   moved.tilt = 0.25;
   moved.centre_x = 0.016;
-  auto fresh = loadText(blockScene(moved), "moved.scn");
+  auto fresh = load(blockScene(moved), "moved.scn");
   fresh->step(60);
 
-  auto reused = loadText(blockScene(Placement{}), "start.scn");
+  auto reused = load(blockScene(Placement{}), "start.scn");
   reused->step(25);  // a run with the old placement first: its state must not leak
   reused->reset();
   auto& guide = reused->component<components::URDFNeedleGuide>("/Needle/guide");
@@ -102,12 +125,12 @@ TEST_F(TargetedReinitTest, AnEditedAndReinitialisedInstanceRunsAsAFreshOneBitFor
   EXPECT_EQ(points(*reused, "/Needle/frames"), points(*fresh, "/Needle/frames"));
   EXPECT_EQ(points(*reused, "/Tissue/dofs"), points(*fresh, "/Tissue/dofs"));
   EXPECT_NE(points(*reused, "/Tissue/dofs"),
-            points(*loadText(blockScene(Placement{}), "start2.scn"), "/Tissue/dofs"))
+            points(*load(blockScene(Placement{}), "start2.scn"), "/Tissue/dofs"))
       << "the tissue moved";
 }
 
 TEST_F(TargetedReinitTest, OnlyTheEditedComponentsAndTheirDependentsAreReinitialised) {
-  auto scene = loadText(blockScene(Placement{}));
+  auto scene = load(blockScene(Placement{}));
   auto& guide = scene->component<components::URDFNeedleGuide>("/Needle/guide");
   auto centres = scene->field<std::vector<Vec3>>("/Tissue/nearEntry.centers");
   guide.setJointValue("tilt", 0.1);
@@ -136,7 +159,7 @@ TEST_F(TargetedReinitTest, OnlyTheEditedComponentsAndTheirDependentsAreReinitial
 }
 
 TEST_F(TargetedReinitTest, HandlesNameWhatIsWrong) {
-  auto scene = loadText(blockScene(Placement{}), "handles.scn");
+  auto scene = load(blockScene(Placement{}), "handles.scn");
   auto error = [&](auto make) {
     try {
       make();

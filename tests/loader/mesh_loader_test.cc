@@ -39,10 +39,11 @@ const std::vector<Triangle> kCubeBoundary = {{0, 1, 4}, {0, 3, 1}, {0, 4, 3}, {1
                                              {3, 4, 7}, {3, 7, 6}, {4, 5, 6}, {4, 6, 7}};
 
 /// A scene with one loader reading `file` (relative to `dir`, where the scene is said to be).
-std::string loaderScene(const std::string& loader, const std::string& file,
-                        const std::string& attributes = "") {
-  return "<Node name=\"root\">\n  <" + loader + " name=\"loader\" filename=\"" + file + "\" " +
-         attributes + "/>\n</Node>\n";
+SceneGraphBuilder loaderScene(const std::string& loader, const std::string& file,
+                              const SceneAttributes& attributes = {}) {
+  SceneGraphBuilder scene;
+  scene.root().add(loader, "loader").set("filename", file).set(attributes);
+  return scene;
 }
 
 MeshLoader& loaderOf(Scene& scene, const std::string& name = "loader") {
@@ -80,8 +81,8 @@ std::string caseName(const ::testing::TestParamInfo<Case>& param) {
 class MeshLoaderTest : public testing::DiagnosticsTest {
  protected:
   std::unique_ptr<Scene> load(const std::string& loader, const std::string& file,
-                              const std::string& attributes = "") {
-    return loadText(loaderScene(loader, file, attributes), kMeshDir + "/scene.xml");
+                              const SceneAttributes& attributes = {}) {
+    return DiagnosticsTest::load(loaderScene(loader, file, attributes), kMeshDir + "/scene.xml");
   }
 };
 
@@ -178,7 +179,7 @@ TEST_F(MeshLoaderTest, ObjReadsEveryCornerFormUnusedVerticesAndPolyLines) {
 TEST_F(MeshLoaderTest, ObjHandleSeamsMakesAVertexPerTextureCoordinateAndNormal) {
   // Per position, one vertex per (vt, vn) pair it is used with, in the pairs' order; the line's
   // corners have no vt/vn (a pair of their own); the unused vertex is dropped.
-  auto scene = load("MeshOBJLoader", "seams.obj", "handleSeams=\"1\"");
+  auto scene = load("MeshOBJLoader", "seams.obj", {{"handleSeams", 1}});
   MeshLoader& loader = loaderOf(*scene);
   const Vec3 a(0, 0, 0), b(1, 0, 0), c(1, 1, 0), d(0, 1, 0);
   EXPECT_EQ(loader.position().value(), (std::vector<Vec3>{a, a, b, b, c, c, c, d}));
@@ -196,7 +197,7 @@ TEST_F(MeshLoaderTest, ObjPolygonsAreFansAndAFileOfPointsLoads) {
 }
 
 TEST_F(MeshLoaderTest, TriangulateSplitsQuadsOfEveryFormat) {
-  auto obj = load("MeshOBJLoader", "cube_quads.obj", "triangulate=\"1\"");
+  auto obj = load("MeshOBJLoader", "cube_quads.obj", {{"triangulate", 1}});
   MeshLoader& loader = loaderOf(*obj);
   EXPECT_TRUE(loader.quads()->empty());
   ASSERT_EQ(loader.triangles()->size(), 12u);
@@ -206,7 +207,7 @@ TEST_F(MeshLoaderTest, TriangulateSplitsQuadsOfEveryFormat) {
     volume += p[t[0]].dot(p[t[1]].cross(p[t[2]])) / 6;
   EXPECT_NEAR(volume, 1.0, 1e-12) << "still outward";
   // A Gmsh quad: its two triangles come after the file's triangles.
-  auto gmsh = load("MeshGmshLoader", "strip_mixed_v22.msh", "triangulate=\"1\"");
+  auto gmsh = load("MeshGmshLoader", "strip_mixed_v22.msh", {{"triangulate", 1}});
   EXPECT_EQ(loaderOf(*gmsh).triangles().value(),
             (std::vector<Triangle>{{1, 2, 5}, {1, 5, 4}, {0, 1, 4}, {0, 4, 3}}));
   EXPECT_TRUE(loaderOf(*gmsh).quads()->empty());
@@ -215,7 +216,7 @@ TEST_F(MeshLoaderTest, TriangulateSplitsQuadsOfEveryFormat) {
 TEST_F(MeshLoaderTest, CreateSubelementsAddsTheMissingFacesAndEdges) {
   // Five tetrahedra of the cube: 16 distinct faces (the middle one shares its 4), 18 edges (12
   // of the cube, 6 diagonals); none twice in any orientation.
-  auto scene = load("MeshGmshLoader", "cube_v22.msh", "createSubelements=\"1\"");
+  auto scene = load("MeshGmshLoader", "cube_v22.msh", {{"createSubelements", 1}});
   MeshLoader& loader = loaderOf(*scene);
   const auto& triangles = loader.triangles().value();
   const auto& edges = loader.edges().value();
@@ -242,7 +243,7 @@ TEST_F(MeshLoaderTest, CreateSubelementsAddsTheMissingFacesAndEdges) {
 }
 
 TEST_F(MeshLoaderTest, OnlyAttachedPointsDropsAndRenumbers) {
-  auto scene = load("MeshOBJLoader", "seams.obj", "onlyAttachedPoints=\"1\"");
+  auto scene = load("MeshOBJLoader", "seams.obj", {{"onlyAttachedPoints", 1}});
   MeshLoader& loader = loaderOf(*scene);
   EXPECT_EQ(loader.position().value(),
             (std::vector<Vec3>{{0, 0, 0}, {1, 0, 0}, {1, 1, 0}, {0, 1, 0}}));
@@ -252,19 +253,21 @@ TEST_F(MeshLoaderTest, OnlyAttachedPointsDropsAndRenumbers) {
 
 TEST_F(MeshLoaderTest, TransformationMatrixReplacesTranslationRotationAndScale) {
   // A quarter turn about z and a translation, as SOFA's 4x4 `transformation` (row by row).
-  const std::string matrix = "transformation=\"0 -1 0 1  1 0 0 2  0 0 1 3  0 0 0 1\"";
-  auto scene = load("MeshGmshLoader", "cube_v22.msh", matrix);
+  const std::vector<double> matrix = {0, -1, 0, 1, 1, 0, 0, 2, 0, 0, 1, 3, 0, 0, 0, 1};
+  auto scene = load("MeshGmshLoader", "cube_v22.msh", {{"transformation", matrix}});
   const auto& p = loaderOf(*scene).position().value();
   EXPECT_EQ(p[1], Vec3(1, 3, 3));  // (1, 0, 0)
   EXPECT_EQ(p[3], Vec3(0, 2, 3));  // (0, 1, 0)
-  auto both = load("MeshGmshLoader", "cube_v22.msh", matrix + " translation=\"5 5 5\"");
+  auto both = load("MeshGmshLoader", "cube_v22.msh",
+                   {{"transformation", matrix}, {"translation", Vec3(5, 5, 5)}});
   EXPECT_EQ(loaderOf(*both).position().value(), p) << "the matrix wins";
   int infos = 0;
   for (const auto& d : seen())
     if (d.message.find("'transformation' is given") != std::string::npos) ++infos;
   EXPECT_EQ(infos, 1);
   EXPECT_NE(loadError(loaderScene("MeshGmshLoader", "cube_v22.msh",
-                                  "transformation=\"1 0 0 0  0 1 0 0  0 0 1 0  1 0 0 1\""),
+                                  {{"transformation", std::vector<double>{1, 0, 0, 0, 0, 1, 0, 0, 0,
+                                                                          0, 1, 0, 1, 0, 0, 1}}}),
                       kMeshDir + "/scene.xml")
                 .find("not an affine transformation: the last row must be 0 0 0 1"),
             std::string::npos);
@@ -311,7 +314,9 @@ TEST_F(MeshLoaderTest, GmshPhysicalTagsOfVersion4ComeFromEntities) {
 
 TEST_F(MeshLoaderTest, TransformIsScaleThenRotationXYZThenTranslation) {
   auto scene = load("MeshGmshLoader", "cube_v22.msh",
-                    "scale3d=\"2 3 4\" rotation=\"90 0 90\" translation=\"10 20 30\"");
+                    {{"scale3d", Vec3(2, 3, 4)},
+                     {"rotation", Vec3(90, 0, 90)},  // degrees
+                     {"translation", Vec3(10, 20, 30)}});
   const auto& p = loaderOf(*scene).position().value();
   // (1,0,0) → scale (2,0,0) → Rx(90°) (2,0,0) → Rz(90°) (0,2,0) → + t
   EXPECT_LT((p[1] - Vec3(10, 22, 30)).norm(), 1e-12);
@@ -323,7 +328,7 @@ TEST_F(MeshLoaderTest, TransformIsScaleThenRotationXYZThenTranslation) {
 }
 
 TEST_F(MeshLoaderTest, UniformScaleMultipliesScale3d) {
-  auto scene = load("MeshGmshLoader", "cube_v22.msh", "scale=\"0.5\" scale3d=\"1 2 1\"");
+  auto scene = load("MeshGmshLoader", "cube_v22.msh", {{"scale", 0.5}, {"scale3d", Vec3(1, 2, 1)}});
   EXPECT_EQ(loaderOf(*scene).position().value()[6], Vec3(0.5, 1, 0.5));
 }
 
@@ -402,7 +407,7 @@ class MalformedMeshTest : public MeshLoaderTest,
 TEST_P(MalformedMeshTest, FailsWithItsMessage) {
   const MalformedCase& c = GetParam();
   const std::string label = kMalformedDir + "/scene.xml";
-  const std::string expected = label + ":2: error: " + c.loader +
+  const std::string expected = label + ":3: error: " + c.loader +
                                " 'loader': attribute 'filename': " + kMalformedDir + "/" + c.file +
                                c.message + "\n";
   EXPECT_EQ(loadError(loaderScene(c.loader, c.file), label), expected);
@@ -526,7 +531,7 @@ TEST_F(MeshLoaderTest, MissingFileNamesWhereItLooked) {
   const std::string cwd = std::filesystem::current_path().string();
   EXPECT_EQ(loadError(loaderScene("MeshGmshLoader", "missing.msh"), label),
             label +
-                ":2: error: MeshGmshLoader 'loader': attribute 'filename': cannot find the mesh "
+                ":3: error: MeshGmshLoader 'loader': attribute 'filename': cannot find the mesh "
                 "file \"missing.msh\" (looked in " +
                 kMalformedDir + " and in the working directory " + cwd +
                 "; no SOFA_DATA_PATH or --data-path)\n");
@@ -544,7 +549,8 @@ TEST_F(MeshLoaderTest, RelativeNamesResolveThroughSofasDataPath) {
   std::filesystem::copy_file(kMeshDir + "/cube_surface.obj", share + "/mesh/cube.obj");
   const std::string path = std::string("/nonexistent/first:") + share;
   ScopedDataPath data_path(path.c_str());
-  auto scene = loadText(loaderScene("MeshOBJLoader", "mesh/cube.obj"), "/elsewhere/scene.xml");
+  auto scene =
+      DiagnosticsTest::load(loaderScene("MeshOBJLoader", "mesh/cube.obj"), "/elsewhere/scene.xml");
   auto* loader = scene->root().findComponent("loader");
   ASSERT_NE(loader, nullptr);
   EXPECT_EQ(loader->findField("position")->print().empty(), false);
@@ -558,10 +564,10 @@ TEST_F(MeshLoaderTest, NoFileNameIsAnError) {
 }
 
 TEST_F(MeshLoaderTest, ZeroScaleIsAnError) {
-  EXPECT_EQ(loadError(loaderScene("MeshGmshLoader", "cube_v22.msh", "scale3d=\"1 0 1\""),
+  EXPECT_EQ(loadError(loaderScene("MeshGmshLoader", "cube_v22.msh", {{"scale3d", Vec3(1, 0, 1)}}),
                       kMeshDir + "/scene.xml"),
             kMeshDir +
-                "/scene.xml:2: error: MeshGmshLoader 'loader': attribute 'scale3d': expected "
+                "/scene.xml:3: error: MeshGmshLoader 'loader': attribute 'scale3d': expected "
                 "three finite non-zero scale factors, got \"1 0 1\"\n");
 }
 

@@ -28,11 +28,12 @@ TopologyContainer& topologyOf(Scene& scene, const std::string& name = "topology"
 }
 
 /// A loader of `file` and a topology `container` taking its mesh.
-std::string sceneWith(const std::string& loader, const std::string& file,
-                      const std::string& container, const std::string& attributes = "") {
-  return "<Node name=\"root\">\n  <" + loader + " name=\"loader\" filename=\"" + file +
-         "\"/>\n  <" + container + " name=\"topology\" src=\"@loader\" " + attributes +
-         "/>\n</Node>\n";
+SceneGraphBuilder sceneWith(const std::string& loader, const std::string& file,
+                            const std::string& container, const SceneAttributes& attributes = {}) {
+  SceneGraphBuilder scene;
+  scene.root().add(loader, "loader").set("filename", file);
+  scene.root().add(container, "topology").set("src", "@loader").set(attributes);
+  return scene;
 }
 
 /// Every boundary triangle's normal points away from the centre of the (convex) mesh, and the
@@ -59,6 +60,9 @@ class TopologyTest : public testing::DiagnosticsTest {
  protected:
   std::unique_ptr<Scene> load(const std::string& xml) {
     return loadText(xml, kMeshDir + "/scene.xml");
+  }
+  std::unique_ptr<Scene> load(const SceneGraphBuilder& scene) {
+    return DiagnosticsTest::load(scene, kMeshDir + "/scene.xml");
   }
 };
 
@@ -103,7 +107,7 @@ TEST_F(TopologyTest, BoundaryIsOutwardForInvertedTetrahedra) {
 
 TEST_F(TopologyTest, GivenTrianglesAreKeptAndEdgesStillComeFromTetrahedra) {
   auto scene = load(sceneWith("MeshGmshLoader", "cube_v41.msh", "TetrahedronSetTopologyContainer",
-                              "triangles=\"0 1 4\""));
+                              {{"triangles", std::vector<Index>{0, 1, 4}}}));
   TopologyContainer& topology = topologyOf(*scene);
   EXPECT_EQ(topology.triangles(), (std::vector<Triangle>{{0, 1, 4}}));
   EXPECT_EQ(topology.edges().size(), 18u);
@@ -158,8 +162,8 @@ TEST_F(TopologyTest, EdgeSetCountsPoints) {
 
 TEST_F(TopologyTest, InstancesShareDerivedData) {
   const SceneDescription description =
-      parseSceneText(sceneWith("MeshGmshLoader", "cube_v1.msh", "TetrahedronSetTopologyContainer"),
-                     kMeshDir + "/scene.xml");
+      sceneWith("MeshGmshLoader", "cube_v1.msh", "TetrahedronSetTopologyContainer")
+          .description(kMeshDir + "/scene.xml");
   SceneOptions options;
   options.resources = std::make_shared<ResourceCache>();
   auto a = instantiateScene(description, testing::testFactory(), options);
@@ -274,17 +278,18 @@ TEST_F(TopologyTest, MeshTopologyReadsAFileItself) {
 }
 
 TEST_F(TopologyTest, MeshTopologyFileErrors) {
-  EXPECT_NE(loadError("<Node name=\"root\">\n  <MeshTopology name=\"t\" filename=\"" + kMeshDir +
-                          "/cube_v22.msh\" position=\"0 0 0\"/>\n</Node>\n",
-                      "scene.xml")
+  SceneGraphBuilder both;
+  both.root()
+      .add("MeshTopology", "t")
+      .set("filename", kMeshDir + "/cube_v22.msh")
+      .set("position", Vec3(0, 0, 0));
+  EXPECT_NE(loadError(both, "scene.xml")
                 .find("attribute 'filename': give either a mesh file or 'position' (and the other "
                       "arrays), not both"),
             std::string::npos);
-  EXPECT_NE(loadError("<Node name=\"root\">\n  <MeshTopology name=\"t\" filename=\"" + kMeshDir +
-                          "/cube_v22.msh.bak\"/>\n</Node>\n",
-                      "scene.xml")
-                .find("cannot find the mesh file"),
-            std::string::npos);
+  SceneGraphBuilder missing;
+  missing.root().add("MeshTopology", "t").set("filename", kMeshDir + "/cube_v22.msh.bak");
+  EXPECT_NE(loadError(missing, "scene.xml").find("cannot find the mesh file"), std::string::npos);
   EXPECT_EQ(loadError("<Node name=\"root\">\n  <MeshTopology name=\"t\" position=\"0 0 0  1 0 0  "
                       "1 1 0  0 1 0  0 0 1  1 0 1  1 1 1  0 1 1\" hexas=\"0 1 2 3 4 5 6 9\"/>\n"
                       "</Node>\n",

@@ -13,7 +13,6 @@
 #include "components/mapping/barycentric_mapping.h"
 #include "framework/mechanical_system.h"
 #include "tests/mapping/tet_block.h"
-#include "tests/spring_scenes.h"
 #include "tests/test_support.h"
 
 namespace haystack {
@@ -23,38 +22,44 @@ using components::BarycentricMapping;
 
 class MappedSolverTest : public testing::DiagnosticsTest {};
 
+// The linear solvers the runs compare: direct, and CG converged to rounding.
+void directSolver(SceneNodeBuilder& node) { node.add("SparseLDLSolver", "solver"); }
+void convergedCG(SceneNodeBuilder& node) {
+  node.add("CGLinearSolver", "solver")
+      .set("iterations", 2000)
+      .set("tolerance", 1e-14)
+      .set("threshold", 1e-300);
+}
+
 /// A 3 x 2 x 2 cantilever of tetrahedra 0.1 m apart with springs on its edges (30 N per unit
 /// length: 300 N/m on the 0.1 m edges), fixed at x = 0
 /// (through a BoxROI), and a child node of mapped points holding `extra`. `block_extra` goes into
-/// the block's node.
-std::string cantilever(const std::string& solver, const std::vector<Vec3>& points,
-                       const std::string& extra, const std::string& block_extra = "") {
+/// the block's node; `mapping` are more attributes of the BarycentricMapping.
+SceneGraphBuilder cantilever(const testing::NodeContent& solver, const std::vector<Vec3>& points,
+                             const testing::NodeContent& extra = nullptr,
+                             const testing::NodeContent& block_extra = nullptr,
+                             const SceneAttributes& mapping = {}) {
   const testing::TetBlock block(3, 2, 2, 0.1);
-  return R"(<Node name="root" dt="0.02" gravity="0 -9.81 0">
-  <DefaultAnimationLoop/>
-  <Node name="Block">
-    <EulerImplicitSolver name="ode" rayleighMass="0.1" rayleighStiffness="0.01"/>
-    )" + solver +
-         R"(
-    <MeshTopology name="topo" position=")" +
-         block.positionText() + R"(" tetrahedra=")" + block.tetrahedraText() + R"("/>
-    <MechanicalObject name="dofs"/>
-    <UniformMass name="mass" totalMass="1"/>
-    <MeshSpringForceField name="springs" stiffness="30" damping="0.01"/>
-    <BoxROI name="roi" box="-0.01 -1 -1  0.01 1 1"/>
-    <FixedConstraint name="fix" indices="@roi.indices"/>
-    )" + block_extra +
-         R"(
-    <Node name="Points">
-      <MechanicalObject name="points" position=")" +
-         testing::TetBlock::join(points) + R"("/>
-      <BarycentricMapping name="map"/>
-      )" +
-         extra +
-         R"(
-    </Node>
-  </Node>
-</Node>)";
+  SceneGraphBuilder scene;
+  scene.root().set("dt", 0.02).set("gravity", Vec3(0, -9.81, 0));
+  scene.root().add("DefaultAnimationLoop");
+  SceneNodeBuilder& body = scene.root().child("Block");
+  body.add("EulerImplicitSolver", "ode").set("rayleighMass", 0.1).set("rayleighStiffness", 0.01);
+  solver(body);
+  body.add("MeshTopology", "topo")
+      .set("position", block.points)
+      .set("tetrahedra", block.tetrahedra);
+  body.add("MechanicalObject", "dofs");
+  body.add("UniformMass", "mass").set("totalMass", 1);
+  body.add("MeshSpringForceField", "springs").set("stiffness", 30).set("damping", 0.01);
+  body.add("BoxROI", "roi").set("box", std::vector<double>{-0.01, -1, -1, 0.01, 1, 1});
+  body.add("FixedConstraint", "fix").set("indices", "@roi.indices");
+  if (block_extra) block_extra(body);
+  SceneNodeBuilder& mapped = body.child("Points");
+  mapped.add("MechanicalObject", "points").set("position", points);
+  mapped.add("BarycentricMapping", "map").set(mapping);
+  if (extra) extra(mapped);
+  return scene;
 }
 
 template <class T>
@@ -76,7 +81,7 @@ const Vec3 kTip(0.3, 0.2, 0.2);
 
 TEST_F(MappedSolverTest, MappedPointsFollowTheSaggingBlock) {
   const std::vector<Vec3> points = {Vec3(0.25, 0.1, 0.1), Vec3(0.15, 0.05, 0.17), kTip};
-  auto scene = loadText(cantilever(testing::kDirectSolver, points, ""));
+  auto scene = load(cantilever(directSolver, points));
   auto* dofs = find<Vec3State>(*scene, "/Block/dofs");
   auto* out = find<Vec3State>(*scene, "/Block/Points/points");
   auto* map = find<BarycentricMapping>(*scene, "/Block/Points/map");
@@ -96,20 +101,24 @@ TEST_F(MappedSolverTest, MappedPointsFollowTheSaggingBlock) {
 }
 
 TEST_F(MappedSolverTest, ForceOnAMappedPointActsLikeTheForceOnItsNode) {
-  const std::string force = "force=\"0.2 -0.5 0.3\"";
-  auto direct = loadText(cantilever(testing::kDirectSolver, {Vec3(0.25, 0.1, 0.1)}, "",
-                                    "<ConstantForceField name=\"push\" indices=\"" +
-                                        std::to_string(kTipNode) + "\" " + force + "/>"));
+  const Vec3 force(0.2, -0.5, 0.3);  // N
+  auto direct =
+      load(cantilever(directSolver, {Vec3(0.25, 0.1, 0.1)}, nullptr, [&](SceneNodeBuilder& block) {
+        block.add("ConstantForceField", "push").set("indices", kTipNode).set("force", force);
+      }));
   auto mapped =
-      loadText(cantilever(testing::kDirectSolver, {Vec3(0.25, 0.1, 0.1), kTip},
-                          "<ConstantForceField name=\"push\" indices=\"1\" " + force + "/>"));
+      load(cantilever(directSolver, {Vec3(0.25, 0.1, 0.1), kTip}, [&](SceneNodeBuilder& points) {
+        points.add("ConstantForceField", "push").set("indices", 1).set("force", force);
+      }));
   // The same, one mapping further down: Points → Copy (identity).
-  auto chained = loadText(cantilever(testing::kDirectSolver, {Vec3(0.25, 0.1, 0.1), kTip},
-                                     "<Node name=\"Copy\"><MechanicalObject name=\"copy\" "
-                                     "position=\"0.25 0.1 0.1  0.3 0.2 0.2\"/>"
-                                     "<IdentityMapping name=\"same\"/>"
-                                     "<ConstantForceField name=\"push\" indices=\"1\" " +
-                                         force + "/></Node>"));
+  auto chained =
+      load(cantilever(directSolver, {Vec3(0.25, 0.1, 0.1), kTip}, [&](SceneNodeBuilder& points) {
+        SceneNodeBuilder& copy = points.child("Copy");
+        copy.add("MechanicalObject", "copy")
+            .set("position", std::vector<Vec3>{Vec3(0.25, 0.1, 0.1), Vec3(0.3, 0.2, 0.2)});
+        copy.add("IdentityMapping", "same");
+        copy.add("ConstantForceField", "push").set("indices", 1).set("force", force);
+      }));
   for (auto* s : {direct.get(), mapped.get(), chained.get()}) s->step(20);
   const auto& reference = find<Vec3State>(*direct, "/Block/dofs")->x();
   EXPECT_GT((reference[kTipNode] - kTip).norm(), 1e-2) << "the force moves the tip";
@@ -118,14 +127,17 @@ TEST_F(MappedSolverTest, ForceOnAMappedPointActsLikeTheForceOnItsNode) {
 }
 
 // A stretched spring between two mapped points, and a mass on the mapped points.
-const char* kMappedSpringAndMass =
-    "<StiffSpringForceField name=\"spring\" object1=\"@points\" object2=\"@points\" "
-    "spring=\"0 1 500 0.2 0.05\"/>\n"
-    "<UniformMass name=\"pointMass\" totalMass=\"0.3\"/>";
+void mappedSpringAndMass(SceneNodeBuilder& points) {
+  points.add("StiffSpringForceField", "spring")
+      .set("object1", "@points")
+      .set("object2", "@points")
+      .set("spring", "0 1 500 0.2 0.05");  // points 0 and 1, 500 N/m, damping 0.2, rest 0.05 m
+  points.add("UniformMass", "pointMass").set("totalMass", 0.3);
+}
 const std::vector<Vec3> kSpringEnds = {Vec3(0.28, 0.03, 0.05), Vec3(0.12, 0.17, 0.18)};
 
 TEST_F(MappedSolverTest, AssembledJtKJMatchesTheMatrixFreeProducts) {
-  auto scene = loadText(cantilever(testing::kDirectSolver, kSpringEnds, kMappedSpringAndMass));
+  auto scene = load(cantilever(directSolver, kSpringEnds, mappedSpringAndMass));
   scene->step(5);  // a deformed state, with velocities
   Node* block = scene->root().findNode("Block");
   MechanicalSystem system;
@@ -150,9 +162,9 @@ TEST_F(MappedSolverTest, AssembledJtKJMatchesTheMatrixFreeProducts) {
 }
 
 TEST_F(MappedSolverTest, DirectAndIterativeSolversAgreeWithAForceFieldOnAMappedState) {
-  auto ldl = loadText(cantilever(testing::kDirectSolver, kSpringEnds, kMappedSpringAndMass));
-  auto cg = loadText(cantilever(testing::kConvergedCG, kSpringEnds, kMappedSpringAndMass));
-  auto free_ends = loadText(cantilever(testing::kDirectSolver, kSpringEnds, ""));
+  auto ldl = load(cantilever(directSolver, kSpringEnds, mappedSpringAndMass));
+  auto cg = load(cantilever(convergedCG, kSpringEnds, mappedSpringAndMass));
+  auto free_ends = load(cantilever(directSolver, kSpringEnds));
   for (auto* s : {ldl.get(), cg.get(), free_ends.get()}) s->step(15);
   const auto& x = find<Vec3State>(*ldl, "/Block/dofs")->x();
   EXPECT_LT(maxDifference(find<Vec3State>(*cg, "/Block/dofs")->x(), x), 1e-9);
@@ -161,7 +173,7 @@ TEST_F(MappedSolverTest, DirectAndIterativeSolversAgreeWithAForceFieldOnAMappedS
 }
 
 TEST_F(MappedSolverTest, ResetReplaysTheRunExactly) {
-  auto scene = loadText(cantilever(testing::kDirectSolver, kSpringEnds, kMappedSpringAndMass));
+  auto scene = load(cantilever(directSolver, kSpringEnds, mappedSpringAndMass));
   auto* points = find<Vec3State>(*scene, "/Block/Points/points");
   scene->step(10);
   const std::vector<Vec3> first = points->x();
@@ -177,10 +189,8 @@ TEST_F(MappedSolverTest, ResetReplaysTheRunExactly) {
 }
 
 TEST_F(MappedSolverTest, SofaTemplateSpellingIsAccepted) {
-  std::string xml = cantilever(testing::kDirectSolver, kSpringEnds, "");
-  const std::string tag = "<BarycentricMapping";
-  xml.replace(xml.find(tag), tag.size(), tag + " template=\"Vec3d,Vec3d\"");
-  auto scene = loadText(xml);
+  auto scene =
+      load(cantilever(directSolver, kSpringEnds, nullptr, nullptr, {{"template", "Vec3d,Vec3d"}}));
   EXPECT_NE(dynamic_cast<BaseMapping*>(scene->root().findComponent("/Block/Points/map")), nullptr);
 }
 

@@ -29,23 +29,21 @@ class MappingTest : public testing::DiagnosticsTest {
   }
 };
 
-/// A 3 x 2 x 2 block of tetrahedra 0.1 m apart, and below it a node of mapped points.
-std::string mappedBlockScene(const std::vector<Vec3>& points, const std::string& mapping) {
+/// A 3 x 2 x 2 block of tetrahedra 0.1 m apart, and below it a node of points mapped to it by
+/// a BarycentricMapping.
+SceneGraphBuilder mappedBlockScene(const std::vector<Vec3>& points) {
   const testing::TetBlock block(3, 2, 2, 0.1);
-  return R"(<Node name="root" gravity="0 0 0">
-  <Node name="Block">
-    <MeshTopology name="topo" position=")" +
-         block.positionText() + R"(" tetrahedra=")" + block.tetrahedraText() + R"("/>
-    <MechanicalObject name="dofs"/>
-    <Node name="Points">
-      <MechanicalObject name="points" position=")" +
-         testing::TetBlock::join(points) + R"("/>
-      )" +
-         mapping +
-         R"(
-    </Node>
-  </Node>
-</Node>)";
+  SceneGraphBuilder scene;
+  scene.root().set("gravity", Vec3(0, 0, 0));
+  SceneNodeBuilder& body = scene.root().child("Block");
+  body.add("MeshTopology", "topo")
+      .set("position", block.points)
+      .set("tetrahedra", block.tetrahedra);
+  body.add("MechanicalObject", "dofs");
+  SceneNodeBuilder& mapped = body.child("Points");
+  mapped.add("MechanicalObject", "points").set("position", points);
+  mapped.add("BarycentricMapping", "map");
+  return scene;
 }
 
 std::vector<Vec3> randomPoints(std::mt19937& rng, int n, const Vec3& lo, const Vec3& hi) {
@@ -65,9 +63,8 @@ T* find(Scene& scene, const std::string& path) {
 
 TEST_F(MappingTest, Derivatives_BarycentricMapping_Vec3d) {
   std::mt19937 rng(1);
-  auto scene = loadText(
-      mappedBlockScene(randomPoints(rng, 40, Vec3(0.01, 0.01, 0.01), Vec3(0.29, 0.19, 0.19)),
-                       "<BarycentricMapping name=\"map\"/>"));
+  auto scene =
+      load(mappedBlockScene(randomPoints(rng, 40, Vec3(0.01, 0.01, 0.01), Vec3(0.29, 0.19, 0.19))));
   auto* map = find<BarycentricMapping>(*scene, "/Block/Points/map");
   EXPECT_EQ(map->input(), scene->root().findComponent("/Block/dofs")) << "default input: @../";
   EXPECT_EQ(map->output(), scene->root().findComponent("/Block/Points/points"));
@@ -78,15 +75,13 @@ TEST_F(MappingTest, Derivatives_BarycentricMapping_Vec3d) {
 
 TEST_F(MappingTest, Derivatives_IdentityMapping_Vec3d) {
   const testing::TetBlock block(1, 1, 1, 0.1);
-  auto scene = loadText(R"(<Node name="root" gravity="0 0 0">
-  <MechanicalObject name="dofs" position=")" +
-                        block.positionText() + R"("/>
-  <Node name="Copy">
-    <MechanicalObject name="copy" position=")" +
-                        block.positionText() + R"("/>
-    <IdentityMapping name="map" input="@../dofs" output="@copy"/>
-  </Node>
-</Node>)");
+  SceneGraphBuilder builder;
+  builder.root().set("gravity", Vec3(0, 0, 0));
+  builder.root().add("MechanicalObject", "dofs").set("position", block.points);
+  SceneNodeBuilder& copy_node = builder.root().child("Copy");
+  copy_node.add("MechanicalObject", "copy").set("position", block.points);
+  copy_node.add("IdentityMapping", "map").set("input", "@../dofs").set("output", "@copy");
+  auto scene = load(builder);
   auto* map = find<BaseMapping>(*scene, "/Copy/map");
   testing::expectMappingDerivatives(*map, 1e-9);
   auto* dofs = find<Vec3State>(*scene, "/dofs");
@@ -102,7 +97,7 @@ TEST_F(MappingTest, BarycentricReproducesAnAffineMotionExactly) {
   auto points = randomPoints(rng, 48, Vec3(0, 0, 0), Vec3(0.3, 0.2, 0.2));
   points.push_back(Vec3(0.35, 0.1, 0.1));
   points.push_back(Vec3(-0.02, 0.25, 0.1));
-  auto scene = loadText(mappedBlockScene(points, "<BarycentricMapping name=\"map\"/>"));
+  auto scene = load(mappedBlockScene(points));
   auto* map = find<BarycentricMapping>(*scene, "/Block/Points/map");
   auto* dofs = find<Vec3State>(*scene, "/Block/dofs");
   auto* out = find<Vec3State>(*scene, "/Block/Points/points");
@@ -143,17 +138,17 @@ TEST_F(MappingTest, GridSearchAgreesWithBruteForce) {
   std::uniform_real_distribution<double> jitter(-0.02, 0.02);
   for (auto& p : block.points) p += Vec3(jitter(rng), jitter(rng), jitter(rng));
   const auto points = randomPoints(rng, 500, Vec3(-0.1, -0.1, -0.1), Vec3(0.7, 0.6, 0.5));
-  auto scene = loadText(R"(<Node name="root" gravity="0 0 0">
-  <MeshTopology name="topo" position=")" +
-                        block.positionText() + R"(" tetrahedra=")" + block.tetrahedraText() +
-                        R"("/>
-  <MechanicalObject name="dofs"/>
-  <Node name="Points">
-    <MechanicalObject name="points" position=")" +
-                        testing::TetBlock::join(points) + R"("/>
-    <BarycentricMapping name="map"/>
-  </Node>
-</Node>)");
+  SceneGraphBuilder builder;
+  builder.root().set("gravity", Vec3(0, 0, 0));
+  builder.root()
+      .add("MeshTopology", "topo")
+      .set("position", block.points)
+      .set("tetrahedra", block.tetrahedra);
+  builder.root().add("MechanicalObject", "dofs");
+  SceneNodeBuilder& mapped = builder.root().child("Points");
+  mapped.add("MechanicalObject", "points").set("position", points);
+  mapped.add("BarycentricMapping", "map");
+  auto scene = load(builder);
   auto* map = find<BarycentricMapping>(*scene, "/Points/map");
   const auto& x = block.points;
   int inside = 0;
@@ -181,9 +176,8 @@ TEST_F(MappingTest, GridSearchAgreesWithBruteForce) {
 TEST_F(MappingTest, InstancesAndReinitShareTheBinding) {
   std::mt19937 rng(5);
   const auto description =
-      parseSceneText(mappedBlockScene(randomPoints(rng, 30, Vec3(0, 0, 0), Vec3(0.3, 0.2, 0.2)),
-                                      "<BarycentricMapping name=\"map\"/>"),
-                     "shared.scn");
+      mappedBlockScene(randomPoints(rng, 30, Vec3(0, 0, 0), Vec3(0.3, 0.2, 0.2)))
+          .description("shared.scn");
   SceneOptions options;
   options.resources = std::make_shared<ResourceCache>();
   auto a = instantiateScene(description, testing::testFactory(), options);

@@ -8,13 +8,13 @@
 
 #include <cmath>
 #include <random>
-#include <sstream>
 #include <string>
+#include <utility>
+#include <vector>
 
 #include "components/mapping/rigid_mapping.h"
 #include "framework/mechanical_system.h"
 #include "tests/derivative_checks.h"
-#include "tests/spring_scenes.h"
 #include "tests/test_support.h"
 
 namespace haystack {
@@ -35,34 +35,41 @@ const Quat kTurn0(Eigen::AngleAxisd(0.8, Vec3(1, 2, -1).normalized()));
 const Quat kTurn1(Eigen::AngleAxisd(-2.1, Vec3(0, 1, 3).normalized()));
 const Vec3 kCenter0(0.1, -0.2, 0.3), kCenter1(-0.4, 0.5, 0.05);
 
-std::string text(const Vec3& v) {
-  std::ostringstream s;
-  s.precision(17);
-  s << v.x() << ' ' << v.y() << ' ' << v.z();
-  return s.str();
-}
-std::string text(const Quat& q) {
-  std::ostringstream s;
-  s.precision(17);
-  s << q.x() << ' ' << q.y() << ' ' << q.z() << ' ' << q.w();
-  return s.str();
+/// Rigid3d positions as SOFA lists them: each frame's centre (m), then its quaternion x y z w.
+std::vector<double> rigidPositions(const std::vector<std::pair<Vec3, Quat>>& frames) {
+  std::vector<double> out;
+  for (const auto& [c, q] : frames)
+    out.insert(out.end(), {c.x(), c.y(), c.z(), q.x(), q.y(), q.z(), q.w()});
+  return out;
 }
 
 /// Two frames, and a child node of three points with a RigidMapping holding `attributes`.
-std::string twoFrames(const std::string& points, const std::string& attributes) {
-  return "<Node name=\"root\" gravity=\"0 0 0\"><Node name=\"body\">"
-         "<MechanicalObject name=\"frames\" template=\"Rigid3d\" position=\"" +
-         text(kCenter0) + " " + text(kTurn0) + "  " + text(kCenter1) + " " + text(kTurn1) +
-         "\"/><Node name=\"points\"><MechanicalObject name=\"points\" template=\"Vec3d\" "
-         "position=\"" +
-         points + "\"/><RigidMapping name=\"map\" " + attributes + "/></Node></Node></Node>";
+SceneGraphBuilder twoFrames(const std::vector<Vec3>& points, const SceneAttributes& attributes) {
+  SceneGraphBuilder scene;
+  scene.root().set("gravity", Vec3(0, 0, 0));
+  SceneNodeBuilder& body = scene.root().child("body");
+  body.add("MechanicalObject", "frames")
+      .set("template", "Rigid3d")
+      .set("position", rigidPositions({{kCenter0, kTurn0}, {kCenter1, kTurn1}}));
+  SceneNodeBuilder& carried = body.child("points");
+  carried.add("MechanicalObject", "points").set("template", "Vec3d").set("position", points);
+  carried.add("RigidMapping", "map").set(attributes);
+  return scene;
 }
 
 const std::vector<Vec3> kOffsets = {Vec3(0.1, 0, 0), Vec3(0, 0.2, -0.1), Vec3(0.3, -0.1, 0.2)};
-const char* kOffsetText = "0.1 0 0  0 0.2 -0.1  0.3 -0.1 0.2";
+
+// The linear solvers the runs compare: direct, and CG converged to rounding.
+void directSolver(SceneNodeBuilder& node) { node.add("SparseLDLSolver", "solver"); }
+void convergedCG(SceneNodeBuilder& node) {
+  node.add("CGLinearSolver", "solver")
+      .set("iterations", 2000)
+      .set("tolerance", 1e-14)
+      .set("threshold", 1e-300);
+}
 
 TEST_F(RigidMappingTest, PointsFollowTheirFrames) {
-  auto scene = loadText(twoFrames(kOffsetText, "rigidIndexPerPoint=\"0 1 1\""));
+  auto scene = load(twoFrames(kOffsets, {{"rigidIndexPerPoint", std::vector<int>{0, 1, 1}}}));
   auto* frames = find<Rigid3State>(*scene, "/body/frames");
   auto* points = find<Vec3State>(*scene, "/body/points/points");
   auto* map = find<RigidMapping>(*scene, "/body/points/map");
@@ -85,19 +92,19 @@ TEST_F(RigidMappingTest, PointsFollowTheirFrames) {
     EXPECT_LT((points->v()[i] - expected).norm(), 1e-14) << i;
   }
   // The same frame for every point: `index`.
-  auto one = loadText(twoFrames(kOffsetText, "index=\"1\""));
+  auto one = load(twoFrames(kOffsets, {{"index", 1}}));
   const auto& p1 = find<Vec3State>(*one, "/body/points/points")->x();
   for (int i = 0; i < 3; ++i)
     EXPECT_LT((p1[i] - (kCenter1 + kTurn1.normalized() * kOffsets[i])).norm(), 1e-15);
 }
 
 TEST_F(RigidMappingTest, GlobalToLocalCoordsKeepsTheWorldPositionsAndFollows) {
-  const std::string world = "0.2 0.1 0  -0.3 0.4 0.2  1 1 1";
-  auto scene = loadText(twoFrames(world, "rigidIndexPerPoint=\"1 0 1\" globalToLocalCoords=\"1\""));
+  const std::vector<Vec3> given = {Vec3(0.2, 0.1, 0), Vec3(-0.3, 0.4, 0.2), Vec3(1, 1, 1)};
+  auto scene = load(twoFrames(
+      given, {{"rigidIndexPerPoint", std::vector<int>{1, 0, 1}}, {"globalToLocalCoords", 1}}));
   auto* frames = find<Rigid3State>(*scene, "/body/frames");
   auto* points = find<Vec3State>(*scene, "/body/points/points");
   auto* map = find<RigidMapping>(*scene, "/body/points/map");
-  const std::vector<Vec3> given = {Vec3(0.2, 0.1, 0), Vec3(-0.3, 0.4, 0.2), Vec3(1, 1, 1)};
   for (int i = 0; i < 3; ++i) EXPECT_LT((points->x()[i] - given[i]).norm(), 1e-15) << i;
   const Rigid3 f1 = frames->x()[1];
   EXPECT_LT((map->offsets()[0] - f1.orientation.conjugate() * (given[0] - f1.center)).norm(),
@@ -115,16 +122,16 @@ TEST_F(RigidMappingTest, GlobalToLocalCoordsKeepsTheWorldPositionsAndFollows) {
 
 TEST_F(RigidMappingTest, Derivatives_RigidMapping_Rigid3d_Vec3d) {
   // Perturbations applied as the solver applies them: x ← x ⊕ ε d (world rotation vectors).
-  for (const char* frames : {"rigidIndexPerPoint=\"0 1 0\"", "rigidIndexPerPoint=\"1 0 1\""}) {
-    SCOPED_TRACE(frames);
-    auto scene = loadText(twoFrames(kOffsetText, frames));
+  for (const std::vector<int>& frames : {std::vector<int>{0, 1, 0}, std::vector<int>{1, 0, 1}}) {
+    SCOPED_TRACE("rigidIndexPerPoint " + SceneValue(frames).text());
+    auto scene = load(twoFrames(kOffsets, {{"rigidIndexPerPoint", frames}}));
     auto* map = find<RigidMapping>(*scene, "/body/points/map");
     testing::expectMappingDerivatives(*map, 1e-9);
   }
 }
 
 TEST_F(RigidMappingTest, JacobianTransposeGivesTheForceAndTorqueAboutEachFrame) {
-  auto scene = loadText(twoFrames(kOffsetText, "rigidIndexPerPoint=\"0 1 0\""));
+  auto scene = load(twoFrames(kOffsets, {{"rigidIndexPerPoint", std::vector<int>{0, 1, 0}}}));
   auto* frames = find<Rigid3State>(*scene, "/body/frames");
   auto* points = find<Vec3State>(*scene, "/body/points/points");
   auto* map = find<RigidMapping>(*scene, "/body/points/map");
@@ -143,26 +150,43 @@ TEST_F(RigidMappingTest, JacobianTransposeGivesTheForceAndTorqueAboutEachFrame) 
 }
 
 /// A free rigid body (mass 2 kg, inertia diag(0.1, 0.2, 0.3) kg m² in its frame, turned) with
-/// a point carried at `offset` holding `extra`.
-std::string body(const std::string& solver, const Vec3& offset, const std::string& extra,
-                 const std::string& body_extra = "", const std::string& gravity = "0 0 0") {
-  return "<Node name=\"root\" dt=\"0.01\" gravity=\"" + gravity +
-         "\"><Node name=\"body\"><EulerImplicitSolver name=\"ode\" rayleighMass=\"2\"/>" + solver +
-         "<MechanicalObject name=\"frame\" template=\"Rigid3d\" position=\"" + text(kCenter0) +
-         " " + text(kTurn0) +
-         "\"/><UniformMass name=\"mass\" vertexMass=\"2 1 0.05 0 0 0 0.1 0 0 0 " + "0.15\"/>" +
-         body_extra + "<Node name=\"handle\"><MechanicalObject name=\"point\" template=\"Vec3d\" " +
-         "position=\"" + text(offset) + "\"/><RigidMapping name=\"map\"/>" + extra +
-         "</Node></Node></Node>";
+/// a point carried at `offset` holding `extra`; `body_extra` goes into the body's node.
+SceneGraphBuilder body(const testing::NodeContent& solver, const Vec3& offset,
+                       const testing::NodeContent& extra,
+                       const testing::NodeContent& body_extra = nullptr,
+                       const Vec3& gravity = Vec3(0, 0, 0)) {
+  SceneGraphBuilder scene;
+  scene.root().set("dt", 0.01).set("gravity", gravity);
+  SceneNodeBuilder& node = scene.root().child("body");
+  node.add("EulerImplicitSolver", "ode").set("rayleighMass", 2);
+  solver(node);
+  node.add("MechanicalObject", "frame")
+      .set("template", "Rigid3d")
+      .set("position", rigidPositions({{kCenter0, kTurn0}}));
+  // SOFA's rigid mass: the mass, the volume, then the inertia matrix per unit mass (row by row).
+  node.add("UniformMass", "mass")
+      .set("vertexMass", std::vector<double>{2, 1, 0.05, 0, 0, 0, 0.1, 0, 0, 0, 0.15});
+  if (body_extra) body_extra(node);
+  SceneNodeBuilder& handle = node.child("handle");
+  handle.add("MechanicalObject", "point").set("template", "Vec3d").set("position", offset);
+  handle.add("RigidMapping", "map");
+  extra(handle);
+  return scene;
 }
 
 TEST_F(RigidMappingTest, ForceOnACarriedPointPushesAndTurnsTheBody) {
   // One step of backward Euler from rest with a constant force F on the point at r = R p:
   // ((1 + h rm) M) dv = h [F; r × F] (no stiffness), so v = h/(1 + h rm) M⁻¹ [F; r × F].
   const Vec3 offset(0.3, -0.1, 0.2), force(1.0, -2.0, 0.5);
-  for (const char* solver : {testing::kDirectSolver, testing::kConvergedCG}) {
-    auto scene = loadText(
-        body(solver, offset, "<ConstantForceField name=\"push\" force=\"" + text(force) + "\"/>"));
+  struct Solver {
+    const char* name;
+    testing::NodeContent add;
+  };
+  for (const auto& [solver, add_solver] :
+       {Solver{"SparseLDL", directSolver}, Solver{"CG", convergedCG}}) {
+    auto scene = load(body(add_solver, offset, [&](SceneNodeBuilder& handle) {
+      handle.add("ConstantForceField", "push").set("force", force);
+    }));
     auto* frame = find<Rigid3State>(*scene, "/body/frame");
     const Mat3 r0 = frame->x()[0].orientation.toRotationMatrix();
     const Vec3 lever = r0 * offset;
@@ -188,14 +212,18 @@ TEST_F(RigidMappingTest, BodyHungByASpringSettlesBelowTheAnchor) {
   // settles with its centre right below the anchor, the point above the centre, the spring
   // stretched by m g / k.
   const Vec3 anchor = kCenter0 + kTurn0 * Vec3(0.2, 0, 0);
-  const std::string anchor_node =
-      "<Node name=\"anchor\"><MechanicalObject name=\"anchor\" template=\"Vec3d\" position=\"" +
-      text(anchor) + "\"/><FixedConstraint indices=\"0\"/></Node>";
-  const std::string spring =
-      "<StiffSpringForceField name=\"spring\" object1=\"@../anchor/anchor\" object2=\"@point\" "
-      "spring=\"0 0 1000 0 0\"/>";
-  auto scene =
-      loadText(body(testing::kDirectSolver, Vec3(0.2, 0, 0), spring, anchor_node, "0 -9.81 0"));
+  const auto anchor_node = [&](SceneNodeBuilder& body_node) {
+    SceneNodeBuilder& node = body_node.child("anchor");
+    node.add("MechanicalObject", "anchor").set("template", "Vec3d").set("position", anchor);
+    node.add("FixedConstraint").set("indices", 0);
+  };
+  const auto spring = [](SceneNodeBuilder& handle) {
+    handle.add("StiffSpringForceField", "spring")
+        .set("object1", "@../anchor/anchor")
+        .set("object2", "@point")
+        .set("spring", "0 0 1000 0 0");  // points 0 and 0, 1000 N/m, no damping, rest length 0
+  };
+  auto scene = load(body(directSolver, Vec3(0.2, 0, 0), spring, anchor_node, Vec3(0, -9.81, 0)));
   auto* frame = find<Rigid3State>(*scene, "/body/frame");
   auto* point = find<Vec3State>(*scene, "/body/handle/point");
   scene->step(2000);
@@ -213,8 +241,7 @@ TEST_F(RigidMappingTest, BodyHungByASpringSettlesBelowTheAnchor) {
 
 TEST_F(RigidMappingTest, SofaTemplateSpellingIsAccepted) {
   for (const char* spelling : {"Rigid3d,Vec3d", "Rigid3,Vec3", "Rigid3,Vec3d"}) {
-    auto scene =
-        loadText(twoFrames(kOffsetText, std::string("template=\"") + spelling + "\" index=\"0\""));
+    auto scene = load(twoFrames(kOffsets, {{"template", spelling}, {"index", 0}}));
     EXPECT_NE(find<RigidMapping>(*scene, "/body/points/map"), nullptr) << spelling;
   }
 }

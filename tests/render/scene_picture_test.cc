@@ -73,19 +73,28 @@ TEST_F(SceneGeometryTest, TakesEachObjectsGeometry) {
 }
 
 TEST_F(SceneGeometryTest, ASkinOverAWallIsTheWallsFaceAndNotDrawnTwice) {
-  const std::string wall = R"(
-      <Node name="AbdominalWall">
-        <MeshTopology position="0 0 0 1 0 0 0 1 0 0 0 1" tetrahedra="0 1 2 3"/>
-      </Node>)";
-  const std::string skin = R"(
-      <Node name="Skin">
-        <MeshTopology position="0 0 0 1 0 0 0 1 0" triangles="0 1 2"/>
-      </Node>)";
-  auto both = loadText("<Node name=\"root\">" + wall + skin + "</Node>");
+  const testing::NodeContent wall = [](SceneNodeBuilder& root) {
+    root.child("AbdominalWall")
+        .add("MeshTopology")
+        .set("position", std::vector<double>{0, 0, 0, 1, 0, 0, 0, 1, 0, 0, 0, 1})
+        .set("tetrahedra", std::vector<Index>{0, 1, 2, 3});
+  };
+  const testing::NodeContent skin = [](SceneNodeBuilder& root) {
+    root.child("Skin")
+        .add("MeshTopology")
+        .set("position", std::vector<double>{0, 0, 0, 1, 0, 0, 0, 1, 0})
+        .set("triangles", std::vector<Index>{0, 1, 2});
+  };
+  SceneGraphBuilder wall_and_skin;
+  wall(wall_and_skin.root());
+  skin(wall_and_skin.root());
+  auto both = load(wall_and_skin);
   const RenderScene geometry = sceneGeometry(both->root());
   ASSERT_EQ(geometry.meshes.size(), 1u);
   EXPECT_EQ(geometry.meshes[0].label, "Abdominal wall");
-  auto alone = loadText("<Node name=\"root\">" + skin + "</Node>");
+  SceneGraphBuilder skin_alone;
+  skin(skin_alone.root());
+  auto alone = load(skin_alone);
   ASSERT_EQ(sceneGeometry(alone->root()).meshes.size(), 1u);
   EXPECT_EQ(sceneGeometry(alone->root()).meshes[0].label, "Skin");
 }
