@@ -24,10 +24,14 @@ class GenericConstraintSolverTest : public testing::DiagnosticsTest {
 
 TEST_F(GenericConstraintSolverTest, RegularizationLetsNearlyRedundantRowsConverge) {
   for (double epsilon : {0.0, 1e-4}) {
-    auto scene = loadText(
-        "<Node name=\"root\"><GenericConstraintSolver name=\"gs\" maxIterations=\"500\" "
-        "tolerance=\"1e-9\" scaleTolerance=\"0\" regularizationTerm=\"" +
-        std::to_string(epsilon) + "\"/></Node>");
+    SceneGraphBuilder xml;
+    xml.root()
+        .add("GenericConstraintSolver", "gs")
+        .set({{"maxIterations", 500},
+              {"tolerance", 1e-9},
+              {"scaleTolerance", false},
+              {"regularizationTerm", epsilon}});
+    auto scene = load(xml);
     auto* gs =
         dynamic_cast<components::GenericConstraintSolver*>(scene->root().findComponent("gs"));
     ASSERT_NE(gs, nullptr);

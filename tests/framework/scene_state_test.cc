@@ -297,14 +297,19 @@ TEST_F(SceneStateTest, SavingDoesNotChangeTheRun) {
 TEST_F(SceneStateTest, WriteStateFileIsTheRestoredRuns) {
   const std::string dir = testing::scratchDir("scene_state_write");
   const std::string file = dir + "/out.txt";
-  auto scene = loadText(R"(<Node name="root" dt="0.1" gravity="0 -9.81 0">
-  <EulerImplicitSolver/>
-  <SparseLDLSolver/>
-  <MechanicalObject name="dofs" position="0 0 0  1 0 0" velocity="0 1 0  1 0 0"/>
-  <UniformMass totalMass="1"/>
-  <WriteState filename=")" +
-                        file + R"(" writeV="1"/>
-</Node>)");
+  SceneGraphBuilder xml;
+  xml.root().set("dt", 0.1).set("gravity", Vec3(0, -9.81, 0));
+  xml.root().add("EulerImplicitSolver");
+  xml.root().add("SparseLDLSolver");
+  xml.root()
+      .add("MechanicalObject", "dofs")
+      .set({
+          {"position", std::vector<Vec3>{Vec3(0, 0, 0), Vec3(1, 0, 0)}},  // m
+          {"velocity", std::vector<Vec3>{Vec3(0, 1, 0), Vec3(1, 0, 0)}},  // m/s
+      });
+  xml.root().add("UniformMass").set("totalMass", 1.0);  // kg
+  xml.root().add("WriteState").set({{"filename", file}, {"writeV", true}});
+  auto scene = load(xml);
   scene->step(4);
   const std::string at_4 = testing::readFile(file);
   const SceneState saved = scene->saveState();

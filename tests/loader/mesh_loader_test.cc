@@ -19,6 +19,7 @@
 #include "framework/base_topology.h"
 #include "framework/scene.h"
 #include "tests/test_support.h"
+#include "tools/mesh/tet_mesh.h"
 
 namespace haystack {
 namespace {
@@ -54,18 +55,19 @@ MeshLoader& loaderOf(Scene& scene, const std::string& name = "loader") {
 
 /// A triangle as the positions of its corners, rotated to start at the smallest (orientation kept):
 /// compares surfaces whose vertices are numbered differently.
-using PositionTriangle = std::array<std::array<double, 3>, 3>;
+using PositionTriangle = std::array<Vec3, 3>;
 std::vector<PositionTriangle> geometric(const std::vector<Vec3>& positions,
                                         const std::vector<Triangle>& triangles) {
+  const tools::mesh::LexicographicLess less;
   std::vector<PositionTriangle> out;
   for (const auto& t : triangles) {
-    PositionTriangle p;
-    for (int k = 0; k < 3; ++k)
-      p[k] = {positions[t[k]].x(), positions[t[k]].y(), positions[t[k]].z()};
-    while (p[0] > p[1] || p[0] > p[2]) p = {p[1], p[2], p[0]};
+    PositionTriangle p{positions[t[0]], positions[t[1]], positions[t[2]]};
+    while (less(p[1], p[0]) || less(p[2], p[0])) p = {p[1], p[2], p[0]};
     out.push_back(p);
   }
-  std::sort(out.begin(), out.end());
+  std::sort(out.begin(), out.end(), [&less](const PositionTriangle& a, const PositionTriangle& b) {
+    return std::lexicographical_compare(a.begin(), a.end(), b.begin(), b.end(), less);
+  });
   return out;
 }
 

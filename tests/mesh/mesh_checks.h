@@ -22,6 +22,7 @@
 #include "components/topology/topology_container.h"
 #include "framework/scene.h"
 #include "tests/test_support.h"
+#include "tools/mesh/tet_mesh.h"
 
 namespace haystack::testing {
 
@@ -92,22 +93,21 @@ inline double enclosedVolume(const std::vector<Vec3>& p, const std::vector<Trian
   return v;
 }
 
-/// A scene (said to be in `dir`) loading `file` into a TetrahedronSetTopologyContainer.
-inline std::string volumeScene(const std::string& file) {
-  return "<Node name=\"root\">\n"
-         "  <MeshGmshLoader name=\"loader\" filename=\"" +
-         file +
-         "\"/>\n"
-         "  <TetrahedronSetTopologyContainer name=\"topology\" src=\"@loader\"/>\n"
-         "</Node>\n";
+/// A scene loading the Gmsh `file` (relative to the scene's folder) into a topology "topology"
+/// of class `topology`.
+inline SceneGraphBuilder gmshScene(const std::string& file, const std::string& topology) {
+  SceneGraphBuilder scene;
+  scene.root().add("MeshGmshLoader", "loader").set("filename", file);
+  scene.root().add(topology, "topology").set("src", "@loader");
+  return scene;
 }
-inline std::string surfaceScene(const std::string& file) {
-  return "<Node name=\"root\">\n"
-         "  <MeshGmshLoader name=\"loader\" filename=\"" +
-         file +
-         "\"/>\n"
-         "  <MeshTopology name=\"topology\" src=\"@loader\"/>\n"
-         "</Node>\n";
+/// `file` into a TetrahedronSetTopologyContainer.
+inline SceneGraphBuilder volumeScene(const std::string& file) {
+  return gmshScene(file, "TetrahedronSetTopologyContainer");
+}
+/// `file` into a MeshTopology.
+inline SceneGraphBuilder surfaceScene(const std::string& file) {
+  return gmshScene(file, "MeshTopology");
 }
 
 inline components::TopologyContainer& topologyOf(Scene& scene) {
@@ -147,12 +147,11 @@ inline void expectGoodMesh(const components::TopologyContainer& volume, std::siz
   std::vector<bool> on_boundary(p.size(), false);
   for (const Triangle& t : boundary)
     for (Index v : t) on_boundary[v] = true;
-  std::vector<std::array<double, 3>> expected, actual;
+  std::vector<Vec3> expected, actual = surface->positions();
   for (std::size_t i = 0; i < p.size(); ++i)
-    if (on_boundary[i]) expected.push_back({p[i].x(), p[i].y(), p[i].z()});
-  for (const Vec3& s : surface->positions()) actual.push_back({s.x(), s.y(), s.z()});
-  std::sort(expected.begin(), expected.end());
-  std::sort(actual.begin(), actual.end());
+    if (on_boundary[i]) expected.push_back(p[i]);
+  std::sort(expected.begin(), expected.end(), tools::mesh::LexicographicLess());
+  std::sort(actual.begin(), actual.end(), tools::mesh::LexicographicLess());
   EXPECT_EQ(actual, expected);
 }
 

@@ -28,8 +28,8 @@ class MeshCommandTest : public testing::DiagnosticsTest {
   }
   /// Loads DIR/NAME.msh and its surface, and runs the common checks.
   void expectGood(const std::string& name, std::size_t target, Vec3 min, Vec3 max, double tol) {
-    auto volume = loadText(testing::volumeScene(name + ".msh"), dir_ + "/scene.scn");
-    auto surface = loadText(testing::surfaceScene(name + "_surface.msh"), dir_ + "/scene.scn");
+    auto volume = load(testing::volumeScene(name + ".msh"), dir_ + "/scene.scn");
+    auto surface = load(testing::surfaceScene(name + "_surface.msh"), dir_ + "/scene.scn");
     const auto& topology = topologyOf(*volume);
     expectGoodMesh(topology, target, &topologyOf(*surface));
     Vec3 lo = Vec3::Constant(1e300), hi = Vec3::Constant(-1e300);
@@ -47,7 +47,7 @@ TEST_F(MeshCommandTest, BoxHasTheRequestedCountExactExtentAndVolume) {
   ASSERT_EQ(result.exit_code, 0) << result.output;
   EXPECT_NE(result.output.find("inverted     0"), std::string::npos) << result.output;
   expectGood("box", 2000, Vec3(0, 0, 0), Vec3(0.1, 0.02, 0.01), 1e-12);
-  auto scene = loadText(testing::volumeScene("box.msh"), dir_ + "/scene.scn");
+  auto scene = load(testing::volumeScene("box.msh"), dir_ + "/scene.scn");
   const auto& t = topologyOf(*scene);
   EXPECT_NEAR(testing::tetQuality(t.positions(), t.tetrahedra()).volume, 2e-5, 1e-15);
 }
@@ -76,7 +76,7 @@ TEST_F(MeshCommandTest, RibsAreClosedTubesInsideTheWallAndTheShippedFileIsTheDef
   EXPECT_NE(result.output.find("triangles    2784, closed"), std::string::npos) << result.output;
   EXPECT_EQ(testing::readFile(dir_ + "/ribs.msh"),
             testing::readFile(std::string(HAYSTACK_SCENES_DIR) + "/meshes/ribs.msh"));
-  auto scene = loadText(testing::surfaceScene("ribs.msh"), dir_ + "/scene.scn");
+  auto scene = load(testing::surfaceScene("ribs.msh"), dir_ + "/scene.scn");
   const auto& t = topologyOf(*scene);
   EXPECT_EQ(t.triangles().size(), 3u * (2 * 16 * 28 + 2 * 16)) << "3 ribs, 16 around, 29 sections";
   EXPECT_EQ(testing::openEdges(t.triangles()), 0u);

@@ -22,8 +22,8 @@ const std::string kMeshes = std::string(HAYSTACK_SCENES_DIR) + "/meshes";
 class ShippedMeshesTest : public testing::DiagnosticsTest {
  protected:
   void check(const std::string& name, std::size_t target) {
-    auto volume = loadText(testing::volumeScene(name + ".msh"), kMeshes + "/scene.scn");
-    auto surface = loadText(testing::surfaceScene(name + "_surface.msh"), kMeshes + "/scene.scn");
+    auto volume = load(testing::volumeScene(name + ".msh"), kMeshes + "/scene.scn");
+    auto surface = load(testing::surfaceScene(name + "_surface.msh"), kMeshes + "/scene.scn");
     testing::expectGoodMesh(topologyOf(*volume), target, &topologyOf(*surface));
     positions_ = topologyOf(*volume).positions();
   }

@@ -82,8 +82,8 @@ TEST_F(SurfaceVolumeMesherTest, SameSurfaceGivesTheSameMesh) {
 }
 
 TEST_F(SurfaceVolumeMesherTest, Patient1LiverSurfaceGivesTheShippedLiversVolume) {
-  auto surface = loadText(testing::surfaceScene("liver_surface.msh"), kPatient1 + "scene.scn");
-  auto liver = loadText(testing::volumeScene("liver.msh"), kPatient1 + "scene.scn");
+  auto surface = load(testing::surfaceScene("liver_surface.msh"), kPatient1 + "scene.scn");
+  auto liver = load(testing::volumeScene("liver.msh"), kPatient1 + "scene.scn");
   const auto& shipped = testing::topologyOf(*liver);
   const double volume =
       testing::tetQuality(shipped.positions(), shipped.tetrahedra()).volume;  // m³

@@ -22,39 +22,37 @@ bool exists(const std::string& path) { return std::filesystem::exists(path); }
 
 class VtkExporterTest : public testing::DiagnosticsTest {
  protected:
-  /// The unit cube (5 tetrahedra) falling under gravity, with a VTKExporter of `attributes`.
-  std::unique_ptr<Scene> cube(const std::string& attributes) {
-    return loadText(
-        "<Node name=\"root\" dt=\"0.01\" gravity=\"0 -9.81 0\">\n"
-        "  <EulerImplicitSolver/><CGLinearSolver iterations=\"50\" tolerance=\"1e-12\" "
-        "threshold=\"1e-30\"/>\n"
-        "  <MeshGmshLoader name=\"loader\" filename=\"" +
-            kMeshDir +
-            "/cube_v22.msh\"/>\n"
-            "  <MeshTopology name=\"topo\" src=\"@loader\"/>\n"
-            "  <MechanicalObject name=\"mecha\" src=\"@loader\"/>\n"
-            "  <UniformMass totalMass=\"1\"/>\n"
-            "  <VTKExporter name=\"exporter\" " +
-            attributes +
-            "/>\n"
-            "</Node>\n",
-        "cube.scn");
+  /// The unit cube (5 tetrahedra) falling under gravity, with a VTKExporter writing to
+  /// `filename` with `attributes`.
+  std::unique_ptr<Scene> cube(const std::string& filename, const SceneAttributes& attributes = {}) {
+    SceneGraphBuilder xml;
+    SceneNodeBuilder& root = xml.root();
+    root.set("dt", 0.01).set("gravity", Vec3(0, -9.81, 0));
+    root.add("EulerImplicitSolver");
+    root.add("CGLinearSolver")
+        .set({{"iterations", 50}, {"tolerance", 1e-12}, {"threshold", 1e-30}});
+    root.add("MeshGmshLoader", "loader").set("filename", kMeshDir + "/cube_v22.msh");
+    root.add("MeshTopology", "topo").set("src", "@loader");
+    root.add("MechanicalObject", "mecha").set("src", "@loader");
+    root.add("UniformMass").set("totalMass", 1.0);
+    root.add("VTKExporter", "exporter").set("filename", filename).set(attributes);
+    return load(xml, "cube.scn");
   }
   components::MeshLoader& reread(std::unique_ptr<Scene>& holder, const std::string& path) {
-    holder = loadText(
-        "<Node name=\"root\"><MeshVTKLoader name=\"loader\" filename=\"" + path + "\"/></Node>",
-        "reread.scn");
+    SceneGraphBuilder xml;
+    xml.root().add("MeshVTKLoader", "loader").set("filename", path);
+    holder = load(xml, "reread.scn");
     return *dynamic_cast<components::MeshLoader*>(holder->root().findComponent("loader"));
   }
 };
 
 TEST_F(VtkExporterTest, SofasDefaultsWriteXmlEdgesOnlyWhenAStepCountIsGiven) {
   const std::string dir = testing::scratchDir("vtk_exporter_defaults");
-  auto silent = cube("filename=\"" + dir + "/none\"");
+  auto silent = cube(dir + "/none");
   silent->step(4);
   EXPECT_FALSE(exists(dir + "/none0.vtu")) << "SOFA's default: no periodic export";
 
-  auto scene = cube("filename=\"" + dir + "/out\" exportEveryNumberOfSteps=\"2\"");
+  auto scene = cube(dir + "/out", {{"exportEveryNumberOfSteps", 2}});
   scene->step(2);
   const auto positions = dynamic_cast<Vec3State*>(scene->root().findComponent("mecha"))->x();
   scene->step(2);
@@ -73,23 +71,21 @@ TEST_F(VtkExporterTest, SofasDefaultsWriteXmlEdgesOnlyWhenAStepCountIsGiven) {
 
 TEST_F(VtkExporterTest, FileNamesAsSofaWritesThem) {
   const std::string dir = testing::scratchDir("vtk_exporter_names");
-  auto vtu =
-      cube("filename=\"" + dir + "/a.vtu\" exportAtBegin=\"1\" exportEveryNumberOfSteps=\"1\"");
+  auto vtu = cube(dir + "/a.vtu", {{"exportAtBegin", true}, {"exportEveryNumberOfSteps", 1}});
   vtu->step(1);
   EXPECT_TRUE(exists(dir + "/a0.vtu"));
   EXPECT_TRUE(exists(dir + "/a1.vtu"));
-  auto overwrite =
-      cube("filename=\"" + dir + "/b\" overwrite=\"1\" exportEveryNumberOfSteps=\"1\"");
+  auto overwrite = cube(dir + "/b", {{"overwrite", true}, {"exportEveryNumberOfSteps", 1}});
   overwrite->step(3);
   EXPECT_TRUE(exists(dir + "/b.vtu"));
   EXPECT_FALSE(exists(dir + "/b0.vtu"));
-  auto legacy = cube("filename=\"" + dir +
-                     "/c.vtk\" XMLformat=\"0\" exportAtBegin=\"1\" "
-                     "exportEveryNumberOfSteps=\"2\"");
+  auto legacy =
+      cube(dir + "/c.vtk",
+           {{"XMLformat", false}, {"exportAtBegin", true}, {"exportEveryNumberOfSteps", 2}});
   legacy->step(2);
   EXPECT_TRUE(exists(dir + "/c_0.vtk"));
   EXPECT_TRUE(exists(dir + "/c_1.vtk"));
-  auto bare = cube("filename=\"" + dir + "/d\" XMLformat=\"0\" exportAtBegin=\"1\"");
+  auto bare = cube(dir + "/d", {{"XMLformat", false}, {"exportAtBegin", true}});
   bare->step(1);
   EXPECT_TRUE(exists(dir + "/d_0.vtk")) << "on purpose: .vtk, where SOFA writes .vtu";
 }
@@ -98,10 +94,12 @@ TEST_F(VtkExporterTest, CellsAndDataFieldsAskedFor) {
   const std::string dir = testing::scratchDir("vtk_exporter_fields");
   for (const bool xml : {true, false}) {
     const std::string name = dir + (xml ? "/x" : "/l.vtk");
-    auto scene = cube("filename=\"" + name + "\" XMLformat=\"" + (xml ? "1" : "0") +
-                      "\" edges=\"0\" tetras=\"1\" exportAtBegin=\"1\" "
-                      "pointsDataFields=\"mecha.velocity speed=@mecha.velocity\" "
-                      "cellsDataFields=\"topo.tetrahedra\"");
+    auto scene = cube(name, {{"XMLformat", xml},
+                             {"edges", false},
+                             {"tetras", true},
+                             {"exportAtBegin", true},
+                             {"pointsDataFields", "mecha.velocity speed=@mecha.velocity"},
+                             {"cellsDataFields", "topo.tetrahedra"}});
     scene->step(1);
     const std::string path = xml ? dir + "/x0.vtu" : dir + "/l_0.vtk";
     const std::string text = testing::readFile(path);
@@ -125,7 +123,7 @@ TEST_F(VtkExporterTest, CellsAndDataFieldsAskedFor) {
 TEST_F(VtkExporterTest, ExportAtEndWritesWhenTheSceneGoes) {
   const std::string dir = testing::scratchDir("vtk_exporter_end");
   {
-    auto scene = cube("filename=\"" + dir + "/end\" exportAtEnd=\"1\"");
+    auto scene = cube(dir + "/end", {{"exportAtEnd", true}});
     scene->step(3);
     EXPECT_FALSE(exists(dir + "/end0.vtu"));
   }

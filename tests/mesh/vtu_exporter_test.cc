@@ -24,19 +24,20 @@ class VtuExporterTest : public testing::DiagnosticsTest {
   /// The unit cube of tests/data (5 tetrahedra), moved off its integer coordinates so that
   /// round-off would show, with a velocity, and a VTUExporter writing into the scratch folder.
   std::unique_ptr<Scene> cubeScene(const std::string& prefix, bool binary) {
-    return loadText(
-        "<Node name=\"root\">\n"
-        "  <MeshGmshLoader name=\"loader\" filename=\"cube_v22.msh\" "
-        "scale=\"0.1234567890123\" translation=\"0.1 -0.2 1e-7\"/>\n"
-        "  <TetrahedronSetTopologyContainer name=\"topology\" src=\"@loader\"/>\n"
-        "  <MechanicalObject name=\"dofs\" position=\"@loader.position\" "
-        "velocity=\"1 2 3  4 5 6  7 8 9  -1 -2 -3  0.1 0.2 0.3  1e-9 0 0  0 0 1  "
-        "3.14159 2.71828 1.41421\"/>\n"
-        "  <VTUExporter name=\"vtu\" filename=\"" +
-            prefix + "\" binary=\"" + (binary ? "true" : "false") +
-            "\"/>\n"
-            "</Node>\n",
-        kMeshDir + "/scene.scn");
+    SceneGraphBuilder xml;
+    SceneNodeBuilder& root = xml.root();
+    root.add("MeshGmshLoader", "loader")
+        .set({{"filename", "cube_v22.msh"},
+              {"scale", 0.1234567890123},
+              {"translation", Vec3(0.1, -0.2, 1e-7)}});
+    root.add("TetrahedronSetTopologyContainer", "topology").set("src", "@loader");
+    root.add("MechanicalObject", "dofs")
+        .set("position", "@loader.position")
+        .set("velocity", std::vector<Vec3>{Vec3(1, 2, 3), Vec3(4, 5, 6), Vec3(7, 8, 9),
+                                           Vec3(-1, -2, -3), Vec3(0.1, 0.2, 0.3), Vec3(1e-9, 0, 0),
+                                           Vec3(0, 0, 1), Vec3(3.14159, 2.71828, 1.41421)});  // m/s
+    root.add("VTUExporter", "vtu").set({{"filename", prefix}, {"binary", binary}});
+    return load(xml, kMeshDir + "/scene.scn");
   }
 
   void expectReadsBackIdentically(bool binary) {
@@ -120,16 +121,18 @@ TEST_F(VtuExporterTest, PvdListsEveryFileWithItsTime) {
 
 TEST_F(VtuExporterTest, StepsWriteASeriesEveryKSteps) {
   const std::string dir = testing::scratchDir("vtu_steps");
-  auto scene = loadText(
-      "<Node name=\"root\" dt=\"0.01\" gravity=\"0 -9.81 0\">\n"
-      "  <DefaultAnimationLoop/>\n"
-      "  <EulerImplicitSolver/>\n"
-      "  <CGLinearSolver iterations=\"20\" tolerance=\"1e-12\" "
-      "threshold=\"1e-20\"/>\n"
-      "  <MechanicalObject name=\"dofs\" position=\"0 0 0  1 0 0\"/>\n"
-      "  <UniformMass vertexMass=\"0.1\"/>\n"
-      "  <VTUExporter name=\"vtu\" filename=\"" +
-      dir + "/points\" exportEveryNumberOfSteps=\"2\"/>\n</Node>\n");
+  SceneGraphBuilder xml;
+  SceneNodeBuilder& root = xml.root();
+  root.set("dt", 0.01).set("gravity", Vec3(0, -9.81, 0));
+  root.add("DefaultAnimationLoop");
+  root.add("EulerImplicitSolver");
+  root.add("CGLinearSolver").set({{"iterations", 20}, {"tolerance", 1e-12}, {"threshold", 1e-20}});
+  root.add("MechanicalObject", "dofs")
+      .set("position", std::vector<Vec3>{Vec3(0, 0, 0), Vec3(1, 0, 0)});
+  root.add("UniformMass").set("vertexMass", 0.1);
+  root.add("VTUExporter", "vtu")
+      .set({{"filename", dir + "/points"}, {"exportEveryNumberOfSteps", 2}});
+  auto scene = load(xml);
   scene->step(4);
   for (const char* file : {"points_00000.vtu", "points_00001.vtu", "points_00002.vtu"})
     EXPECT_TRUE(std::filesystem::exists(dir + "/" + file)) << file;

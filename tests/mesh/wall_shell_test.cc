@@ -42,8 +42,8 @@ TEST_F(WallShellTest, Patient1SkinGivesTheShippedWallsVolume) {
   const auto patient = nlohmann::json::parse(testing::readFile(kPatient1 + "patient.json"));
   const double thickness = patient["wall"]["thickness"];
   const auto offset = patient["liver"]["offset"];  // the liver's centre, under the skin
-  auto skin = loadText(testing::surfaceScene("skin.msh"), kPatient1 + "scene.scn");
-  auto wall = loadText(testing::volumeScene("abdominal_wall.msh"), kPatient1 + "scene.scn");
+  auto skin = load(testing::surfaceScene("skin.msh"), kPatient1 + "scene.scn");
+  auto wall = load(testing::volumeScene("abdominal_wall.msh"), kPatient1 + "scene.scn");
   const auto& shipped = testing::topologyOf(*wall);
   const double volume = testing::tetQuality(shipped.positions(), shipped.tetrahedra()).volume;
   const mesh::SurfaceMesh input = testing::surfaceOf(testing::topologyOf(*skin));

@@ -61,18 +61,18 @@ TEST_F(PhantomCommandTest, SameSeedGivesTheSameFilesAndTheMeshesAreGood) {
   EXPECT_EQ(testing::readFile(dir_ + "/a/needle_guide.urdf"), testing::needleGuideSource());
 
   const std::string p = dir_ + "/a/patient1/";
-  auto wall = loadText(testing::volumeScene("abdominal_wall.msh"), p + "scene.scn");
+  auto wall = load(testing::volumeScene("abdominal_wall.msh"), p + "scene.scn");
   testing::expectGoodMesh(topologyOf(*wall), 2000, nullptr);
-  auto liver = loadText(testing::volumeScene("liver.msh"), p + "scene.scn");
-  auto liver_surface = loadText(testing::surfaceScene("liver_surface.msh"), p + "scene.scn");
+  auto liver = load(testing::volumeScene("liver.msh"), p + "scene.scn");
+  auto liver_surface = load(testing::surfaceScene("liver_surface.msh"), p + "scene.scn");
   testing::expectGoodMesh(topologyOf(*liver), 1500, &topologyOf(*liver_surface));
   for (const std::string name : {"ribs", "portal_vein", "hepatic_veins", "vena_cava"}) {
-    auto s = loadText(testing::surfaceScene(name + ".msh"), p + "scene.scn");
+    auto s = load(testing::surfaceScene(name + ".msh"), p + "scene.scn");
     const auto& t = topologyOf(*s);
     EXPECT_EQ(testing::openEdges(t.triangles()), 0u) << name;
     EXPECT_GT(testing::enclosedVolume(t.positions(), t.triangles()), 0) << name;
   }
-  auto tumour = loadText(testing::surfaceScene("tumour.msh"), dir_ + "/a/DS1/scene.scn");
+  auto tumour = load(testing::surfaceScene("tumour.msh"), dir_ + "/a/DS1/scene.scn");
   const auto& t = topologyOf(*tumour);
   EXPECT_EQ(testing::openEdges(t.triangles()), 0u);
   // Table 1: DS1 is 180 mm³.

@@ -51,10 +51,10 @@ TEST_F(ShippedDatasetsTest, PatientMeshesHaveThePapersSizesAndQuality) {
   for (int p = 1; p <= 4; ++p) {
     SCOPED_TRACE("patient " + std::to_string(p));
     const std::string dir = kDatasets + "/patient" + std::to_string(p) + "/";
-    auto wall = loadText(testing::volumeScene("abdominal_wall.msh"), dir + "scene.scn");
+    auto wall = load(testing::volumeScene("abdominal_wall.msh"), dir + "scene.scn");
     testing::expectGoodMesh(testing::topologyOf(*wall), 25000, nullptr);
-    auto liver = loadText(testing::volumeScene("liver.msh"), dir + "scene.scn");
-    auto surface = loadText(testing::surfaceScene("liver_surface.msh"), dir + "scene.scn");
+    auto liver = load(testing::volumeScene("liver.msh"), dir + "scene.scn");
+    auto surface = load(testing::surfaceScene("liver_surface.msh"), dir + "scene.scn");
     // The warped livers' worst element: radius ratio 0.19 (patient 1), so the bound is 0.15.
     testing::expectGoodMesh(testing::topologyOf(*liver), 15000, &testing::topologyOf(*surface),
                             0.15);
@@ -99,7 +99,7 @@ TEST_F(ShippedDatasetsTest, ScenesDescribeTheirPlanningProblemAndPlaceTheNeedleO
                                     jvec(j["needle"]["direction"]));
     // The skin is the patient's (skin.msh: the wall's outer surface, every triangle on it).
     const std::string patient = kDatasets + "/patient" + std::to_string((k - 1) / 3 + 1) + "/";
-    auto skin = loadText(testing::surfaceScene("skin.msh"), patient + "scene.scn");
+    auto skin = load(testing::surfaceScene("skin.msh"), patient + "scene.scn");
     const auto& problem = *scene->root().get<planning::PlanningProblem>();
     EXPECT_EQ(problem.geometry().skin.triangles, testing::topologyOf(*skin).triangles());
   }

@@ -99,7 +99,7 @@ TEST_F(SceneBuildTest, RoundTripOfAPhantomPatientKeepsTheVolumes) {
   testing::expectNeedleOnApproach(*scene, jvec(built["needle"]["entry"]),
                                   jvec(built["needle"]["direction"]));
   // The skin is the patch the wall was made from (skin.msh).
-  auto skin = loadText(testing::surfaceScene("skin.msh"), out + "/scene.scn");
+  auto skin = load(testing::surfaceScene("skin.msh"), out + "/scene.scn");
   EXPECT_EQ(scene->root().get<planning::PlanningProblem>()->geometry().skin.triangles,
             testing::topologyOf(*skin).triangles());
   auto& controller = *scene->root().get<components::NeedleInsertionController>(Search::kDown);
@@ -307,7 +307,7 @@ TEST_F(SceneBuildTest, ASkinWithANonManifoldEdgeATightBumpAndACropBuilds) {
   EXPECT_GE(built["wall"]["min_thickness"].get<double>(), 0.005);
   EXPECT_GE(built["meshes"]["abdominal_wall"]["min_radius_ratio"].get<double>(), 0.05);
   // The wall ends at the crop: no node beyond its last row of triangles (2.5 mm tall).
-  auto wall = loadText(testing::volumeScene("abdominal_wall.msh"), dir_ + "/defects/scene.scn");
+  auto wall = load(testing::volumeScene("abdominal_wall.msh"), dir_ + "/defects/scene.scn");
   for (const Vec3& p : testing::topologyOf(*wall).positions())
     ASSERT_LT(p.y(), entry.y() + 0.08 + 0.0026);
   auto scene = loadScene(dir_ + "/defects/scene.scn", testing::testFactory());
