@@ -1,8 +1,6 @@
 #pragma once
 
 #include <array>
-#include <sstream>
-#include <string>
 #include <vector>
 
 #include "framework/types.h"
@@ -37,20 +35,6 @@ struct TetBlock {
             }
             tetrahedra.push_back(t);
           }
-  }
-
-  std::string positionText() const { return join(points); }
-  std::string tetrahedraText() const {
-    std::ostringstream out;
-    for (const auto& t : tetrahedra)
-      out << t[0] << ' ' << t[1] << ' ' << t[2] << ' ' << t[3] << ' ';
-    return out.str();
-  }
-  static std::string join(const std::vector<Vec3>& p) {
-    std::ostringstream out;
-    out.precision(17);
-    for (const auto& x : p) out << x.x() << ' ' << x.y() << ' ' << x.z() << ' ';
-    return out.str();
   }
 };
 

@@ -1,8 +1,6 @@
 #pragma once
 
 #include <array>
-#include <sstream>
-#include <string>
 #include <utility>
 #include <vector>
 
@@ -48,29 +46,12 @@ struct BoxMesh {
         }
   }
 
-  std::string positionsText() const {
-    std::ostringstream s;
-    s.precision(17);
-    for (const auto& p : points) s << p.x() << ' ' << p.y() << ' ' << p.z() << ' ';
-    return s.str();
-  }
   /// The nodes of the face x = lx·i/nx (i = 0: a cantilever's clamp).
   std::vector<Index> face(int i) const {
     std::vector<Index> nodes;
     for (int j = 0; j <= ny; ++j)
       for (int k = 0; k <= nz; ++k) nodes.push_back(node(i, j, k));
     return nodes;
-  }
-  /// The same as an index list (text).
-  std::string faceText(int i) const {
-    std::ostringstream s;
-    for (Index n : face(i)) s << n << ' ';
-    return s.str();
-  }
-  std::string tetrahedraText() const {
-    std::ostringstream s;
-    for (const auto& t : tetrahedra) s << t[0] << ' ' << t[1] << ' ' << t[2] << ' ' << t[3] << ' ';
-    return s.str();
   }
 };
 
