@@ -41,11 +41,4 @@ inline NodeContent component(const std::string& class_name,
   return [class_name, attributes](SceneNodeBuilder& node) { node.add(class_name).set(attributes); };
 }
 
-/// Several node contents, in order.
-inline NodeContent contents(std::vector<NodeContent> parts) {
-  return [parts = std::move(parts)](SceneNodeBuilder& node) {
-    for (const NodeContent& part : parts) part(node);
-  };
-}
-
 }  // namespace haystack::testing

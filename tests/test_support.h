@@ -64,6 +64,10 @@ const Factory& testFactory();
 /// Reads a whole file.
 std::string readFile(const std::string& path);
 
+/// The 1-based number of the first line of `text` holding `what` (the line a message about it
+/// names); 0, and a test failure, when no line does.
+int lineOf(const std::string& text, const std::string& what);
+
 /// Runs a shell command; returns its exit status and its stdout+stderr.
 struct CommandResult {
   int exit_code = -1;

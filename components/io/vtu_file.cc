@@ -61,8 +61,12 @@ void writeArray(XmlWriter& xml, const char* type, const std::string& name, int c
     // Twelve values a line (one empty line for no values).
     std::ostream& out = xml.text();
     for (std::size_t i = 0; i < values.size(); ++i) {
-      if (i > 0) out << (i % 12 == 0 ? '\n' : ' ');
-      if (i > 0 && i % 12 == 0) xml.text();
+      if (i % 12 != 0) {
+        out << ' ';
+      } else if (i > 0) {
+        out << '\n';
+        xml.text();  // the next line's indentation
+      }
       if constexpr (sizeof(T) == 1)
         out << int(values[i]);
       else

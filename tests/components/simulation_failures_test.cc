@@ -6,7 +6,6 @@
 
 #include <gtest/gtest.h>
 
-#include <algorithm>
 #include <cmath>
 #include <fstream>
 #include <limits>
@@ -147,10 +146,7 @@ TEST_F(SimulationFailuresTest, HaystackRunStopsWithExitStatusOneAndTheMessage) {
   const std::string file = testing::scratchDir("simulation_failures") + "/huge_dt.scn";
   const std::string xml = hugeStep().xml();
   std::ofstream(file) << xml;
-  // The error names the state's line.
-  const std::size_t state = xml.find("<MechanicalObject");
-  ASSERT_NE(state, std::string::npos);
-  const auto state_line = 1 + std::count(xml.begin(), xml.begin() + state, '\n');
+  const int state_line = testing::lineOf(xml, "<MechanicalObject");  // the error names it
   const auto r =
       testing::runCommand(testing::haystackBinary() + " run '" + file + "' --steps 5 --quiet");
   EXPECT_EQ(r.exit_code, 1) << r.output;

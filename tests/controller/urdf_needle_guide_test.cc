@@ -30,12 +30,7 @@ Vec3 insertionDirection(double azimuth, double tilt) {
               -std::cos(tilt));
 }
 
-/// The 1-based line of the first line of `text` holding `what`.
-int lineOf(const std::string& text, const std::string& what) {
-  const std::size_t at = text.find(what);
-  EXPECT_NE(at, std::string::npos) << what;
-  return 1 + static_cast<int>(std::count(text.begin(), text.begin() + long(at), '\n'));
-}
+using testing::lineOf;
 
 /// Adds a URDFNeedleGuide named "guide" reading `file`.
 SceneComponentBuilder& addGuide(SceneNodeBuilder& node, const std::string& file = kGuideFile) {
