@@ -124,7 +124,7 @@ void NeedleInsertionConstraint::addPointRows(ConstraintSet& set, Index base, Row
                                              Index point, const NeedlePoint& np,
                                              const TissuePoint& tp, double axial_threshold,
                                              bool one_sided, bool lateral, const Vec3& warm) {
-  const Vec3 axis = shaft_.elementAxis(np.element);
+  const Vec3 axis = rowAxis(np.element);
   const Vec3 e1 = shaft_.lateralDirection(axis), e2 = axis.cross(e1);
   const std::array<Vec3, 3> dir{e1, e2, -axis};
   const Vec3 gap = shaft_.position(np) - locator_.position(tp);
@@ -154,7 +154,7 @@ void NeedleInsertionConstraint::addPunctureRow(ConstraintSet& set, Index base) {
   const auto& triangles = topology_->boundaryTriangles();
   const Index tip_node = static_cast<Index>(needle_->size() - 1);
   const Vec3 tip = shaft_.tip();
-  const Vec3 axis = shaft_.elementAxis(tip_node - 1);
+  const Vec3 axis = rowAxis(tip_node - 1);
   SurfacePoint contact = state_.contact_point;
   if (!state_.anchored) {
     // The boundary triangle that the tip axis meets nearest to the tip, facing the needle.
@@ -184,6 +184,16 @@ void NeedleInsertionConstraint::addPunctureRow(ConstraintSet& set, Index base) {
     set.setInitialGuess(row + r, warm[r]);
   }
   state_.built.push_back({RowKind::kPuncture, row - base, 0, 0, dir, contact});
+}
+
+void NeedleInsertionConstraint::onBeginStep(double /*time*/, double /*dt*/) {
+  step_axes_.clear();
+  if (!needle_ || !tissue_) return;
+  for (Index e = 0; e + 1 < shaft_.nodes(); ++e) step_axes_.push_back(shaft_.elementAxis(e));
+}
+
+Vec3 NeedleInsertionConstraint::rowAxis(Index element) const {
+  return element < step_axes_.size() ? step_axes_[element] : shaft_.elementAxis(element);
 }
 
 void NeedleInsertionConstraint::buildConstraints(ConstraintSet& set) {

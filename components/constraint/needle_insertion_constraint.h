@@ -58,10 +58,13 @@ namespace haystack::components {
 /// Jacobians: needle side (1 − s) on node i's translation and s on node i+1's for a point at
 /// parameter s of element (i, i+1); tissue side −w_k on the nodes of the point's tetrahedron
 /// (barycentric weights w_k, fixed at creation). The directions (normal, axis, lateral basis) are
-/// evaluated at the free-motion positions and held fixed in H, as SOFA does: H is the exact
-/// derivative of d when the needle point and the tissue point coincide (where the points are
-/// created and re-anchored), and misses a term of order |X − P| / element length otherwise. The
-/// rotation DoFs of the frames get no entries (the frame origins carry the shaft).
+/// those of the needle at the start of the step (onBeginStep), held through the step: d is then
+/// linear in the positions and H its exact derivative. Not the free motion's, as SOFA takes
+/// them: without the tissue's forces the needle springs back towards straight in the free
+/// motion, by a share that depends on dt (a light, stiff needle: ω²dt²/(1 + ω²dt²) with ω the
+/// bending mode's frequency, about 0.6 at dt = 0.01 s and 0.3 at 0.005 s for the 18 G needle of
+/// the datasets), and the cut path followed that share (docs/deformation.md §6). The rotation
+/// DoFs of the frames get no entries (the frame origins carry the shaft).
 ///
 /// Spread (spreadRadius R > 0): every row's tissue side acts on the nodes within R of its point,
 /// with weights that make the nodal forces statically equivalent to the point force
@@ -73,7 +76,8 @@ namespace haystack::components {
 ///
 /// - exit: when the tip, advancing, is in no tetrahedron any more, it has come out through the
 ///   far side (of an abdominal wall, say): it loses its rows and no shaft points are created
-///   until it is back inside; the shaft points keep holding the needle.
+///   outside the tissue until it is back inside (one that falls inside, passed in the same step
+///   as the far side, is still made); the shaft points keep holding the needle.
 ///
 /// State (saveState): NeedleInsertionState (needle_insertion_state.h), which also holds the
 /// puncture / cut / slide state machine that finishStep runs; the geometry of the needle and of
@@ -89,6 +93,7 @@ class NeedleInsertionConstraint : public BaseConstraint {
   void bwdInit() override;
   void saveState(StateArchive& out) const override;
   void restoreState(const StateArchive& in) override;
+  void onBeginStep(double time, double dt) override;
   void buildConstraints(ConstraintSet& set) override;
   void finishStep(Index first_row, const Eigen::Ref<const Eigen::VectorXd>& lambda) override;
 
@@ -132,6 +137,9 @@ class NeedleInsertionConstraint : public BaseConstraint {
                     bool one_sided, bool lateral, const Vec3& warm);
   /// The puncture contact's three rows (when the tip axis meets the surface).
   void addPunctureRow(ConstraintSet& set, Index base);
+  /// The axis the rows of a point on `element` take their directions from: the element's at
+  /// the start of the step (its current one before the first step).
+  Vec3 rowAxis(Index element) const;
 
   // Parameters.
   Link<BaseMechanicalState> needle_link_;
@@ -149,6 +157,7 @@ class NeedleInsertionConstraint : public BaseConstraint {
   TissuePointLocator locator_;  // the tissue's (bwdInit)
 
   NeedleInsertionState state_;
+  std::vector<Vec3> step_axes_;  // each element's axis at the start of the step (onBeginStep)
 };
 
 }  // namespace haystack::components

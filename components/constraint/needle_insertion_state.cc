@@ -1,6 +1,7 @@
 #include "components/constraint/needle_insertion_state.h"
 
 #include <algorithm>
+#include <optional>
 
 namespace haystack::components {
 
@@ -100,6 +101,7 @@ void NeedleInsertionState::advance(const Laws& laws, const NeedleShaft& shaft_ge
   const Vec3 tip = shaft_geometry.tip();
   const Vec3 axis = shaft_geometry.elementAxis(shaft_geometry.nodes() - 2);
   const double spacing = laws.point_spacing;
+  const bool was_outside = tip_outside;
   // The cut extends: the tip went ahead of the point where it last cut, unless it has come out
   // of the tissue through its far side (then it is free until it is pulled back in).
   if (tip_outside || axis.dot(tip - tissue.position(tip_point)) > 0) {
@@ -122,14 +124,22 @@ void NeedleInsertionState::advance(const Laws& laws, const NeedleShaft& shaft_ge
   // placed on the cut path exactly pointSpacing past it rather than at the tip: where the points
   // fall, and so the friction, then does not depend on the time step (at the tip they would lie
   // up to one step's advance too far).
+  // In the step the tip comes out, the point is still made if it lies inside: the tip may have
+  // passed both the point and the far side within one step, and whether it did depends on the
+  // time step.
   const Vec3 newest = shaft.empty() ? tissue.position(entry) : tissue.position(shaft.back().tissue);
   const double ahead = axis.dot(tip - newest);
-  if (!tip_outside && ahead >= spacing) {
+  if (ahead >= spacing && (!tip_outside || !was_outside)) {
     const Vec3 at = tip - (ahead - spacing) * axis;
-    ShaftPoint p;
-    p.tissue = tissue.spread(tissue.nearest(at, tip_point.tetrahedron));
-    p.sigma = std::min(shaft_geometry.project(at), length);
-    shaft.push_back(p);
+    const std::optional<TissuePoint> where =
+        tip_outside ? tissue.containing(at, tip_point.tetrahedron)
+                    : std::optional<TissuePoint>(tissue.nearest(at, tip_point.tetrahedron));
+    if (where) {
+      ShaftPoint p;
+      p.tissue = tissue.spread(*where);
+      p.sigma = std::min(shaft_geometry.project(at), length);
+      shaft.push_back(p);
+    }
   }
 }
 

@@ -219,8 +219,7 @@ TEST_F(NeedleInsertionTest, AnObliqueEntryThroughAStifferLayerBendsTheNeedle) {
     const Vec3 t = tip(*s);
     return Eigen::Vector2d(t.y() - kY, t.z() - kZ);
   };
-  // Measured: square 0.032 mm; oblique 0.185 mm (0.170 mm without the stiff layer; 0.277 mm at
-  // 45 degrees).
+  // Measured: square 0.054 mm; oblique 0.308 mm (0.266 mm without the stiff layer).
   const Eigen::Vector2d square = deviation(0), oblique = deviation(M_PI / 6);
   const Eigen::Vector2d uniform = deviation(M_PI / 6, 2e4);
   std::printf(
@@ -291,6 +290,28 @@ TEST_F(NeedleInsertionTest, TheTipComesOutThroughTheFarSideAndGoesFree) {
   EXPECT_FALSE(c.tipOutside());
 }
 
+TEST_F(NeedleInsertionTest, TheShaftPointsAtTheFarSideDoNotDependOnTheStep) {
+  // Points fall every spacing along the path, so how many the block holds once the tip is out
+  // must not depend on how far the base moves per step, also when the tip passes the last point
+  // and the far side within one step (it did with 7 kStep per step: the point was not made).
+  auto pointsOnceThrough = [&](int stride) {
+    auto s = scene({.puncture = 0.2, .cutting = 0.1, .friction = 0.02, .spacing = 0.0045}, kY, kZ);
+    auto& c = insertion(*s);
+    Rigid3State& n = needle(*s);
+    for (int k = 0; k < 400 && !c.tipOutside(); ++k) {
+      n.x()[0].center.x() = n.x0()[0].center.x() + (k + 1) * stride * kStep;
+      s->step();
+    }
+    EXPECT_TRUE(c.tipOutside()) << stride << " kStep per step";
+    for (const auto& point : c.shaftPoints())
+      EXPECT_LT(c.position(point.tissue).x(), 0.02 + 1e-9) << "every shaft point is in the block";
+    return c.shaftPoints().size();
+  };
+  const std::size_t fine = pointsOnceThrough(1);
+  EXPECT_GE(fine, 4u);
+  for (int stride : {3, 5, 7}) EXPECT_EQ(pointsOnceThrough(stride), fine) << stride << " kStep";
+}
+
 TEST_F(NeedleInsertionTest, FrictionGrowsWithTheShaftPoints) {
   auto s = scene({.puncture = 0.2, .cutting = 0.1, .friction = 0.02, .spacing = 0.004}, kY, kZ);
   auto& c = insertion(*s);
@@ -320,6 +341,45 @@ TEST_F(NeedleInsertionTest, FrictionGrowsWithTheShaftPoints) {
     std::printf("  step %2zu: %zu points, axial %.4f N\n", i, samples[i].first, samples[i].second);
 }
 
+TEST_F(NeedleInsertionTest, TheRowsTakeTheirDirectionsFromTheNeedleAtTheStartOfTheStep) {
+  // The rows are built after the free motion, in which the needle, without the tissue's forces,
+  // springs back towards straight by a share that depends on dt; their directions are those of
+  // the needle as the last step left it (what the tissue holds), not of the free motion.
+  auto s = scene({.puncture = 0.2, .cutting = 0.1, .friction = 0.02, .spacing = 0.004}, kY, kZ);
+  auto& c = insertion(*s);
+  int k = 0;
+  for (; k < 200 && c.shaftPoints().size() < 2; ++k) drive(*s, k);
+  ASSERT_GE(c.shaftPoints().size(), 2u);
+  Rigid3State& n = needle(*s);
+  const Index tip_node = static_cast<Index>(n.size() - 1);
+  const Vec3 start_axis = (n.x()[tip_node].center - n.x()[tip_node - 1].center).normalized();
+  c.onBeginStep(s->root().time(), 0.01);
+  // A free motion that turned the tip by 0.2 rad.
+  const auto saved = n.x();
+  n.x()[tip_node].center += 0.2 * kSegment * Vec3::UnitY();
+  const Vec3 free_axis = (n.x()[tip_node].center - n.x()[tip_node - 1].center).normalized();
+  ConstraintSet set;
+  c.buildConstraints(set);
+  n.x() = saved;
+  const ConstraintJacobian h = set.jacobian(&n);
+  // The tip's rows come first; the tip point sits at the tip node (s = 1): each row's entry on
+  // the node's translation is its direction.
+  ASSERT_EQ(c.lastRows().front().kind, RowKind::kTip);
+  const Index tip_rows = c.lastRows().front().rows;
+  for (Index r = 0; r < tip_rows; ++r) {
+    Vec3 dir = Vec3::Zero();
+    for (ConstraintJacobian::InnerIterator it(h, r); it; ++it) {
+      const Index col = static_cast<Index>(it.col());
+      if (col >= 6 * tip_node && col < 6 * tip_node + 3) dir[col - 6 * tip_node] = it.value();
+    }
+    const bool axial = r + 1 == tip_rows;
+    EXPECT_NEAR(std::abs(dir.dot(start_axis)), axial ? 1.0 : 0.0, 1e-12) << "row " << r;
+    if (axial) {
+      EXPECT_LT(std::abs(dir.dot(free_axis)), 0.99) << "not the free motion's axis";
+    }
+  }
+}
+
 /// max |Δd/Δq − H| over the rows of `kind`, by the derivative harness, one translational DoF at
 /// a time over those the rows touch; `largest_violation`: max |d| of those rows, m.
 double jacobianError(NeedleInsertionConstraint& c, RowKind kind, int& rows_checked,
@@ -345,10 +405,11 @@ double jacobianError(NeedleInsertionConstraint& c, RowKind kind, int& rows_check
 }
 
 TEST_F(NeedleInsertionTest, Derivatives_NeedleInsertionConstraint) {
-  // H holds the row directions fixed: it is exact where the needle point and the tissue point
-  // coincide, and misses dir'·(X − P), at most 2 |X − P| / (element length) per unit of
-  // displacement (|X − P| ≤ √3 max |d| over the point's rows), elsewhere.
-  auto bound = [](double violation) { return 4 * violation / kSegment + 1e-7; };
+  // The row directions are the needle's at the start of the step, held through it: d is linear
+  // in the positions and H its exact derivative (finite differences of 1e-7 m leave round-off).
+  // (With directions from the current positions H would miss dir'·(X − P), up to
+  // 2 |X − P| / (element length) per unit of displacement.)
+  constexpr double kRoundOff = 1e-8;
   // Barycentric points, and points spread over the nodes within 8 mm (the rows then act on a
   // patch of nodes with moving-least-squares weights: the same form, more nodes).
   for (double spread : {0.0, 0.008}) {
@@ -367,16 +428,16 @@ TEST_F(NeedleInsertionTest, Derivatives_NeedleInsertionConstraint) {
     ASSERT_TRUE(c.inContact()) << "pressing: the tip holds a material point of the surface";
     const double puncture = jacobianError(c, RowKind::kPuncture, rows, d);
     EXPECT_EQ(rows, 3);
-    EXPECT_LT(puncture, bound(d)) << "the tip and its surface point, directions fixed";
+    EXPECT_LT(puncture, kRoundOff) << "the tip and its surface point, directions fixed";
     for (; k < 200 && c.shaftPoints().size() < 3; ++k) drive(*s, k);
     ASSERT_GE(c.shaftPoints().size(), 3u);
     const double tip = jacobianError(c, RowKind::kTip, rows, d);
     EXPECT_GE(rows, 1);
-    EXPECT_LT(tip, bound(d));
+    EXPECT_LT(tip, kRoundOff);
     const double tip_d = d;
     const double shaft = jacobianError(c, RowKind::kShaft, rows, d);
     EXPECT_GE(rows, 9);
-    EXPECT_LT(shaft, bound(d));
+    EXPECT_LT(shaft, kRoundOff);
     std::printf(
         "spread %.3f m: FD errors: puncture %.2g, tip %.2g (|d| %.2g m), shaft %.2g (|d| %.2g m)\n",
         spread, puncture, tip, tip_d, shaft, d);

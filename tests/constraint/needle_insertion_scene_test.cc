@@ -126,7 +126,9 @@ TEST_F(NeedleInsertionSceneTest, ThroughTheWallAndTheLiverToTheTumour) {
   EXPECT_TRUE(controller.enteredTarget());
   EXPECT_LT(controller.depth(), 0.1);
   // The needle went in nearly straight (entry at (2.1, 1.7) mm), and the liver was pushed.
-  EXPECT_LT(std::hypot(tip.x() - 0.0021, tip.y() - 0.0017), 2e-3);
+  // (Measured 2.2 mm off the entry's vertical; 0.9 mm while the rows took their directions from
+  // the free motion's straightened needle, which steered the path back towards straight.)
+  EXPECT_LT(std::hypot(tip.x() - 0.0021, tip.y() - 0.0017), 3e-3);
   EXPECT_GT((centre() - centre0).norm(), 5e-3) << "the forces, spread, move the tumour";
   // Every constraint solve converged (the active-set refinement finishes the slow ones).
   EXPECT_EQ(scene->root().get<GenericConstraintSolver>(Search::kDown)->unconvergedSteps(), 0);
