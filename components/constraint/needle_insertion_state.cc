@@ -101,7 +101,7 @@ void NeedleInsertionState::advance(const Laws& laws, const NeedleShaft& shaft_ge
   const Vec3 tip = shaft_geometry.tip();
   const Vec3 axis = shaft_geometry.elementAxis(shaft_geometry.nodes() - 2);
   const double spacing = laws.point_spacing;
-  const bool was_outside = tip_outside;
+  const bool was_outside = tip_outside;  // before this step's cut
   // The cut extends: the tip went ahead of the point where it last cut, unless it has come out
   // of the tissue through its far side (then it is free until it is pulled back in).
   if (tip_outside || axis.dot(tip - tissue.position(tip_point)) > 0) {
@@ -129,11 +129,11 @@ void NeedleInsertionState::advance(const Laws& laws, const NeedleShaft& shaft_ge
   // time step.
   const Vec3 newest = shaft.empty() ? tissue.position(entry) : tissue.position(shaft.back().tissue);
   const double ahead = axis.dot(tip - newest);
-  if (ahead >= spacing && (!tip_outside || !was_outside)) {
+  const bool came_out = tip_outside && !was_outside;
+  if (ahead >= spacing && (!tip_outside || came_out)) {
     const Vec3 at = tip - (ahead - spacing) * axis;
-    const std::optional<TissuePoint> where =
-        tip_outside ? tissue.containing(at, tip_point.tetrahedron)
-                    : std::optional<TissuePoint>(tissue.nearest(at, tip_point.tetrahedron));
+    const std::optional<TissuePoint> where = came_out ? tissue.containing(at, tip_point.tetrahedron)
+                                                      : tissue.nearest(at, tip_point.tetrahedron);
     if (where) {
       ShaftPoint p;
       p.tissue = tissue.spread(*where);

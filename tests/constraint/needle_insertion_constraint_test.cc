@@ -366,11 +366,12 @@ TEST_F(NeedleInsertionTest, TheRowsTakeTheirDirectionsFromTheNeedleAtTheStartOfT
   // the node's translation is its direction.
   ASSERT_EQ(c.lastRows().front().kind, RowKind::kTip);
   const Index tip_rows = c.lastRows().front().rows;
+  const Index first_dof = n.derivDim() * tip_node;  // the tip node's translation
   for (Index r = 0; r < tip_rows; ++r) {
     Vec3 dir = Vec3::Zero();
     for (ConstraintJacobian::InnerIterator it(h, r); it; ++it) {
       const Index col = static_cast<Index>(it.col());
-      if (col >= 6 * tip_node && col < 6 * tip_node + 3) dir[col - 6 * tip_node] = it.value();
+      if (col >= first_dof && col < first_dof + 3) dir[col - first_dof] = it.value();
     }
     const bool axial = r + 1 == tip_rows;
     EXPECT_NEAR(std::abs(dir.dot(start_axis)), axial ? 1.0 : 0.0, 1e-12) << "row " << r;
