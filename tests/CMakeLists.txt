@@ -12,7 +12,7 @@ if(HAYSTACK_LCM_NO_VPTR)
                               PROPERTIES COMPILE_OPTIONS ${HAYSTACK_LCM_NO_VPTR})
 endif()
 target_link_libraries(haystack_tests PRIVATE haystack_lcm haystack_planning haystack_render haystack_phantom haystack_surface
-                      haystack_components haystack_framework
+                      haystack_components haystack_framework haystack_cholmod
                       tinyxml2::tinyxml2 GTest::gtest GTest::gtest_main Threads::Threads)
 target_compile_definitions(haystack_tests PRIVATE
   HAYSTACK_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data"

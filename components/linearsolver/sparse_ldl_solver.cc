@@ -140,10 +140,17 @@ cholmod_sparse viewUpper(Eigen::SparseMatrix<double>& m) {
   return a;
 }
 
-/// CHOLMOD's options for LLᵀ (supernodal where it pays) or simplicial LDLᵀ.
+/// CHOLMOD's options for LLᵀ (supernodal where it pays) or simplicial LDLᵀ, and the orderings
+/// tried. CHOLMOD's default tries METIS only when AMD's factor looks costly (flops per nonzero of
+/// L ≥ 500), and so keeps AMD for the abdominal wall's mesh, whose factor METIS makes 17% smaller
+/// (37% fewer flops): both are tried and the one with the smaller factor kept.
 void configure(cholmod_common& c, bool ldlt) {
   c.supernodal = ldlt ? CHOLMOD_SIMPLICIAL : CHOLMOD_AUTO;
   c.final_ll = ldlt ? 0 : 1;
+  c.nmethods = 2;
+  c.method[0].ordering = CHOLMOD_AMD;
+  c.method[1].ordering = CHOLMOD_METIS;
+  c.postorder = 1;
 }
 
 /// CHOLMOD's untyped arrays, typed.
@@ -191,7 +198,14 @@ bool SparseLDLSolver::analyze() {
   configure(c, use_ldlt_);
   cholmod_sparse a = viewUpper(matrix_);
   auto analysis = std::make_shared<Analysis>();
-  analysis->symbolic = std::make_unique<Factor>(cholmod_analyze(&a, &c));
+  {
+    // METIS draws from a random generator it reseeds at each call but keeps in one global state:
+    // two analyses at once (scene instances on two threads) would interleave its draws and give
+    // orderings, and so round-off, that depend on the timing.
+    static std::mutex metis;
+    const std::lock_guard<std::mutex> one_at_a_time(metis);
+    analysis->symbolic = std::make_unique<Factor>(cholmod_analyze(&a, &c));
+  }
   if (!analysis->symbolic->l || c.status < CHOLMOD_OK) {
     error("CHOLMOD could not analyse the " + std::to_string(matrix_.rows()) +
           "-row system (status " + std::to_string(c.status) + ")");

@@ -12,10 +12,11 @@
 namespace haystack::components {
 
 /// Sparse direct solver on SuiteSparse CHOLMOD (SOFA's SparseLDLSolver): the matrix is assembled,
-/// its symbolic analysis (fill-reducing ordering, elimination tree) is kept while the sparsity
-/// pattern stays the same, and the numeric factorisation is redone at each setSystem() whose
-/// matrix differs from the factor's (a linear body's system, the same bits at every step while
-/// its fixed DoFs and dt stay, is factorised once).
+/// its symbolic analysis (fill-reducing ordering: AMD's or METIS's, whichever gives the smaller
+/// factor; elimination tree) is kept while the sparsity pattern stays the same, and the numeric
+/// factorisation is redone at each setSystem() whose matrix differs from the factor's (a linear
+/// body's system, the same bits at every step while its fixed DoFs and dt stay, is factorised
+/// once).
 /// CHOLMOD chooses a supernodal LLᵀ for large matrices; if the matrix is not positive definite the
 /// step is redone with a simplicial LDLᵀ, which accepts symmetric indefinite matrices without
 /// zero pivots.

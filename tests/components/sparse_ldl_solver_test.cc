@@ -1,6 +1,7 @@
 // The sparse direct solver factorises a linear body's constant system once and keeps the factor
 // while the matrix stays the same bit for bit; a matrix that changes is factorised again.
 
+#include <cholmod.h>
 #include <gtest/gtest.h>
 
 #include "components/linearsolver/sparse_ldl_solver.h"
@@ -120,6 +121,97 @@ TEST_F(SparseLdlSolverTest, ComplianceOfAFewRowsVisitsPartOfTheFactorAndAgrees) 
   EXPECT_NE(ldl->lastSolveSummary().find("% of the factor"), std::string::npos);
   EXPECT_EQ(ldl->lastSolveSummary().find("on 100% of the factor"), std::string::npos)
       << "rows at one end reach part of the tree only: " << ldl->lastSolveSummary();
+}
+
+/// A 3D grid of nx × ny × nz nodes with 3 DoFs each, coupled as a tetrahedral mesh's stiffness
+/// couples them (a dense 3×3 block between neighbours), made positive definite by its diagonal.
+class GridSystem final : public LinearSystem {
+ public:
+  GridSystem(int nx, int ny, int nz) {
+    const auto node = [ny, nz](int i, int j, int k) { return (i * ny + j) * nz + k; };
+    std::vector<Eigen::Triplet<double>> entries;
+    for (int i = 0; i < nx; ++i)
+      for (int j = 0; j < ny; ++j)
+        for (int k = 0; k < nz; ++k)
+          for (int di = 0; di <= 1; ++di)
+            for (int dj = -1; dj <= 1; ++dj)
+              for (int dk = -1; dk <= 1; ++dk) {
+                if (di == 0 && (dj < 0 || (dj == 0 && dk <= 0))) continue;  // each pair once
+                const int a = i + di, b = j + dj, c = k + dk;
+                if (a >= nx || b < 0 || b >= ny || c < 0 || c >= nz) continue;
+                const int p = node(i, j, k), q = node(a, b, c);
+                for (int r = 0; r < 3; ++r)
+                  for (int s = 0; s < 3; ++s) {
+                    const double v = r == s ? -1.0 : -0.1;
+                    entries.emplace_back(3 * p + r, 3 * q + s, v);
+                    entries.emplace_back(3 * q + s, 3 * p + r, v);
+                    entries.emplace_back(3 * p + r, 3 * p + s, -v);  // diagonal dominance
+                    entries.emplace_back(3 * q + s, 3 * q + r, -v);
+                  }
+              }
+    const int rows = 3 * nx * ny * nz;
+    for (int d = 0; d < rows; ++d) entries.emplace_back(d, d, 1.0);
+    matrix_.resize(rows, rows);
+    matrix_.setFromTriplets(entries.begin(), entries.end());
+  }
+  Index size() const override { return static_cast<Index>(matrix_.rows()); }
+  void multiply(const Eigen::VectorXd& x, Eigen::VectorXd& y) const override { y = matrix_ * x; }
+  void assemble(Eigen::SparseMatrix<double>& out) const override { out = matrix_; }
+  /// nnz(L) with CHOLMOD's AMD ordering alone.
+  double amdFactorNonZeros() const {
+    Eigen::SparseMatrix<double> upper = matrix_.triangularView<Eigen::Upper>();
+    upper.makeCompressed();
+    cholmod_common c;
+    cholmod_start(&c);
+    c.print = 0;
+    c.nmethods = 1;
+    c.method[0].ordering = CHOLMOD_AMD;
+    cholmod_sparse a{};
+    a.nrow = a.ncol = static_cast<std::size_t>(upper.rows());
+    a.nzmax = static_cast<std::size_t>(upper.nonZeros());
+    a.p = upper.outerIndexPtr();
+    a.i = upper.innerIndexPtr();
+    a.x = upper.valuePtr();
+    a.stype = 1;
+    a.itype = CHOLMOD_INT;
+    a.xtype = CHOLMOD_REAL;
+    a.dtype = CHOLMOD_DOUBLE;
+    a.sorted = a.packed = 1;
+    cholmod_factor* l = cholmod_analyze(&a, &c);
+    const double lnz = l ? c.lnz : -1;
+    const double flops_per_entry = l ? c.fl / c.lnz : -1;
+    cholmod_free_factor(&l, &c);
+    cholmod_finish(&c);
+    amd_flops_per_entry_ = flops_per_entry;
+    return lnz;
+  }
+  double amdFlopsPerEntry() const { return amd_flops_per_entry_; }
+
+ private:
+  Eigen::SparseMatrix<double> matrix_;
+  mutable double amd_flops_per_entry_ = 0;
+};
+
+TEST_F(SparseLdlSolverTest, OrdersWithMetisWhereItGivesTheSmallerFactor) {
+  // On a 3D mesh nested dissection gives a smaller factor than minimum degree, but CHOLMOD's
+  // default keeps AMD's unless its factor looks costly (≥ 500 flops per entry of L): the solver
+  // tries both and keeps the smaller.
+  auto scene = sagging(ldl(), "small");
+  auto* ldl = dynamic_cast<components::SparseLDLSolver*>(scene->root().findComponent("/body/ldl"));
+  ASSERT_NE(ldl, nullptr);
+  // A slab four nodes thick, a layer as the abdominal wall is: AMD's factor has 2.6 M entries
+  // (446 flops per entry), METIS's 1.9 M.
+  const GridSystem grid(28, 28, 4);
+  const double amd = grid.amdFactorNonZeros();
+  ASSERT_GT(amd, 0);
+  ASSERT_LT(grid.amdFlopsPerEntry(), 500) << "CHOLMOD's default would not have tried METIS";
+  ldl->setSystem(grid);
+  ASSERT_TRUE(ldl->hasFactor());
+  EXPECT_LT(ldl->factorNonZeros(), 0.9 * amd);
+  Eigen::VectorXd b = Eigen::VectorXd::LinSpaced(grid.size(), -1, 2), x, ax;
+  ASSERT_TRUE(ldl->solve(b, x));
+  grid.multiply(x, ax);
+  EXPECT_LE((ax - b).norm(), 1e-12 * b.norm());
 }
 
 }  // namespace
