@@ -157,8 +157,11 @@ void NeedleInsertionConstraint::addPunctureRow(ConstraintSet& set, Index base) {
   const Vec3 axis = rowAxis(tip_node - 1);
   SurfacePoint contact = state_.contact_point;
   if (!state_.anchored) {
-    // The boundary triangle that the tip axis meets nearest to the tip, facing the needle.
-    auto found = locator_.alongAxis(tip, axis);
+    // The boundary triangle that the tip axis meets nearest to the tip, facing the needle: the
+    // tip and the axis of the start of the step, as the tissue held them, not the free motion's
+    // (the free needle springs back towards straight by a share that depends on dt, and the
+    // lateral rows would then hold the tip where it sprang to).
+    auto found = locator_.alongAxis(step_tip_.value_or(tip), axis);
     if (!found) return;
     contact = std::move(*found);
   }
@@ -188,8 +191,10 @@ void NeedleInsertionConstraint::addPunctureRow(ConstraintSet& set, Index base) {
 
 void NeedleInsertionConstraint::onBeginStep(double /*time*/, double /*dt*/) {
   step_axes_.clear();
+  step_tip_.reset();
   if (!needle_ || !tissue_) return;
   for (Index e = 0; e + 1 < shaft_.nodes(); ++e) step_axes_.push_back(shaft_.elementAxis(e));
+  step_tip_ = shaft_.tip();
 }
 
 Vec3 NeedleInsertionConstraint::rowAxis(Index element) const {

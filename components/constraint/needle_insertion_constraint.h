@@ -1,6 +1,7 @@
 #pragma once
 
 #include <array>
+#include <optional>
 #include <vector>
 
 #include "components/constraint/needle_insertion_state.h"
@@ -33,8 +34,9 @@ namespace haystack::components {
 ///   punctureForce): a sharp tip engaged in the surface does not skid on it while the lateral
 ///   force stays within tipFriction times the axial one. P is, until the tip touches, the point
 ///   where the tip axis meets the boundary (the triangle nearest along the axis, facing the
-///   needle); from the first step with a contact force, the same material point of that triangle
-///   (barycentric), so the surface is dragged and indented as it would be by a real tip. It is
+///   needle; the tip and its axis as they were at the start of the step, not the free motion's
+///   sprung-back ones); from the first step with a contact force, the same material point of
+///   that triangle (barycentric), so the surface is dragged and indented as a real tip would. It is
 ///   released (and searched again along the axis) when the force falls to zero or the tip slides
 ///   (the lateral force on the friction cone). When the axial force reaches punctureForce the
 ///   surface is punctured. (A frictionless point contact, tipFriction = 0, slides into the
@@ -157,7 +159,8 @@ class NeedleInsertionConstraint : public BaseConstraint {
   TissuePointLocator locator_;  // the tissue's (bwdInit)
 
   NeedleInsertionState state_;
-  std::vector<Vec3> step_axes_;  // each element's axis at the start of the step (onBeginStep)
+  std::vector<Vec3> step_axes_;   // each element's axis at the start of the step (onBeginStep)
+  std::optional<Vec3> step_tip_;  // the tip at the start of the step, m (onBeginStep)
 };
 
 }  // namespace haystack::components

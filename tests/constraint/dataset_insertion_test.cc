@@ -1,7 +1,8 @@
 // The simulation the planner exists for, on a shipped dataset: DS1's default straight insertion
 // with the scene's forces (scenes/insertion/README.md) moves the tumour by a centimetre, no
 // tissue element inverts or loses half its volume, every constraint solve converges, and halving
-// the time step moves the tip's end by less than 0.5 mm.
+// the time step moves the tip's end by less than 0.5 mm; and DS8's, whose tip presses and slides
+// on the liver's capsule before the puncture, agrees at dt/2 too.
 
 #include <gtest/gtest.h>
 
@@ -53,9 +54,10 @@ double leastVolumeRatio(const Vec3State& state, const TopologyContainer& topolog
   return least;
 }
 
-Outcome insert(double dt) {
+Outcome insert(const std::string& dataset, double dt) {
   auto scene =
-      loadScene(std::string(HAYSTACK_SCENES_DIR) + "/datasets/DS1/DS1.scn", testing::testFactory());
+      loadScene(std::string(HAYSTACK_SCENES_DIR) + "/datasets/" + dataset + "/" + dataset + ".scn",
+                testing::testFactory());
   if (dt > 0) static_cast<Data<double>*>(scene->root().findField("dt"))->setValue(dt);
   auto& controller = *scene->root().get<NeedleInsertionController>(Search::kDown);
   auto& solver = *scene->root().get<GenericConstraintSolver>(Search::kDown);
@@ -69,7 +71,7 @@ Outcome insert(double dt) {
       dynamic_cast<TopologyContainer*>(scene->root().findComponent("/AbdominalWall/topology"));
   Outcome out;
   if (!frames || !tumour || !liver || !wall || !liver_topology || !wall_topology) {
-    ADD_FAILURE() << "DS1.scn lacks one of the objects the test follows";
+    ADD_FAILURE() << dataset << ".scn lacks one of the objects the test follows";
     return out;
   }
   const Vec3 start = centroid(tumour->x());
@@ -90,8 +92,8 @@ Outcome insert(double dt) {
 class DatasetInsertionTest : public testing::DiagnosticsTest {};
 
 TEST_F(DatasetInsertionTest, DeformsMuchKeepsElementsConvergesAndAgreesAtHalfTheTimeStep) {
-  const Outcome run = insert(0);
-  const Outcome half = insert(0.005);
+  const Outcome run = insert("DS1", 0);
+  const Outcome half = insert("DS1", 0.005);
   for (const Outcome* o : {&run, &half})
     std::printf(
         "  %d steps: tumour moved %.2f mm; tip (%.2f, %.2f, %.2f) mm; least element volume: "
@@ -107,6 +109,20 @@ TEST_F(DatasetInsertionTest, DeformsMuchKeepsElementsConvergesAndAgreesAtHalfThe
   }
   EXPECT_LT((half.tip - run.tip).norm(), 0.5e-3) << "the tip ends within 0.5 mm at dt/2";
   EXPECT_NEAR(half.target_motion, run.target_motion, 1e-3);
+}
+
+TEST_F(DatasetInsertionTest, PressingOnTheLiversCapsuleAgreesAtHalfTheTimeStep) {
+  // DS8's tip presses and slides on the liver's capsule before it punctures it. While the
+  // contact point was searched from the free motion's tip (the needle sprung back towards
+  // straight by a share that depends on dt), the two runs ended 0.92 mm apart.
+  const Outcome run = insert("DS8", 0);
+  const Outcome half = insert("DS8", 0.005);
+  std::printf("  tip (%.2f, %.2f, %.2f) mm at dt, (%.2f, %.2f, %.2f) mm at dt/2\n",
+              1e3 * run.tip.x(), 1e3 * run.tip.y(), 1e3 * run.tip.z(), 1e3 * half.tip.x(),
+              1e3 * half.tip.y(), 1e3 * half.tip.z());
+  EXPECT_EQ(half.status, run.status);
+  EXPECT_EQ(run.unconverged + half.unconverged, 0);
+  EXPECT_LT((half.tip - run.tip).norm(), 0.5e-3) << "the tip ends within 0.5 mm at dt/2";
 }
 
 }  // namespace
