@@ -141,9 +141,9 @@ cholmod_sparse viewUpper(Eigen::SparseMatrix<double>& m) {
 }
 
 /// CHOLMOD's options for LLᵀ (supernodal where it pays) or simplicial LDLᵀ, and the orderings
-/// tried. CHOLMOD's default tries METIS only when AMD's factor looks costly (flops per nonzero of
-/// L ≥ 500), and so keeps AMD for the abdominal wall's mesh, whose factor METIS makes 17% smaller
-/// (37% fewer flops): both are tried and the one with the smaller factor kept.
+/// tried. CHOLMOD's default tries METIS only when AMD's factor looks costly (≥ 500 flops per
+/// entry of L), and so keeps AMD for layer-like meshes such as the abdominal wall's, where METIS
+/// gives the smaller factor (docs/architecture.md §7): both are tried and the smaller kept.
 void configure(cholmod_common& c, bool ldlt) {
   c.supernodal = ldlt ? CHOLMOD_SIMPLICIAL : CHOLMOD_AUTO;
   c.final_ll = ldlt ? 0 : 1;

@@ -157,8 +157,12 @@ class GridSystem final : public LinearSystem {
   Index size() const override { return static_cast<Index>(matrix_.rows()); }
   void multiply(const Eigen::VectorXd& x, Eigen::VectorXd& y) const override { y = matrix_ * x; }
   void assemble(Eigen::SparseMatrix<double>& out) const override { out = matrix_; }
-  /// nnz(L) with CHOLMOD's AMD ordering alone.
-  double amdFactorNonZeros() const {
+  /// CHOLMOD's analysis with the AMD ordering alone: nnz(L) and flops per entry of L.
+  struct AmdAnalysis {
+    double factor_nonzeros = -1;
+    double flops_per_entry = -1;
+  };
+  AmdAnalysis amdAnalysis() const {
     Eigen::SparseMatrix<double> upper = matrix_.triangularView<Eigen::Upper>();
     upper.makeCompressed();
     cholmod_common c;
@@ -177,19 +181,17 @@ class GridSystem final : public LinearSystem {
     a.xtype = CHOLMOD_REAL;
     a.dtype = CHOLMOD_DOUBLE;
     a.sorted = a.packed = 1;
-    cholmod_factor* l = cholmod_analyze(&a, &c);
-    const double lnz = l ? c.lnz : -1;
-    const double flops_per_entry = l ? c.fl / c.lnz : -1;
-    cholmod_free_factor(&l, &c);
+    AmdAnalysis out;
+    if (cholmod_factor* l = cholmod_analyze(&a, &c)) {
+      out = {c.lnz, c.fl / c.lnz};
+      cholmod_free_factor(&l, &c);
+    }
     cholmod_finish(&c);
-    amd_flops_per_entry_ = flops_per_entry;
-    return lnz;
+    return out;
   }
-  double amdFlopsPerEntry() const { return amd_flops_per_entry_; }
 
  private:
   Eigen::SparseMatrix<double> matrix_;
-  mutable double amd_flops_per_entry_ = 0;
 };
 
 TEST_F(SparseLdlSolverTest, OrdersWithMetisWhereItGivesTheSmallerFactor) {
@@ -202,9 +204,10 @@ TEST_F(SparseLdlSolverTest, OrdersWithMetisWhereItGivesTheSmallerFactor) {
   // A slab four nodes thick, a layer as the abdominal wall is: AMD's factor has 2.6 M entries
   // (446 flops per entry), METIS's 1.9 M.
   const GridSystem grid(28, 28, 4);
-  const double amd = grid.amdFactorNonZeros();
+  const GridSystem::AmdAnalysis amd_only = grid.amdAnalysis();
+  const double amd = amd_only.factor_nonzeros;
   ASSERT_GT(amd, 0);
-  ASSERT_LT(grid.amdFlopsPerEntry(), 500) << "CHOLMOD's default would not have tried METIS";
+  ASSERT_LT(amd_only.flops_per_entry, 500) << "CHOLMOD's default would not have tried METIS";
   ldl->setSystem(grid);
   ASSERT_TRUE(ldl->hasFactor());
   EXPECT_LT(ldl->factorNonZeros(), 0.9 * amd);

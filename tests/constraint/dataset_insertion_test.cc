@@ -114,7 +114,7 @@ TEST_F(DatasetInsertionTest, DeformsMuchKeepsElementsConvergesAndAgreesAtHalfThe
 TEST_F(DatasetInsertionTest, PressingOnTheLiversCapsuleAgreesAtHalfTheTimeStep) {
   // DS8's tip presses and slides on the liver's capsule before it punctures it. While the
   // contact point was searched from the free motion's tip (the needle sprung back towards
-  // straight by a share that depends on dt), the two runs ended 0.92 mm apart.
+  // straight by a share that depends on dt), the two runs' tips ended 0.94 mm apart.
   const Outcome run = insert("DS8", 0);
   const Outcome half = insert("DS8", 0.005);
   std::printf("  tip (%.2f, %.2f, %.2f) mm at dt, (%.2f, %.2f, %.2f) mm at dt/2\n",
